@@ -1,0 +1,13 @@
+#include "tako/core/Result.h"
+
+namespace tako {
+
+std::string Error::describe() const {
+  std::string out;
+  if (!file.empty()) out += file + ": ";
+  if (!field.empty()) out += field + ": ";
+  out += message;
+  return out;
+}
+
+}  // namespace tako
