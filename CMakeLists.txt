@@ -20,6 +20,12 @@ include(cmake/TakoDependencies.cmake)
 
 enable_testing()
 
+# Modules, tests and tools are discovered by folder: re-configure when a folder
+# gains or loses an entry, so a new module is built without a manual cmake run.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/engine ${CMAKE_CURRENT_SOURCE_DIR}/tests
+  ${CMAKE_CURRENT_SOURCE_DIR}/tools ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench)
+
 # Engine modules in their one-way order (docs/DESIGN.md). A module may link
 # only modules listed before it; tako_add_module() refuses anything else.
 set(TAKO_MODULE_ORDER core aero fluid physics sim haptics assets render debug)

@@ -33,6 +33,8 @@
 namespace tako::json {
 
 using Json = nlohmann::json;
+/// JSON that keeps keys in insertion order (for output people read).
+using OrderedJson = nlohmann::ordered_json;
 
 /// Parses a file. Errors: missing or unreadable file, invalid JSON (with line and
 /// column), and NaN/Infinity literals (which JSON does not allow; named by field).

@@ -1,0 +1,9 @@
+# sim: the world that runs one fixed step (wind → aero → physics → constraints),
+# scenario definitions, run statistics, and the determinism hash.
+tako_add_module(sim
+  SOURCES
+    src/Scenario.cpp
+    src/FlightStats.cpp
+    src/World.cpp
+    src/Runner.cpp
+  MODULES core)

@@ -1,0 +1,3 @@
+tako_add_test(sim
+  SOURCES ScenarioTest.cpp ControlTest.cpp FlightStatsTest.cpp WorldTest.cpp
+  LIBS tako::sim)
