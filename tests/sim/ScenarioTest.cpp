@@ -25,6 +25,7 @@ const char* kGood = R"({
   "wind": {"speed_mps": 8, "direction_deg": 10, "gust_amplitude": 0.2, "gust_time_scale_s": 3},
   "kites": [
     {"kite": "rectangle", "line_length_m": 40, "hand": [0, 1.2, 0],
+     "launch": {"elevation_deg": 40, "azimuth_deg": 10, "roll_deg": -5, "angle_of_attack_deg": 25},
      "control": [{"type": "pull", "velocity_mps": [-1, 0, 0], "start_s": 5, "duration_s": 3},
                  {"type": "reel", "rate_mps": 0.5, "start_s": 10}]},
     {"kite": {"name": "custom"}, "control": "hold"}
@@ -49,6 +50,10 @@ TEST(Scenario, ReadsEveryField) {
   ASSERT_EQ(s.kites[0].controls.size(), 2u);
   EXPECT_EQ(s.kites[0].controls[0].kind, ControlDef::Kind::Pull);
   EXPECT_EQ(s.kites[0].controls[1].kind, ControlDef::Kind::Reel);
+  EXPECT_DOUBLE_EQ(s.kites[0].launch.elevationDeg, 40.0);
+  EXPECT_DOUBLE_EQ(s.kites[0].launch.azimuthDeg, 10.0);
+  EXPECT_DOUBLE_EQ(s.kites[0].launch.rollDeg, -5.0);
+  EXPECT_DOUBLE_EQ(s.kites[1].launch.elevationDeg, 30.0);  // default
   EXPECT_TRUE(s.kites[1].kite.isInline());
   EXPECT_EQ(s.kites[1].kite.fieldPath, "kites[1].kite");
   EXPECT_EQ(s.kites[1].kite.inlineObject["name"], "custom");

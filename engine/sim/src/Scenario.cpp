@@ -75,6 +75,14 @@ void readKiteSlot(const Value& v, KiteSlotDef& slot) {
   // 1 m to 1 km: from a toddler's kite to a long competition line.
   o->optNumber("line_length_m", slot.lineLengthM, Range::between(1.0, 1000.0));
   o->optVec3("hand", slot.handM, Range::between(-1e4, 1e4));
+  if (auto l = o->optObject("launch")) {
+    // Elevations above 85° put the kite over the flyer's head, where the line's
+    // direction is ill-defined; 1° keeps it off the ground.
+    l->optNumber("elevation_deg", slot.launch.elevationDeg, Range::between(1.0, 85.0));
+    l->optNumber("azimuth_deg", slot.launch.azimuthDeg, Range::between(-80.0, 80.0));
+    l->optNumber("roll_deg", slot.launch.rollDeg, Range::between(-90.0, 90.0));
+    l->optNumber("angle_of_attack_deg", slot.launch.angleOfAttackDeg, Range::between(0.0, 90.0));
+  }
   if (auto c = o->optValue("control")) {
     if (c->isArray()) {
       o->array("control", [&](const Value& item, std::size_t) { readControl(item, slot.controls.emplace_back()); });

@@ -40,12 +40,22 @@ struct ControlDef {
   std::vector<Key> keys;               ///< script: time-keyed hand positions, strictly increasing time
 };
 
+/// How a kite starts: held up by a helper downwind of the flyer on a straight line,
+/// then let go (the "helper's toss").
+struct LaunchDef {
+  double elevationDeg = 30.0;   ///< angle of the line above the horizontal at release (deg)
+  double azimuthDeg = 0.0;      ///< angle of the line from the downwind direction, about +Y (deg)
+  double rollDeg = 0.0;         ///< the kite's roll about its own chord at release (deg)
+  double angleOfAttackDeg = 20.0;  ///< the sail's angle to the wind at release (deg)
+};
+
 /// One kite in the run and the line it flies on.
 struct KiteSlotDef {
   ContentRef kite;
   double lineLengthM = 30.0;           ///< string length at the start (m)
   Vec3 handM = Vec3(0.0, 1.5, 0.0);    ///< the flyer's hand at the start (world, m)
   std::vector<ControlDef> controls;    ///< what the hand does, in time order (empty: hold)
+  LaunchDef launch;
 };
 
 /// Overrides of the environment's wind, each optional.
