@@ -173,6 +173,19 @@ TEST(Json, ReadsAFileFromDisk) {
   std::filesystem::remove(path);
 }
 
+TEST(Json, EmbeddedReaderPrefixesPaths) {
+  auto doc = parseText(R"({"kites": [{"kite": {"mass_kg": -1}}]})", "scenario.json");
+  ASSERT_TRUE(doc.ok());
+  Reader reader((*doc)["kites"][0]["kite"], "scenario.json", "kites[0].kite");
+  auto o = reader.root();
+  ASSERT_TRUE(o.has_value());
+  double mass = 0;
+  o->number("mass_kg", mass, Range::above(0));
+  Status s = reader.finish();
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().field, "kites[0].kite.mass_kg");
+}
+
 TEST(JsonRange, Describes) {
   EXPECT_EQ(Range::above(0).describe(), "a number > 0");
   EXPECT_EQ(Range::atLeast(1).describe(), "a number >= 1");

@@ -406,6 +406,9 @@ bool Object::array(std::string_view key, const std::function<void(const Value&, 
 
 Reader::Reader(const Json& document, std::string file) : m_document(&document), m_file(std::move(file)) {}
 
+Reader::Reader(const Json& document, std::string file, std::string basePath)
+    : m_document(&document), m_file(std::move(file)), m_basePath(std::move(basePath)) {}
+
 Object Reader::makeObject(const Json& json, std::string path) {
   m_objects.push_back({&json, std::move(path), {}});
   return Object(*this, m_objects.size() - 1);
@@ -413,10 +416,11 @@ Object Reader::makeObject(const Json& json, std::string path) {
 
 std::optional<Object> Reader::root() {
   if (!m_document->is_object()) {
-    fail("", "expected a JSON object at the top level, got " + describeValue(*m_document));
+    fail(m_basePath, "expected a JSON object" + std::string(m_basePath.empty() ? " at the top level" : "") + ", got " +
+                         describeValue(*m_document));
     return std::nullopt;
   }
-  return makeObject(*m_document, "");
+  return makeObject(*m_document, m_basePath);
 }
 
 void Reader::fail(const std::string& path, const std::string& message) { m_errors.push_back(makeError(m_file, path, message)); }

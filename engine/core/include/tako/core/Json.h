@@ -146,6 +146,9 @@ class Object {
 class Reader {
  public:
   Reader(const Json& document, std::string file);
+  /// A reader for a JSON object embedded in a larger file: paths in errors start at
+  /// `basePath` (e.g. "kites[0].kite"), so they point into the file being read.
+  Reader(const Json& document, std::string file, std::string basePath);
 
   /// The document's top level, which must be an object.
   std::optional<Object> root();
@@ -170,6 +173,7 @@ class Reader {
 
   const Json* m_document;
   std::string m_file;
+  std::string m_basePath;
   std::deque<ObjectState> m_objects;
   std::vector<Error> m_errors;
   bool m_finished = false;
