@@ -6,4 +6,4 @@ tako_add_module(sim
     src/FlightStats.cpp
     src/World.cpp
     src/Runner.cpp
-  MODULES core)
+  MODULES core aero fluid physics)

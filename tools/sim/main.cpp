@@ -3,6 +3,7 @@
 // Exit codes: 0 the run finished with status "ok"; 1 it ended "nan" or "diverged";
 // 2 bad arguments or a scenario that cannot be read or built.
 
+#include "tako/assets/ScenarioLoader.h"
 #include "tako/core/Log.h"
 #include "tako/sim/Runner.h"
 #include "tako/sim/Scenario.h"
@@ -22,6 +23,16 @@ int usage(const char* message) {
   if (message != nullptr) std::fprintf(stderr, "tako sim: %s\n", message);
   std::fprintf(stderr, "usage: tako sim SCENARIO.json [--out trace.csv] [--trace-interval SECONDS]\n");
   return 2;
+}
+
+// The process's peak resident set (VmHWM) in MB, or -1 where /proc is missing.
+double peakResidentMb() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::strtod(line.c_str() + 6, nullptr) / 1024.0;
+  }
+  return -1.0;
 }
 
 }  // namespace
@@ -50,12 +61,12 @@ int main(int argc, char** argv) {
   }
   if (scenarioPath.empty()) return usage("expected a scenario file");
 
-  auto scenario = tako::sim::loadScenarioFile(scenarioPath);
-  if (!scenario.ok()) {
-    std::fprintf(stderr, "tako sim: %s\n", scenario.error().describe().c_str());
+  auto def = tako::assets::loadWorldDef(scenarioPath);
+  if (!def.ok()) {
+    std::fprintf(stderr, "tako sim: %s\n", def.error().describe().c_str());
     return 2;
   }
-  auto world = tako::sim::World::create(*scenario);
+  auto world = tako::sim::World::create(*def);
   if (!world.ok()) {
     std::fprintf(stderr, "tako sim: %s\n", world.error().describe().c_str());
     return 2;
@@ -87,6 +98,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::cout << summary.toJson().dump(2) << '\n';
+  tako::json::OrderedJson out = summary.toJson();
+  out["peak_rss_mb"] = peakResidentMb();
+  std::cout << out.dump(2) << '\n';
   return summary.status == tako::sim::RunStatus::Ok ? 0 : 1;
 }

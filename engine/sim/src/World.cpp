@@ -1,8 +1,44 @@
 #include "tako/sim/World.h"
 
+#include "tako/aero/FrameDeflection.h"
+#include "tako/aero/KiteAero.h"
+#include "tako/core/Profile.h"
+#include "tako/fluid/Gusts.h"
+#include "tako/fluid/WindField.h"
+#include "tako/physics/PhysicsWorld.h"
+
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace tako::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// Segments for a string: about 0.5 m each (60 for the 30 m reference line), but at
+// least 10 so short lines still sag, and at most 120 so a 300 m line stays affordable.
+int stringSegments(double lengthM) { return std::clamp(static_cast<int>(std::lround(lengthM / 0.5)), 10, 120); }
+
+// The kite's attitude for a given downwind direction and angle of attack: the span
+// horizontal and across the wind, the top edge tilted upwind, the windward face
+// (body +z) looking down at the flyer; then rolled about its own chord (body y).
+Quat launchOrientation(const Vec3& downwind, double alphaRad, double rollRad) {
+  const Vec3 up = worldUp();
+  const Vec3 bodyX = downwind.cross(up).normalized();
+  const Vec3 bodyY = -std::cos(alphaRad) * downwind + std::sin(alphaRad) * up;
+  const Vec3 bodyZ = bodyX.cross(bodyY);
+  Mat3 r;
+  r.col(0) = bodyX;
+  r.col(1) = bodyY;
+  r.col(2) = bodyZ;
+  return (Quat(r) * Quat(Eigen::AngleAxisd(rollRad, Vec3::UnitY()))).normalized();
+}
+
+}  // namespace
 
 const char* runStatusName(RunStatus status) {
   switch (status) {
@@ -13,46 +49,286 @@ const char* runStatusName(RunStatus status) {
   return "?";
 }
 
-World::World(ScenarioDef scenario) : m_scenario(std::move(scenario)), m_rng(m_scenario.seed) {
-  if (m_scenario.wind.directionDeg) {
-    const double a = degToRad(*m_scenario.wind.directionDeg);
-    m_meanWindDir = Vec3(std::cos(a), 0.0, std::sin(a));
+/// One kite's runtime: its aerodynamics, frame, bodies and scratch buffers.
+struct KiteRuntime {
+  std::optional<aero::KiteAero> aero;
+  std::optional<aero::FrameDeflection> deflection;
+  physics::KiteHandle handle;
+  physics::RopeHandle string;
+  std::vector<physics::RopeHandle> ropes;  // the string first, then the tails
+  const KiteSlotDef* slot = nullptr;
+  double lineLengthM = 0.0;
+  // Scratch, sized once so the step does not allocate.
+  std::vector<Vec3> elementWorldM, elementWindMps;
+  std::vector<Vec3> nodeWorldM, nodeWindMps;
+  // Live input (the game or a haptic device) overrides the scenario's controls.
+  bool liveInput = false;
+  Vec3 liveHandFromFlyerM = Vec3::Zero();
+  double liveReelRateMps = 0.0;
+  double appliedReelRateMps = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct World::Impl {
+  std::optional<fluid::WindField> grid;
+  std::optional<fluid::ProfileWind> profile;
+  std::unique_ptr<physics::PhysicsWorld> physics;
+  std::vector<KiteRuntime> kites;
+
+  Vec3 windAt(const Vec3& p) const { return grid ? grid->velocityAt(p) : profile->velocityAt(p); }
+  void sampleWind(std::span<const Vec3> points, std::span<Vec3> out) const {
+    if (grid) grid->sample(points, out);
+    else profile->sample(points, out);
   }
-}
+};
+
+World::World(const WorldDef& def) : m_def(def), m_impl(std::make_unique<Impl>()) {}
 
 World::~World() = default;
 
-Result<std::unique_ptr<World>> World::create(const ScenarioDef& scenario) {
-  if (!scenario.kites.empty()) {
-    return makeError(scenario.sourceFile, "kites",
-                     "this build has no flight simulation yet (it lands with the flight issue); "
-                     "expected a scenario without kites");
+Result<std::unique_ptr<World>> World::create(const WorldDef& def) {
+  const ScenarioDef& scenario = def.scenario;
+  if (def.kites.size() != scenario.kites.size() || def.kiteNames.size() != scenario.kites.size())
+    return makeError(scenario.sourceFile, "kites", "internal: the world definition does not match its scenario");
+  if (def.terrain.empty()) return makeError(scenario.sourceFile, "environment", "the environment has no terrain");
+
+  std::unique_ptr<World> world(new World(def));
+  Impl& impl = *world->m_impl;
+  const Heightfield& terrain = world->m_def.terrain;
+  const fluid::EnvironmentDef& env = world->m_def.environment;
+  world->m_meanWindDir = fluid::windDirection(env.wind.directionDeg);
+  world->m_flyerM = Vec3(env.flyerXM, terrain.heightAt(env.flyerXM, env.flyerZM), env.flyerZM);
+
+  // The wind: one seeded sub-stream, so adding kites never changes the gusts.
+  const Rng rootRng(scenario.seed);
+  double longestLineM = 0.0;
+  for (const KiteSlotDef& slot : scenario.kites) longestLineM = std::max(longestLineM, slot.lineLengthM);
+  if (def.windGrid) impl.grid.emplace(env, terrain, rootRng.fork(1), longestLineM);
+  else impl.profile.emplace(env.wind, terrain, rootRng.fork(1));
+
+  physics::PhysicsWorldDef physicsDef;
+  physicsDef.gravityWorldMps2 = Vec3(0.0, -def.gravityMps2, 0.0);
+  physicsDef.airDensityKgM3 = def.airDensityKgM3;
+  auto physicsWorld = physics::PhysicsWorld::create(physicsDef, terrain);
+  if (!physicsWorld.ok()) return physicsWorld.error();
+  impl.physics = std::move(*physicsWorld);
+
+  for (std::size_t i = 0; i < scenario.kites.size(); ++i) {
+    const KiteSlotDef& slot = scenario.kites[i];
+    const aero::KiteDef& kiteDef = world->m_def.kites[i];
+    const std::string where = "kites[" + std::to_string(i) + "]";
+    KiteRuntime& k = impl.kites.emplace_back();
+    k.slot = &world->m_def.scenario.kites[i];
+    k.lineLengthM = slot.lineLengthM;
+
+    auto kiteAero = aero::KiteAero::create(kiteDef, def.tables, def.coefficientModel);
+    if (!kiteAero.ok()) return makeError(scenario.sourceFile, where + ".kite", kiteAero.error().describe());
+    k.aero.emplace(std::move(*kiteAero));
+    k.deflection.emplace(kiteDef, k.aero->massProperties());
+
+    // The rigid body from the derived mass properties; a thin box over the outline.
+    physics::KiteBodyDef body;
+    body.massKg = k.aero->massProperties().massKg;
+    body.inertiaBodyKgM2 = k.aero->massProperties().inertiaBodyKgM2;
+    body.collisionHalfExtentsM = Vec3(0.5 * k.aero->spanM(), 0.5 * k.aero->chordM(), 0.01);
+    body.bridlePointBodyM = k.aero->bridleBodyM();
+    body.tailPointsBodyM = k.aero->tailAttachBodyM();
+
+    // Launch: a helper holds the kite downwind on a straight line, then lets go.
+    const Vec3 handWorld = world->m_flyerM + slot.handM;
+    const Vec3 downwind =
+        Eigen::AngleAxisd(degToRad(-slot.launch.azimuthDeg), worldUp()) * world->m_meanWindDir;
+    const double elevation = degToRad(slot.launch.elevationDeg);
+    const Vec3 lineDir = std::cos(elevation) * downwind + std::sin(elevation) * worldUp();
+    const Vec3 bridleWorld = handWorld + slot.lineLengthM * lineDir;
+    physics::Pose pose;
+    pose.orientationWorld = launchOrientation(downwind, degToRad(slot.launch.angleOfAttackDeg), degToRad(slot.launch.rollDeg));
+    pose.positionWorldM = bridleWorld - pose.orientationWorld * body.bridlePointBodyM;
+    if (pose.positionWorldM.y() - terrain.heightAt(pose.positionWorldM.x(), pose.positionWorldM.z()) < 0.5 * k.aero->chordM())
+      return makeError(scenario.sourceFile, where + ".launch.elevation_deg",
+                       "the kite would start inside the ground; expected a higher launch elevation or a longer line");
+
+    auto handle = impl.physics->addKite(body, pose);
+    if (!handle.ok()) return makeError(scenario.sourceFile, where + ".kite", handle.error().describe());
+    k.handle = *handle;
+
+    physics::LineDef line;
+    line.lengthM = slot.lineLengthM;
+    const int segments = def.stringSegments > 0 ? def.stringSegments : stringSegments(slot.lineLengthM);
+    line.segmentLengthM = slot.lineLengthM / segments;
+    line.diameterM = kiteDef.line.diameterM;
+    line.massPerMeterKg = kiteDef.line.massPerMKg;
+    line.dragCoefficient = kiteDef.line.dragCoefficient;
+    line.maxLengthM = std::max(300.0, slot.lineLengthM);
+    auto string = impl.physics->attachString(k.handle, handWorld, line);
+    if (!string.ok()) return makeError(scenario.sourceFile, where + ".line_length_m", string.error().describe());
+    k.string = *string;
+    k.ropes.push_back(k.string);
+
+    for (std::size_t t = 0; t < kiteDef.tails.size(); ++t) {
+      const aero::TailDef& src = kiteDef.tails[t];
+      physics::TailDef tail;
+      tail.lengthM = src.lengthM;
+      tail.widthM = src.widthM;
+      tail.massKg = src.massKg;
+      tail.segments = static_cast<int>(src.segments);
+      tail.crossFlowCd = src.crossFlowCd;
+      tail.tangentialCf = src.tangentialCf;
+      auto rope = impl.physics->addTail(k.handle, t, tail);
+      if (!rope.ok()) return makeError(scenario.sourceFile, where + ".kite", rope.error().describe());
+      k.ropes.push_back(*rope);
+    }
+
+    k.elementWorldM.resize(k.aero->elementCount());
+    k.elementWindMps.resize(k.aero->elementCount());
+    world->m_kiteSamples.emplace_back();
   }
-  return std::unique_ptr<World>(new World(scenario));
+  world->refreshSamples();
+  return world;
 }
+
+void World::setHandInput(std::size_t kite, const Vec3& handFromFlyerM, double reelRateMps) {
+  KiteRuntime& k = m_impl->kites.at(kite);
+  k.liveInput = true;
+  k.liveHandFromFlyerM = handFromFlyerM;
+  k.liveReelRateMps = reelRateMps;
+}
+
+void World::clearHandInput(std::size_t kite) { m_impl->kites.at(kite).liveInput = false; }
+
+Vec3 World::windAt(const Vec3& pointWorldM) const { return m_impl->windAt(pointWorldM); }
 
 RunStatus World::step() {
   if (m_status != RunStatus::Ok) return m_status;
+  Impl& impl = *m_impl;
+  const ScenarioDef& scenario = m_def.scenario;
+  const double dt = scenario.dtS;
+  const double rho = m_def.airDensityKgM3;
+  auto stageStart = Clock::now();
+
+  // 1. Each flyer's hand from its input; the physics clamps the hand's speed.
+  for (KiteRuntime& k : impl.kites) {
+    const HandScript script = evaluateControls(*k.slot, m_timeS);
+    const Vec3 handFromFlyer = k.liveInput ? k.liveHandFromFlyerM : script.handM;
+    const double reelRate = k.liveInput ? k.liveReelRateMps : script.reelRateMps;
+    impl.physics->setHandTarget(k.handle, m_flyerM + handFromFlyer);
+    if (!(reelRate == k.appliedReelRateMps)) {
+      impl.physics->reel(k.handle, reelRate);
+      k.appliedReelRateMps = reelRate;
+    }
+  }
+  m_costs.otherS += secondsSince(stageStart);
+
+  // 2. The wind grid advances every wind_substeps steps (10 ms by default).
+  stageStart = Clock::now();
+  if (m_steps % static_cast<std::uint64_t>(scenario.windSubsteps) == 0) {
+    TAKO_PROFILE_SCOPE("sim.wind");
+    const double windDt = dt * scenario.windSubsteps;
+    if (impl.grid) impl.grid->step(windDt);
+    else impl.profile->step(windDt);
+    ++m_costs.windSteps;
+  }
+  m_costs.windS += secondsSince(stageStart);
+
+  // 3. Per kite: wind at every element, lift and drag, onto the rigid body.
+  stageStart = Clock::now();
+  for (KiteRuntime& k : impl.kites) {
+    TAKO_PROFILE_SCOPE("sim.aero");
+    const physics::KiteState body = impl.physics->kiteState(k.handle);
+    const auto points = k.aero->elementPointsBody();
+    for (std::size_t e = 0; e < points.size(); ++e)
+      k.elementWorldM[e] = body.pose.positionWorldM + body.pose.orientationWorld * points[e];
+    impl.sampleWind(k.elementWorldM, k.elementWindMps);
+    aero::KiteAeroState state;
+    state.cgPositionWorldM = body.pose.positionWorldM;
+    state.orientationWorldFromBody = body.pose.orientationWorld;
+    state.velocityWorldMps = body.velocityWorldMps;
+    state.angularVelocityWorldRadps = body.angularVelocityWorldRadps;
+    state.areaFactor = k.deflection->areaFactor();
+    const aero::AeroLoads loads = k.aero->evaluate(state, k.elementWindMps, rho);
+    if (!allFinite(loads.forceWorldN) || !allFinite(loads.momentAboutCgWorldNm)) {
+      m_status = RunStatus::NaN;
+      m_statusMessage = "aerodynamic load on " + m_def.kiteNames[static_cast<std::size_t>(&k - impl.kites.data())] +
+                        " is not finite at t = " + std::to_string(m_timeS) + " s";
+      return m_status;
+    }
+    impl.physics->applyKiteLoads(k.handle, loads.forceWorldN, loads.momentAboutCgWorldNm);
+  }
+  m_costs.aeroS += secondsSince(stageStart);
+
+  // Drag (Eq. 2) on every string and tail link, from the wind at its own nodes.
+  stageStart = Clock::now();
+  for (KiteRuntime& k : impl.kites) {
+    TAKO_PROFILE_SCOPE("sim.ropeDrag");
+    for (const physics::RopeHandle rope : k.ropes) {
+      const std::size_t n = impl.physics->ropeNodeCount(rope);
+      k.nodeWorldM.resize(n);
+      k.nodeWindMps.resize(n);
+      impl.physics->ropeNodePositions(rope, k.nodeWorldM);
+      impl.sampleWind(k.nodeWorldM, k.nodeWindMps);
+      impl.physics->applyRopeDrag(rope, k.nodeWindMps);
+    }
+  }
+  m_costs.ropeDragS += secondsSince(stageStart);
+
+  // 4–6. Bullet's step; tensions read before the extension limit; the limit.
+  stageStart = Clock::now();
+  physics::StepStatus physicsStatus;
+  {
+    TAKO_PROFILE_SCOPE("sim.physics");
+    physicsStatus = impl.physics->step(dt);
+  }
+  m_costs.physicsS += secondsSince(stageStart);
+
   ++m_steps;
   // Time is steps × dt, not a running sum, so it never drifts over long runs.
-  m_timeS = static_cast<double>(m_steps) * m_scenario.dtS;
-  if (!std::isfinite(m_timeS)) {
-    m_status = RunStatus::NaN;
-    m_statusMessage = "simulation time is not finite";
+  m_timeS = static_cast<double>(m_steps) * dt;
+  ++m_costs.steps;
+
+  if (!physicsStatus.ok()) {
+    m_status = physicsStatus.kind == physics::StepStatus::Kind::nonFinite ? RunStatus::NaN : RunStatus::Diverged;
+    m_statusMessage = physicsStatus.message + " (t = " + std::to_string(m_timeS) + " s)";
+    return m_status;
   }
+
+  // 8. The frame bows under the line's pull at the kite (Eq. 6); the smaller area feeds the next step.
+  stageStart = Clock::now();
+  for (KiteRuntime& k : impl.kites) k.deflection->update(impl.physics->lineReading(k.handle).tensionAtKiteFilteredN);
+  refreshSamples();
+  m_costs.otherS += secondsSince(stageStart);
   return m_status;
+}
+
+void World::refreshSamples() {
+  Impl& impl = *m_impl;
+  for (std::size_t i = 0; i < impl.kites.size(); ++i) {
+    KiteRuntime& k = impl.kites[i];
+    const physics::KiteState body = impl.physics->kiteState(k.handle);
+    const physics::LineReading line = impl.physics->lineReading(k.handle);
+    KiteSample& s = m_kiteSamples[i];
+    s.timeS = m_timeS;
+    s.kitePositionM = body.pose.positionWorldM;
+    s.handPositionM = line.handPositionWorldM;
+    s.tensionAtHandN = line.tensionAtHandFilteredN;
+    s.tensionAtKiteN = line.tensionAtKiteFilteredN;
+    s.maxStrain = impl.physics->strain().thisStep;
+    s.lineOutM = line.lengthM;
+    s.state = body.grounded ? KiteState::Grounded : KiteState::Flying;
+    // Angle of attack of the airflow relative to the kite at its CG: asin(|Û·n|).
+    const Vec3 relative = impl.windAt(body.pose.positionWorldM) - body.velocityWorldMps;
+    const Vec3 normal = body.pose.orientationWorld * Vec3::UnitZ();
+    const double speed = relative.norm();
+    s.angleOfAttackDeg = speed > 1e-9 ? radToDeg(std::asin(std::min(1.0, std::abs(relative.dot(normal)) / speed))) : 0.0;
+  }
 }
 
 std::uint64_t World::stateHash() const {
   StateHash h;
   h.add(m_steps);
   h.add(m_timeS);
-  for (std::uint64_t word : m_rng.state()) h.add(word);
-  for (const KiteSample& s : m_kiteSamples) {
-    h.add(s.kitePositionM);
-    h.add(s.handPositionM);
-    h.add(s.tensionAtHandN);
-  }
+  if (m_impl->grid) m_impl->grid->hashInto(h);
+  if (m_impl->profile) m_impl->profile->hashInto(h);
+  m_impl->physics->hashInto(h);
+  for (const KiteRuntime& k : m_impl->kites) h.add(k.deflection->tensionN());
   return h.value();
 }
 

@@ -1,29 +1,62 @@
 #pragma once
 /// sim/World: the one place that composes the engine's modules into one fixed
-/// simulation step (docs/DESIGN.md, "One simulation step"). It is deterministic:
-/// the same scenario and inputs give the same state hash on the same binary.
+/// simulation step (docs/DESIGN.md, "One simulation step"):
+///   hand input → wind substep → per-kite wind sampling and aero → rope drag →
+///   Bullet step and extension limit (physics) → frame deflection → samples, checks.
+/// It is deterministic: the same WorldDef and inputs give the same state hash on the
+/// same binary. It reads no files: assets resolves a scenario into a WorldDef.
 
+#include "tako/aero/Coefficients.h"
+#include "tako/aero/KiteDef.h"
+#include "tako/core/Heightfield.h"
 #include "tako/core/Result.h"
 #include "tako/core/Rng.h"
 #include "tako/core/StateHash.h"
+#include "tako/fluid/EnvironmentDef.h"
 #include "tako/sim/FlightStats.h"
 #include "tako/sim/Scenario.h"
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace tako::sim {
 
+/// Everything a world is built from, with every name already resolved.
+struct WorldDef {
+  ScenarioDef scenario;
+  fluid::EnvironmentDef environment;   ///< with the scenario's wind overrides applied
+  Heightfield terrain;                 ///< the environment's ground
+  std::vector<aero::KiteDef> kites;    ///< one per scenario.kites, in order
+  std::vector<std::string> kiteNames;  ///< content names ("inline" for inline kites)
+  aero::CoefficientTables tables;
+  /// A global coefficient model that replaces each kite file's (nullopt: each kite's own).
+  std::optional<aero::CoefficientModel> coefficientModel;
+  double gravityMps2 = 9.81;           ///< (m/s²), along −Y, for rigid and soft bodies alike
+  double airDensityKgM3 = 1.225;       ///< (kg/m³)
+  /// The wind: the stable-fluids grid (true) or the grid-free log-law profile with the
+  /// same gusts (false; for tests that need a wind with no numerical structure).
+  bool windGrid = true;
+  /// Segments per string; 0 chooses ~0.5 m segments (10 to 120 of them).
+  int stringSegments = 0;
+};
+
 /// How a run is going.
 enum class RunStatus { Ok, NaN, Diverged };
 const char* runStatusName(RunStatus status);
 
+/// What one step cost, split by stage (s), summed since the world was built.
+struct StepCosts {
+  double windS = 0.0, aeroS = 0.0, ropeDragS = 0.0, physicsS = 0.0, otherS = 0.0;
+  std::uint64_t steps = 0, windSteps = 0;
+};
+
 class World {
  public:
-  /// Builds the world of a scenario. Errors name what could not be built.
-  static Result<std::unique_ptr<World>> create(const ScenarioDef& scenario);
+  /// Builds the world. Errors name what could not be built and where it came from.
+  static Result<std::unique_ptr<World>> create(const WorldDef& def);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
@@ -31,36 +64,52 @@ class World {
   /// Advances one fixed step of scenario().dtS.
   RunStatus step();
 
+  /// Overrides kite i's scripted hand for the next steps: a hand target relative to
+  /// the flyer's standing point (m, world axes) and a reel rate (m/s, + pays out).
+  /// Used by live input (the game, haptics); a scenario's controls apply when unset.
+  void setHandInput(std::size_t kite, const Vec3& handFromFlyerM, double reelRateMps);
+  void clearHandInput(std::size_t kite);
+
   double timeS() const { return m_timeS; }
   std::uint64_t steps() const { return m_steps; }
   RunStatus status() const { return m_status; }
   /// Why the status is not Ok (empty when it is).
   const std::string& statusMessage() const { return m_statusMessage; }
-  const ScenarioDef& scenario() const { return m_scenario; }
+  const ScenarioDef& scenario() const { return m_def.scenario; }
+  const WorldDef& def() const { return m_def; }
 
-  /// Number of kites and this step's measurements of kite i.
   std::size_t kiteCount() const { return m_kiteSamples.size(); }
+  /// This step's measurements of kite i.
   const KiteSample& kiteSample(std::size_t i) const { return m_kiteSamples[i]; }
   /// The kite's content name (or "inline").
-  const std::string& kiteName(std::size_t i) const { return m_kiteNames[i]; }
+  const std::string& kiteName(std::size_t i) const { return m_def.kiteNames[i]; }
   /// Mean wind direction (horizontal unit vector, world).
   Vec3 meanWindDirection() const { return m_meanWindDir; }
+  /// Where the flyer stands (m, world; on the ground).
+  Vec3 flyerPositionM() const { return m_flyerM; }
+  /// The wind (m/s, world) at a point (m, world).
+  Vec3 windAt(const Vec3& pointWorldM) const;
 
-  /// Hash of the full simulation state.
+  const StepCosts& costs() const { return m_costs; }
+  /// Hash of the full simulation state (wind, bodies, ropes, time).
   std::uint64_t stateHash() const;
 
- private:
-  explicit World(ScenarioDef scenario);
+  struct Impl;
 
-  ScenarioDef m_scenario;
-  Rng m_rng;
+ private:
+  explicit World(const WorldDef& def);
+  void refreshSamples();
+
+  WorldDef m_def;
+  std::unique_ptr<Impl> m_impl;
   double m_timeS = 0.0;
   std::uint64_t m_steps = 0;
   RunStatus m_status = RunStatus::Ok;
   std::string m_statusMessage;
   Vec3 m_meanWindDir = Vec3::UnitX();
+  Vec3 m_flyerM = Vec3::Zero();
   std::vector<KiteSample> m_kiteSamples;
-  std::vector<std::string> m_kiteNames;
+  StepCosts m_costs;
 };
 
 }  // namespace tako::sim
