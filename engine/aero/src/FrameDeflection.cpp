@@ -1,0 +1,66 @@
+#include "tako/aero/FrameDeflection.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tako::aero {
+
+FrameDeflection::FrameDeflection(const KiteDef& def, const KiteMassProperties& mass)
+    : m_n(static_cast<int>(def.frame.bowGridPoints)) {
+  const Outline o = outlineOf(def);
+  m_minBodyM = o.minM - mass.cgM.head<2>();
+  m_maxBodyM = o.maxM - mass.cgM.head<2>();
+  m_offsets.assign(static_cast<std::size_t>(m_n * m_n), Vec3::Zero());
+  if (def.frame.bowSpar >= 0 && static_cast<std::size_t>(def.frame.bowSpar) < def.frame.spars.size()) {
+    const SparDef& s = def.frame.spars[static_cast<std::size_t>(def.frame.bowSpar)];
+    m_hasSpar = true;
+    m_spanM = std::abs(s.toM.x() - s.fromM.x());
+    m_centreXBodyM = 0.5 * (s.toM.x() + s.fromM.x()) - mass.cgM.x();
+    // I = a·h³/12 for bending about the y axis, the section's depth h along the normal (Eq. 6).
+    const double i = def.frame.sectionWidthM * std::pow(def.frame.sectionHeightM, 3) / 12.0;
+    m_ei = def.frame.youngsModulusGpa * 1e9 * i;
+  }
+  m_projectedSpanM = m_spanM;
+}
+
+double FrameDeflection::deflectionM(double xFromCentreM) const {
+  if (!m_hasSpar) return 0.0;
+  const double l = m_spanM;
+  const double x = std::min(std::abs(xFromCentreM), 0.5 * l);
+  // Eq. 6: a simply supported beam loaded at its centre by the tension P.
+  return m_tensionN / (48.0 * m_ei) * (l - 2.0 * x) * (l * l + 2.0 * l * x - 2.0 * x * x);
+}
+
+void FrameDeflection::update(double tensionN) {
+  m_tensionN = std::max(0.0, tensionN);
+  if (!m_hasSpar) return;
+  // The bent spar keeps its length (§3.6): measure the arc of Eq. 6's curve and shrink
+  // the curve uniformly by σ = l / arc, which gives the projected span l′ = σ·l.
+  constexpr int kSegments = 64;
+  double arc = 0.0;
+  const double l = m_spanM;
+  for (int k = 0; k < kSegments; ++k) {
+    const double x0 = -0.5 * l + l * k / kSegments, x1 = -0.5 * l + l * (k + 1) / kSegments;
+    arc += std::hypot(x1 - x0, deflectionM(x1) - deflectionM(x0));
+  }
+  const double sigma = l / arc;
+  m_projectedSpanM = sigma * l;
+
+  // Offsets for the renderer: the centre stays, the tips go leeward and inward.
+  const double d0 = centreDeflectionM();
+  for (int iy = 0; iy < m_n; ++iy) {
+    for (int ix = 0; ix < m_n; ++ix) {
+      const double u = gridPointFlatBodyM(ix, iy).x() - m_centreXBodyM;
+      const double uc = std::clamp(u, -0.5 * l, 0.5 * l);
+      const double dz = sigma * (deflectionM(uc) - d0);
+      m_offsets[static_cast<std::size_t>(iy * m_n + ix)] = Vec3(uc * (sigma - 1.0), 0.0, dz);
+    }
+  }
+}
+
+Vec3 FrameDeflection::gridPointFlatBodyM(int ix, int iy) const {
+  const double fx = static_cast<double>(ix) / (m_n - 1), fy = static_cast<double>(iy) / (m_n - 1);
+  return Vec3(lerp(m_minBodyM.x(), m_maxBodyM.x(), fx), lerp(m_minBodyM.y(), m_maxBodyM.y(), fy), 0.0);
+}
+
+}  // namespace tako::aero

@@ -1,0 +1,3 @@
+tako_add_test(aero
+  SOURCES CoefficientsTest.cpp CsvTest.cpp KiteDefTest.cpp KiteAeroTest.cpp TrimTest.cpp FrameDeflectionTest.cpp
+  LIBS tako::aero)
