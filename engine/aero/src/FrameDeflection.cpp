@@ -39,22 +39,26 @@ void FrameDeflection::update(double tensionN) {
   constexpr int kSegments = 64;
   double arc = 0.0;
   const double l = m_spanM;
-  for (int k = 0; k < kSegments; ++k) {
-    const double x0 = -0.5 * l + l * k / kSegments, x1 = -0.5 * l + l * (k + 1) / kSegments;
-    arc += std::hypot(x1 - x0, deflectionM(x1) - deflectionM(x0));
+  double xPrev = -0.5 * l, dPrev = deflectionM(xPrev);
+  for (int k = 1; k <= kSegments; ++k) {
+    const double x = -0.5 * l + l * k / kSegments, d = deflectionM(x);
+    arc += std::sqrt((x - xPrev) * (x - xPrev) + (d - dPrev) * (d - dPrev));
+    xPrev = x;
+    dPrev = d;
   }
   const double sigma = l / arc;
   m_projectedSpanM = sigma * l;
 
-  // Offsets for the renderer: the centre stays, the tips go leeward and inward.
+  // Offsets for the renderer: the centre stays, the tips go leeward and inward. The
+  // bow depends on x only, so one row is computed and copied to the others.
   const double d0 = centreDeflectionM();
-  for (int iy = 0; iy < m_n; ++iy) {
-    for (int ix = 0; ix < m_n; ++ix) {
-      const double u = gridPointFlatBodyM(ix, iy).x() - m_centreXBodyM;
-      const double uc = std::clamp(u, -0.5 * l, 0.5 * l);
-      const double dz = sigma * (deflectionM(uc) - d0);
-      m_offsets[static_cast<std::size_t>(iy * m_n + ix)] = Vec3(uc * (sigma - 1.0), 0.0, dz);
-    }
+  for (int ix = 0; ix < m_n; ++ix) {
+    const double u = gridPointFlatBodyM(ix, 0).x() - m_centreXBodyM;
+    const double uc = std::clamp(u, -0.5 * l, 0.5 * l);
+    m_offsets[static_cast<std::size_t>(ix)] = Vec3(uc * (sigma - 1.0), 0.0, sigma * (deflectionM(uc) - d0));
+  }
+  for (int iy = 1; iy < m_n; ++iy) {
+    std::copy_n(m_offsets.begin(), m_n, m_offsets.begin() + iy * m_n);
   }
 }
 

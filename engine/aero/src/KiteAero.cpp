@@ -2,17 +2,21 @@
 
 #include "tako/core/Profile.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tako::aero {
 namespace {
 
-// The coefficient curves are cached per kite on a fine α grid so that the hot path
-// is a table lookup: 0.25° keeps the seed tables exact (they are linear between whole
-// degrees) and the smooth extensions within 1e-4.
-constexpr int kCacheSteps = 360;
-constexpr double kCacheStepRad = (kPi / 2.0) / kCacheSteps;
-constexpr double kInvCacheStepRad = 1.0 / kCacheStepRad;
+// The coefficient curves are cached per kite so that the hot path is a table lookup
+// without trigonometry. The index is the pseudo-angle w = a / (a + b) for α = atan(a/b)
+// (w = tan α / (1 + tan α)): monotonic, 0 at 0°, ½ at 45°, 1 at 90°, and nearly
+// uniform in α (dα/dw between 1 and 2), so 1024 steps resolve α to 0.11° or better.
+constexpr int kCacheSteps = 1024;
+
+// The pseudo-angle of a ≥ 0 over b ≥ 0; 0 when both vanish (flow along the other
+// axis only: then that projection carries no force anyway).
+inline double pseudoAngle(double a, double b) { return a + b > 0.0 ? a / (a + b) : 0.0; }
 
 }  // namespace
 
@@ -31,10 +35,11 @@ Result<KiteAero> KiteAero::create(const KiteDef& def, const CoefficientTables& t
   k.m_spanM = outline.widthM();
 
   for (int i = 0; i <= kCacheSteps; ++i) {
-    const double a = kCacheStepRad * i;
+    const double w = static_cast<double>(i) / kCacheSteps;
+    const double a = std::atan2(w, 1.0 - w);
     const Coefficients c = evaluateCoefficients(tables, k.m_model, k.m_aspectRatio, a);
-    k.m_cl.push_back(c.cl);
-    k.m_cd.push_back(c.cd);
+    k.m_clcd.push_back(c.cl);
+    k.m_clcd.push_back(c.cd);
     k.m_r.push_back(workingPoint(tables, a));
   }
 
@@ -68,23 +73,34 @@ Result<KiteAero> KiteAero::create(const KiteDef& def, const CoefficientTables& t
   return k;
 }
 
-double KiteAero::lookup(const std::vector<double>& curve, double alphaRad) const {
-  const double u = alphaRad * kInvCacheStepRad;
-  int i = static_cast<int>(u);
-  if (i >= kCacheSteps) i = kCacheSteps - 1;
-  if (i < 0) i = 0;
-  return lerp(curve[static_cast<std::size_t>(i)], curve[static_cast<std::size_t>(i) + 1], u - i);
+double KiteAero::lookup(const std::vector<double>& curve, double w) const {
+  // w ∈ [0, 1] by construction, so only the top end needs a clamp.
+  const double u = w * kCacheSteps;
+  const int i = std::min(static_cast<int>(u), kCacheSteps - 1);
+  const double* c = curve.data() + i;
+  return lerp(c[0], c[1], u - i);
+}
+
+Coefficients KiteAero::lookupLiftDrag(double w) const {
+  const double u = w * kCacheSteps;
+  const int i = std::min(static_cast<int>(u), kCacheSteps - 1);
+  const double t = u - i;
+  const double* c = m_clcd.data() + 2 * i;
+  return {lerp(c[0], c[2], t), lerp(c[1], c[3], t)};
 }
 
 Coefficients KiteAero::coefficientsAt(double alphaRad) const {
   const double a = clamp(alphaRad, 0.0, kPi / 2.0);
-  return {lookup(m_cl, a), lookup(m_cd, a)};
+  return lookupLiftDrag(pseudoAngle(std::sin(a), std::cos(a)));
 }
 
-double KiteAero::workingPointAt(double alphaRad) const { return lookup(m_r, clamp(alphaRad, 0.0, kPi / 2.0)); }
+double KiteAero::workingPointAt(double alphaRad) const {
+  const double a = clamp(alphaRad, 0.0, kPi / 2.0);
+  return lookup(m_r, pseudoAngle(std::sin(a), std::cos(a)));
+}
 
 template <class WindAt>
-AeroLoads KiteAero::evaluateImpl(const KiteAeroState& s, WindAt windAt, double rho,
+AeroLoads KiteAero::evaluateImpl(const KiteAeroState& s, WindAt windBodyAt, double rho,
                                  std::vector<ElementDiagnostics>* diag) const {
   // Work in the body frame: the plate's normal is +z there, so α and both projections
   // are read straight off the components of U.
@@ -103,57 +119,67 @@ AeroLoads KiteAero::evaluateImpl(const KiteAeroState& s, WindAt windAt, double r
     const Element& e = m_elements[i];
     // The element moves with v + ω × r (the original code left out the rotation; it
     // is what damps pitch and roll).
-    const Vec3 u = bodyFromWorld * windAt(i) - (vBody + wBody.cross(e.centreBodyM));
+    const Vec3 u = windBodyAt(bodyFromWorld, i) - (vBody + wBody.cross(e.centreBodyM));
     const double ux = u.x(), uy = u.y(), uz = u.z();
     const double inPlane2 = ux * ux + uy * uy;
     const double speed2 = inPlane2 + uz * uz;
-    const double fw = e.forceWeight * e.areaM2;
-    ElementDiagnostics d;
-    if (speed2 <= 1e-18) {
-      if (diag != nullptr) {
-        d.set = e.set;
-        d.cellCentreBodyM = d.workingPointBodyM = e.centreBodyM;
-        d.workingPointWorldM = s.cgPositionWorldM + worldFromBody * e.centreBodyM;
-        d.forceWeight = e.forceWeight;
-        d.momentWeightBody = e.momentWeightBody;
-        diag->push_back(d);
+    Vec3 f = Vec3::Zero();
+    Vec3 wp = e.centreBodyM;
+    double speed = 0.0, cl = 0.0, cd = 0.0;
+    // Still air over this element: no force (and no angle to speak of).
+    if (speed2 > 1e-18) {
+      speed = std::sqrt(speed2);
+      const double inPlane = std::sqrt(inPlane2);
+      const double absUx = std::abs(ux), absUy = std::abs(uy), absUz = std::abs(uz);
+      // Four quotients share one division (the hot path's costliest operation): the
+      // pseudo-angles of the full flow and of both projections, and 1/|U_in-plane|.
+      const double pA = absUz + inPlane, pP = absUz + absUy, pR = absUz + absUx;
+      double invA, invP, invR, invIn;
+      if (pP > 0.0 && pR > 0.0 && inPlane > 1e-12 * speed) {
+        const double pAP = pA * pP, pRI = pR * inPlane;
+        const double inv = 1.0 / (pAP * pRI);
+        invA = pP * pRI * inv;
+        invP = pA * pRI * inv;
+        invR = pAP * inPlane * inv;
+        invIn = pAP * pR * inv;
+      } else {
+        // Flow along one body axis: the degenerate projections take pseudo-angle 0.
+        invA = 1.0 / pA;
+        invP = pP > 0.0 ? 1.0 / pP : 0.0;
+        invR = pR > 0.0 ? 1.0 / pR : 0.0;
+        invIn = 0.0;
       }
-      continue;
-    }
-    const double speed = std::sqrt(speed2);
-    const double inPlane = std::sqrt(inPlane2);
-    const double absUz = std::abs(uz);
-    const double alpha = std::atan2(absUz, inPlane);
-    const double cl = lookup(m_cl, alpha);
-    const double cd = lookup(m_cd, alpha);
+      const double wAlpha = absUz * invA;
+      const Coefficients c = lookupLiftDrag(wAlpha);
+      cl = c.cl;
+      cd = c.cd;
 
-    // Eq. 2: D = ½ρ·CD·S·|U|·U. Eq. 1 gives lift the direction (U × n) × U; we scale it
-    // to |U|² so that CL keeps its textbook meaning (docs/aero.md).
-    const double q = halfRhoArea * e.areaM2;
-    Vec3 f = (q * cd * speed) * u;
-    if (inPlane > 1e-12 * speed) {
-      const double sgn = uz < 0.0 ? -1.0 : 1.0;
-      const double k = q * cl * sgn * speed / inPlane;
-      f += k * (Vec3(0.0, 0.0, speed2) - uz * u);
-    }
+      // Eq. 2: D = ½ρ·CD·S·|U|·U. Eq. 1 gives lift the direction (U × n) × U; we scale
+      // it to |U|² so that CL keeps its textbook meaning (docs/aero.md). Face-on
+      // (no in-plane flow) there is no lift direction, and CL(90°) = 0 anyway.
+      const double q = halfRhoArea * e.areaM2;
+      f = (q * cd * speed) * u;
+      const double k = (uz < 0.0 ? -q : q) * cl * speed * invIn;
+      f += k * Vec3(-uz * ux, -uz * uy, speed2 - uz * uz);
 
-    // Working point (§3.2, §3.3): r(α) from the leading edge of the parent rectangle,
-    // chordwise from the y–z projection, spanwise from the z–x projection; the
-    // leading edge is the one the projected flow reaches first.
-    const double alphaPitch = std::atan2(absUz, std::abs(uy));
-    const double alphaRoll = std::atan2(absUz, std::abs(ux));
-    const double rp = lookup(m_r, alphaPitch);
-    const double rr = lookup(m_r, alphaRoll);
-    const double dy = (uy < 0.0 ? 1.0 : -1.0) * (e.halfChordM - rp * e.chordM);
-    const double dx = (ux < 0.0 ? 1.0 : -1.0) * (e.halfSpanM - rr * e.spanM);
-    const Vec3 wp(e.centreBodyM.x() + dx, e.centreBodyM.y() + dy, e.centreBodyM.z());
+      // Working point (§3.2, §3.3): r(α) from the leading edge of the parent rectangle,
+      // chordwise from the y–z projection, spanwise from the z–x projection; the
+      // leading edge is the one the projected flow reaches first.
+      const double rp = lookup(m_r, absUz * invP);
+      const double rr = lookup(m_r, absUz * invR);
+      wp.y() += (uy < 0.0 ? 1.0 : -1.0) * (e.halfChordM - rp * e.chordM);
+      wp.x() += (ux < 0.0 ? 1.0 : -1.0) * (e.halfSpanM - rr * e.spanM);
+    }
 
     forceBody += e.forceWeight * f;
     momentBody += e.momentWeightBody.cwiseProduct(wp.cross(f));
+    const double fw = e.forceWeight * e.areaM2;
     speedSum += fw * speed;
     weightSum += fw;
 
     if (diag != nullptr) {
+      ElementDiagnostics d;
+      const double absUz = std::abs(uz), inPlane = std::sqrt(inPlane2);
       d.set = e.set;
       d.cellCentreBodyM = e.centreBodyM;
       d.workingPointBodyM = wp;
@@ -162,9 +188,9 @@ AeroLoads KiteAero::evaluateImpl(const KiteAeroState& s, WindAt windAt, double r
       d.forceWorldN = worldFromBody * f;
       d.forceWeight = e.forceWeight;
       d.momentWeightBody = e.momentWeightBody;
-      d.alphaRad = alpha;
-      d.alphaPitchRad = alphaPitch;
-      d.alphaRollRad = alphaRoll;
+      d.alphaRad = speed2 > 1e-18 ? std::atan2(absUz, inPlane) : 0.0;
+      d.alphaPitchRad = speed2 > 1e-18 ? std::atan2(absUz, std::abs(uy)) : 0.0;
+      d.alphaRollRad = speed2 > 1e-18 ? std::atan2(absUz, std::abs(ux)) : 0.0;
       d.cl = cl;
       d.cd = cd;
       diag->push_back(d);
@@ -186,17 +212,23 @@ AeroLoads KiteAero::evaluateImpl(const KiteAeroState& s, WindAt windAt, double r
 AeroLoads KiteAero::evaluate(const KiteAeroState& state, std::span<const Vec3> windWorldAtElements,
                              double airDensityKgM3) const {
   assert(windWorldAtElements.size() == m_elements.size());
-  return evaluateImpl(state, [&](std::size_t i) -> const Vec3& { return windWorldAtElements[i]; }, airDensityKgM3, nullptr);
+  return evaluateImpl(
+      state, [&](const Mat3& bodyFromWorld, std::size_t i) -> Vec3 { return bodyFromWorld * windWorldAtElements[i]; },
+      airDensityKgM3, nullptr);
 }
 
 AeroLoads KiteAero::evaluate(const KiteAeroState& state, const Vec3& uniformWindWorldMps, double airDensityKgM3) const {
-  return evaluateImpl(state, [&](std::size_t) -> const Vec3& { return uniformWindWorldMps; }, airDensityKgM3, nullptr);
+  // One wind for every element: turn it into the body frame once.
+  const Vec3 windBody = state.orientationWorldFromBody.conjugate() * uniformWindWorldMps;
+  return evaluateImpl(state, [&](const Mat3&, std::size_t) -> const Vec3& { return windBody; }, airDensityKgM3, nullptr);
 }
 
 AeroLoads KiteAero::evaluateWithDiagnostics(const KiteAeroState& state, std::span<const Vec3> windWorldAtElements,
                                             double airDensityKgM3, std::vector<ElementDiagnostics>& out) const {
   assert(windWorldAtElements.size() == m_elements.size());
-  return evaluateImpl(state, [&](std::size_t i) -> const Vec3& { return windWorldAtElements[i]; }, airDensityKgM3, &out);
+  return evaluateImpl(
+      state, [&](const Mat3& bodyFromWorld, std::size_t i) -> Vec3 { return bodyFromWorld * windWorldAtElements[i]; },
+      airDensityKgM3, &out);
 }
 
 }  // namespace tako::aero

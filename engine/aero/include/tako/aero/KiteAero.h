@@ -89,7 +89,7 @@ class KiteAero {
   AeroLoads evaluateWithDiagnostics(const KiteAeroState& state, std::span<const Vec3> windWorldAtElements,
                                     double airDensityKgM3, std::vector<ElementDiagnostics>& out) const;
 
-  /// CL, CD at α (rad) from this kite's cached curves (0.25° steps, linear).
+  /// CL, CD at α (rad) from this kite's cached curves (1024 steps of tan α/(1 + tan α), linear).
   Coefficients coefficientsAt(double alphaRad) const;
   /// r(α) (–) from the cached curve.
   double workingPointAt(double alphaRad) const;
@@ -118,11 +118,13 @@ class KiteAero {
   };
   template <class WindAt>
   AeroLoads evaluateImpl(const KiteAeroState& state, WindAt windAt, double rho, std::vector<ElementDiagnostics>* diag) const;
-  double lookup(const std::vector<double>& curve, double alphaRad) const;
+  double lookup(const std::vector<double>& curve, double pseudoAngle) const;
+  Coefficients lookupLiftDrag(double pseudoAngle) const;
 
   std::vector<Element> m_elements;
   std::vector<Vec3> m_points;
-  std::vector<double> m_cl, m_cd, m_r;  // cached on a 0.25° grid over 0–90°
+  std::vector<double> m_clcd;  // CL, CD interleaved, over 0–90° on the pseudo-angle grid (KiteAero.cpp)
+  std::vector<double> m_r;     // r on the same grid
   CoefficientModel m_model = CoefficientModel::Bounded;
   double m_aspectRatio = 1.0;
   double m_areaM2 = 0.0;
