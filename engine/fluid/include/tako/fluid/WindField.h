@@ -1,0 +1,123 @@
+#pragma once
+/// fluid/WindField: the wind. Stam's stable fluids (1999) on a staggered grid that
+/// fills the flying field: semi-Lagrangian advection, optional implicit diffusion,
+/// and a pressure projection solved to a stated residual by MIC(0)-preconditioned
+/// conjugate gradients. Terrain cells are solid (no flow into them), the upwind
+/// faces take the log-law inflow with seeded gusts (the paper's "force on a plane",
+/// §4.1), downwind faces are open (p = 0), the top is a free-slip lid. Velocity
+/// anywhere by trilinear interpolation. One-way: nothing here knows kites or
+/// Bullet, and nothing here starts threads (the simulation owns them).
+
+#include "tako/core/Heightfield.h"
+#include "tako/core/Math.h"
+#include "tako/core/Rng.h"
+#include "tako/core/StateHash.h"
+#include "tako/fluid/EnvironmentDef.h"
+#include "tako/fluid/Gusts.h"
+#include "tako/fluid/MacVelocity.h"
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+namespace tako::fluid {
+
+/// What the last projection did.
+struct SolverStats {
+  int iterations = 0;             ///< conjugate-gradient iterations
+  double residualBeforeRms = 0.0; ///< RMS divergence (1/s) over fluid cells before projection
+  double residualAfterRms = 0.0;  ///< RMS divergence (1/s) after (the solver's own residual)
+  double residualWarmStartRms = 0.0; ///< RMS residual (1/s) of the warm start, before the first iteration
+  /// after / before (0 when there was nothing to remove).
+  double relativeResidual() const { return residualBeforeRms > 0.0 ? residualAfterRms / residualBeforeRms : 0.0; }
+};
+
+/// A read-only copy of the wind for the renderer, safe to read while the solver steps.
+struct WindSnapshot {
+  MacVelocity velocity;
+  std::vector<std::uint8_t> solidCells;  ///< 1 = terrain cell, index i + nx·(j + ny·k)
+  double timeS = 0.0;                    ///< wind time (s) since the field was built
+  SolverStats stats;
+  Vec3 velocityAt(const Vec3& pointWorldM) const { return velocity.velocityAt(pointWorldM); }
+};
+
+class PressureSolver;
+
+/// The domain's six faces, in the order −X, +X, −Y (ground), +Y (top), −Z, +Z.
+enum class Side { MinX = 0, MaxX = 1, MinY = 2, MaxY = 3, MinZ = 4, MaxZ = 5 };
+
+class WindField {
+ public:
+  /// Builds the grid for `def` over `terrain` (m, world), sized for a line of
+  /// `lineLengthM` (≤ 0: the def's default), with gusts drawn from sub-streams of
+  /// `rng`. Starts from the log-law profile, projected to be divergence-free.
+  WindField(const EnvironmentDef& def, Heightfield terrain, const Rng& rng, double lineLengthM = 0.0);
+  WindField(WindField&&) noexcept;
+  WindField& operator=(WindField&&) noexcept;
+  ~WindField();
+
+  /// Advances the wind by dtS (s); the simulation calls it every 10 ms by default.
+  void step(double dtS);
+  /// Wind velocity (m/s, world) at a point (m, world), trilinear; continuous everywhere,
+  /// the edge values continue outside the grid, faces inside terrain are zero.
+  Vec3 velocityAt(const Vec3& pointWorldM) const { return m_vel.velocityAt(pointWorldM); }
+  /// velocityAt for many points (string and tail nodes); out.size() == points.size().
+  void sample(std::span<const Vec3> pointsWorldM, std::span<Vec3> outMps) const { m_vel.sample(pointsWorldM, outMps); }
+  /// Changes the mean speed (m/s, at the reference height) and direction (deg toward,
+  /// 0 = +X, 90 = +Z) while running; the air inside follows through the inflow.
+  void setWind(double speedMps, double directionDeg);
+  double speedMps() const { return m_speedMps; }
+  double directionDeg() const { return m_directionDeg; }
+
+  const Heightfield& terrain() const { return m_terrain; }
+  const Domain& domain() const { return m_domain; }
+  const MacVelocity& velocity() const { return m_vel; }
+  /// True for a terrain cell (i, j, k).
+  bool isSolid(int i, int j, int k) const;
+  /// True when the side is open (outflow, p = 0); otherwise its velocity is prescribed.
+  bool isOutflow(Side side) const { return m_outflow[static_cast<std::size_t>(side)]; }
+  /// The prescribed inflow velocity (m/s, world) at a height above ground (m), now.
+  Vec3 inflowVelocity(double heightAboveGroundM) const;
+  /// The gust and turbulence state driving the inflow.
+  const GustModel& gusts() const { return m_gusts; }
+
+  /// A copy of the current wind for other threads.
+  std::shared_ptr<const WindSnapshot> snapshot() const;
+  /// What the last projection did.
+  const SolverStats& stats() const { return m_stats; }
+  /// RMS discrete divergence (1/s) of the current field over fluid cells, measured afresh.
+  double divergenceRms() const;
+  double timeS() const { return m_timeS; }
+  void hashInto(StateHash& h) const;
+
+ private:
+  struct InflowFace {
+    std::uint32_t index;  // into the component's array
+    double factor;        // log-law factor at the face
+  };
+  void buildGeometry();
+  void classifySides();
+  void advect(double dtS);
+  void advectNear(double dtS);
+  void diffuse(double dtS);
+  void applyBoundaries();
+
+  EnvironmentDef m_def;
+  Heightfield m_terrain;
+  Domain m_domain;
+  MacVelocity m_vel, m_next;
+  std::vector<std::uint8_t> m_solid;
+  std::vector<double> m_uKeep, m_vKeep, m_wKeep;
+  // Faces forced to the inflow, per side (−X, +X, −Z, +Z order as Side) and component.
+  std::array<std::array<std::vector<InflowFace>, 3>, 6> m_inflow;
+  std::array<bool, 6> m_outflow{};
+  std::unique_ptr<PressureSolver> m_pressure;
+  GustModel m_gusts;
+  SolverStats m_stats;
+  Vec3 m_inflowMps = Vec3::Zero(), m_lastInflowMps = Vec3::Zero();
+  double m_speedMps = 0.0, m_directionDeg = 0.0, m_timeS = 0.0;
+};
+
+}  // namespace tako::fluid

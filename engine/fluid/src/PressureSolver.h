@@ -1,0 +1,78 @@
+#pragma once
+// fluid/PressureSolver (private): the projection of a MAC velocity onto divergence-free
+// fields with solid cells, Neumann (prescribed-velocity) and Dirichlet (outflow,
+// p = 0) boundaries, solved by conjugate gradients with a modified incomplete
+// Cholesky preconditioner, MIC(0) (Bridson, "Fluid Simulation for Computer
+// Graphics", 2nd ed., §5.4), warm-started from the previous step's pressure.
+
+#include "tako/core/StateHash.h"
+#include "tako/fluid/MacVelocity.h"
+#include "tako/fluid/WindField.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace tako::fluid {
+
+class PressureSolver {
+ public:
+  /// Sets up the operator for `layout`'s grid: solidCells[i + nx·(j + ny·k)] != 0
+  /// marks a solid; outflowSides (−X, +X, −Y, +Y, −Z, +Z) get p = 0 outside.
+  /// prescribed[c] (optional, per face of component c) marks faces whose velocity
+  /// is set by the boundary each step: the gradient does not act on them.
+  void configure(const MacVelocity& layout, const std::vector<std::uint8_t>& solidCells,
+                 const std::array<bool, 6>& outflowSides,
+                 const std::array<std::vector<std::uint8_t>, 3>& prescribed = {});
+  /// Makes `vel` divergence-free in every fluid cell, to a residual of
+  /// tolerance × (divergence before), and reports the work done.
+  SolverStats project(MacVelocity& vel, double tolerance, int maxIterations);
+  /// As project(), but first adds Σ_c inflowChange[c]·φ_c to the warm start, φ_c being
+  /// the pressures of the inflow basis fields (see setInflowBasis): the part of the
+  /// new divergence that comes from the changed inflow is then removed before the
+  /// first iteration, and CG only has to clean up what advection changed.
+  SolverStats project(MacVelocity& vel, double tolerance, int maxIterations, const Vec3& inflowChange);
+  /// Solves, once, for the pressure φ_c that makes each basis field divergence-free:
+  /// basis[c] holds the face values a unit inflow velocity component c puts on the
+  /// domain (zero elsewhere). Call after configure().
+  void setInflowBasis(const std::array<MacVelocity, 3>& basis);
+  /// RMS of the discrete divergence (1/s) over fluid cells.
+  double divergenceRms(const MacVelocity& vel) const;
+  /// Fluid cells after removing isolated ones (same indexing as solidCells).
+  const std::vector<std::uint8_t>& solidCells() const { return m_solid; }
+  void hashInto(StateHash& h) const;
+
+ private:
+  std::size_t padded(int i, int j, int k) const {
+    return static_cast<std::size_t>((i + 1) + m_px * ((j + 1) + m_py * (k + 1)));
+  }
+  void computeDivergence(const MacVelocity& vel, std::vector<double>& out) const;
+  void applyA(const std::vector<double>& s, std::vector<double>& out) const;
+  void applyPreconditioner(const std::vector<double>& r, std::vector<double>& z);
+  double dot(const std::vector<double>& a, const std::vector<double>& b) const;
+  void addInflowResponse(const Vec3& inflowChange, double sign);
+  int solve(double target2, int maxIterations, double& rNorm2);
+
+  int m_nx = 0, m_ny = 0, m_nz = 0, m_px = 0, m_py = 0, m_pz = 0;
+  std::size_t m_sy = 0, m_sz = 0;
+  Vec3 m_cellM = Vec3::Ones();
+  std::vector<std::uint8_t> m_solid;
+  // Gradient masks on the MAC faces: 1 where the pressure gradient acts (fluid–fluid
+  // faces and outflow faces of fluid cells), 0 at solid, wall and inflow faces.
+  std::vector<double> m_uGrad, m_vGrad, m_wGrad;
+  // The operator on the padded cell grid: diagonal and the +X/+Y/+Z couplings (≥ 0).
+  std::vector<double> m_diag, m_offX, m_offY, m_offZ, m_fluid;
+  std::vector<double> m_prec, m_mx, m_my, m_mz, m_chainForward, m_chainBackward;
+  void buildCoarse();
+  // Two-level preconditioner: cells grouped into about 4 × 4 × 4 aggregates; the
+  // coarse operator Pᵀ A P (P piecewise constant on fluid cells) is factored densely.
+  int m_bx = 1, m_by = 1, m_bz = 1, m_cx = 1, m_cy = 1, m_cz = 1;
+  std::vector<int> m_aggregate;            // per padded cell, −1 for ghosts and solids
+  std::vector<double> m_coarseL;           // dense Cholesky factor (row-major, lower)
+  std::vector<double> m_coarseR, m_coarseX;
+  std::array<std::vector<double>, 3> m_basisPhi;
+  std::vector<double> m_phi, m_rhs, m_r, m_z, m_s, m_t, m_q;
+  std::size_t m_fluidCount = 0;
+};
+
+}  // namespace tako::fluid

@@ -1,0 +1,447 @@
+#include "tako/fluid/WindField.h"
+
+#include "PressureSolver.h"
+#include "tako/core/Profile.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+namespace tako::fluid {
+
+namespace {
+
+// Why: the same clamped trilinear lookup as MacVelocity's, inlined into the
+// advection loops in lattice coordinates (no world-space conversion per sample).
+inline double sampleLattice(const double* f, int sx, int sy, int sz, double gx, double gy, double gz) {
+  gx = std::min(std::max(gx, 0.0), static_cast<double>(sx - 1));
+  gy = std::min(std::max(gy, 0.0), static_cast<double>(sy - 1));
+  gz = std::min(std::max(gz, 0.0), static_cast<double>(sz - 1));
+  const int i = std::min(static_cast<int>(gx), sx - 2);
+  const int j = std::min(static_cast<int>(gy), sy - 2);
+  const int k = std::min(static_cast<int>(gz), sz - 2);
+  const double fx = gx - i, fy = gy - j, fz = gz - k;
+  const std::ptrdiff_t dj = sx, dk = static_cast<std::ptrdiff_t>(sx) * sy;
+  const double* p = f + i + dj * j + dk * k;
+  const double c00 = p[0] + fx * (p[1] - p[0]);
+  const double c10 = p[dj] + fx * (p[dj + 1] - p[dj]);
+  const double c01 = p[dk] + fx * (p[dk + 1] - p[dk]);
+  const double c11 = p[dk + dj] + fx * (p[dk + dj + 1] - p[dk + dj]);
+  const double c0 = c00 + fy * (c10 - c00);
+  const double c1 = c01 + fy * (c11 - c01);
+  return c0 + fz * (c1 - c0);
+}
+
+// Why: when the air moves less than one cell per step (the usual case: 6 m/s, 10 ms
+// and cells of metres give a Courant number of a few hundredths) the departure
+// point lies between a face and its neighbours on each axis, so the trilinear
+// lookup needs no floor or coordinate clamp: only the side of each neighbour and
+// the displacement's size. Clamping the neighbour index at the lattice's edge is
+// the same as clamping the coordinate. (dx, dy, dz) is the displacement in lattice units, |d| ≤ 1.
+inline double sampleNear(const double* f, int sx, int sy, int sz, int i, int j, int k, double dx, double dy, double dz) {
+  const int i2 = std::min(std::max(i + (dx < 0.0 ? -1 : 1), 0), sx - 1);
+  const int j2 = std::min(std::max(j + (dy < 0.0 ? -1 : 1), 0), sy - 1);
+  const int k2 = std::min(std::max(k + (dz < 0.0 ? -1 : 1), 0), sz - 1);
+  const double wx = std::abs(dx), wy = std::abs(dy), wz = std::abs(dz);
+  const std::ptrdiff_t ox = i2 - i, oy = static_cast<std::ptrdiff_t>(j2 - j) * sx,
+                       oz = static_cast<std::ptrdiff_t>(k2 - k) * sx * sy;
+  const double* p = f + i + static_cast<std::ptrdiff_t>(sx) * (j + static_cast<std::ptrdiff_t>(sy) * k);
+  const double c00 = p[0] + wx * (p[ox] - p[0]);
+  const double c10 = p[oy] + wx * (p[oy + ox] - p[oy]);
+  const double c01 = p[oz] + wx * (p[oz + ox] - p[oz]);
+  const double c11 = p[oz + oy] + wx * (p[oz + oy + ox] - p[oz + oy]);
+  const double c0 = c00 + wy * (c10 - c00);
+  const double c1 = c01 + wy * (c11 - c01);
+  return c0 + wz * (c1 - c0);
+}
+
+double maxAbs(const std::vector<double>& f) {
+  double m = 0.0;
+  for (double x : f) m = std::max(m, std::abs(x));
+  return m;
+}
+
+}  // namespace
+
+WindField::WindField(const EnvironmentDef& def, Heightfield terrain, const Rng& rng, double lineLengthM)
+    : m_def(def), m_terrain(std::move(terrain)), m_pressure(std::make_unique<PressureSolver>()),
+      m_gusts(def.wind, rng), m_speedMps(def.wind.speedMps), m_directionDeg(def.wind.directionDeg) {
+  assert(def.solver.cells >= 4 && def.solver.cells <= 128);
+  m_domain = resolveDomain(m_def, m_terrain, lineLengthM);
+  buildGeometry();
+  classifySides();
+  // Start from the mean log-law profile over the local ground everywhere, then make it
+  // divergence-free with a tight solve, so the first steps do not carry a start-up transient.
+  const Vec3 d = windDirection(m_directionDeg);
+  const auto fill = [&](std::vector<double>& f, int axis, int sx, int sy, int sz) {
+    for (int k = 0; k < sz; ++k)
+      for (int j = 0; j < sy; ++j)
+        for (int i = 0; i < sx; ++i) {
+          const Vec3 p = m_vel.facePosition(axis, i, j, k);
+          const double h = p.y() - m_terrain.heightAt(p.x(), p.z());
+          f[static_cast<std::size_t>(i + sx * (j + sy * k))] =
+              m_speedMps * logLawFactor(h, m_def.wind.referenceHeightM, m_def.wind.roughnessLengthM) * d[axis];
+        }
+  };
+  fill(m_vel.u, 0, m_vel.nx + 1, m_vel.ny, m_vel.nz);
+  fill(m_vel.v, 1, m_vel.nx, m_vel.ny + 1, m_vel.nz);
+  fill(m_vel.w, 2, m_vel.nx, m_vel.ny, m_vel.nz + 1);
+  applyBoundaries();
+  m_stats = m_pressure->project(m_vel, 1e-8, 10000);
+  m_lastInflowMps = m_inflowMps;
+}
+
+WindField::WindField(WindField&&) noexcept = default;
+WindField& WindField::operator=(WindField&&) noexcept = default;
+WindField::~WindField() = default;
+
+void WindField::buildGeometry() {
+  const int n = static_cast<int>(m_def.solver.cells);
+  m_vel.resize(n, n, n);
+  m_vel.originM = m_domain.originM;
+  m_vel.cellM = m_domain.sizeM / static_cast<double>(n);
+  m_next = m_vel;
+  const int nx = n, ny = n, nz = n;
+
+  // Why: a cell is terrain when its centre is below the ground there (the paper's
+  // solid cells, §4.1); the heightfield is the same one physics collides with.
+  m_solid.assign(static_cast<std::size_t>(nx * ny * nz), 0);
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nx; ++i) {
+      const Vec3 c = m_vel.facePosition(1, i, 0, k);
+      const double ground = m_terrain.heightAt(c.x(), c.z());
+      for (int j = 0; j < ny; ++j) {
+        const double y = m_vel.originM.y() + (j + 0.5) * m_vel.cellM.y();
+        if (y < ground) m_solid[static_cast<std::size_t>(i + nx * (j + ny * k))] = 1;
+      }
+    }
+
+  // Faces touching a solid cell carry no flow; the ground and lid faces carry no vertical flow.
+  const auto solidAt = [&](int i, int j, int k) {
+    if (i < 0 || j < 0 || k < 0 || i >= nx || j >= ny || k >= nz) return false;
+    return m_solid[static_cast<std::size_t>(i + nx * (j + ny * k))] != 0;
+  };
+  m_uKeep.assign(m_vel.u.size(), 1.0);
+  m_vKeep.assign(m_vel.v.size(), 1.0);
+  m_wKeep.assign(m_vel.w.size(), 1.0);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i <= nx; ++i)
+        if (solidAt(i - 1, j, k) || solidAt(i, j, k)) m_uKeep[m_vel.uIndex(i, j, k)] = 0.0;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        if (j == 0 || j == ny || solidAt(i, j - 1, k) || solidAt(i, j, k)) m_vKeep[m_vel.vIndex(i, j, k)] = 0.0;
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        if (solidAt(i, j, k - 1) || solidAt(i, j, k)) m_wKeep[m_vel.wIndex(i, j, k)] = 0.0;
+
+  // The inflow "plane" of each side (the paper forces the wind on a plane of grid
+  // points): its normal faces, plus the tangential faces of the first cell layer so
+  // the incoming air carries the full inflow vector.
+  const auto factorAt = [&](int axis, int i, int j, int k) {
+    const Vec3 p = m_vel.facePosition(axis, i, j, k);
+    return logLawFactor(p.y() - m_terrain.heightAt(p.x(), p.z()), m_def.wind.referenceHeightM, m_def.wind.roughnessLengthM);
+  };
+  for (auto& side : m_inflow)
+    for (auto& list : side) list.clear();
+  const auto add = [&](Side s, int axis, int i, int j, int k) {
+    const std::size_t idx = axis == 0 ? m_vel.uIndex(i, j, k) : axis == 1 ? m_vel.vIndex(i, j, k) : m_vel.wIndex(i, j, k);
+    m_inflow[static_cast<std::size_t>(s)][static_cast<std::size_t>(axis)].push_back(
+        InflowFace{static_cast<std::uint32_t>(idx), factorAt(axis, i, j, k)});
+  };
+  for (int sideX = 0; sideX < 2; ++sideX) {
+    const Side s = sideX == 0 ? Side::MinX : Side::MaxX;
+    const int face = sideX == 0 ? 0 : nx, layer = sideX == 0 ? 0 : nx - 1;
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j) {
+        add(s, 0, face, j, k);
+        if (j > 0) add(s, 1, layer, j, k);
+        if (k > 0) add(s, 2, layer, j, k);
+      }
+  }
+  for (int sideZ = 0; sideZ < 2; ++sideZ) {
+    const Side s = sideZ == 0 ? Side::MinZ : Side::MaxZ;
+    const int face = sideZ == 0 ? 0 : nz, layer = sideZ == 0 ? 0 : nz - 1;
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        add(s, 2, i, j, face);
+        if (i > 0) add(s, 0, i, j, layer);
+        if (j > 0) add(s, 1, i, j, layer);
+      }
+  }
+}
+
+void WindField::classifySides() {
+  // Why: a side is open (outflow, p = 0) when the mean wind leaves through it;
+  // every other side has its velocity prescribed (inflow, or a far-field wall for
+  // sides parallel to the wind). The ground and the free-slip lid are closed.
+  const Vec3 d = windDirection(m_directionDeg);
+  constexpr double kParallel = 1e-9;
+  std::array<bool, 6> out{};
+  out[static_cast<std::size_t>(Side::MinX)] = -d.x() > kParallel;
+  out[static_cast<std::size_t>(Side::MaxX)] = d.x() > kParallel;
+  out[static_cast<std::size_t>(Side::MinZ)] = -d.z() > kParallel;
+  out[static_cast<std::size_t>(Side::MaxZ)] = d.z() > kParallel;
+  const bool changed = out != m_outflow || m_pressure->solidCells().empty();
+  m_outflow = out;
+  if (!changed) return;
+  // Why: the inflow plane's faces are re-set every step, so they are boundary
+  // conditions, not unknowns: the projection must not move them (if it did, the
+  // next overwrite would undo its correction and re-create that divergence).
+  std::array<std::vector<std::uint8_t>, 3> prescribed{std::vector<std::uint8_t>(m_vel.u.size(), 0),
+                                                      std::vector<std::uint8_t>(m_vel.v.size(), 0),
+                                                      std::vector<std::uint8_t>(m_vel.w.size(), 0)};
+  for (std::size_t s = 0; s < 6; ++s) {
+    if (m_outflow[s]) continue;
+    for (std::size_t c = 0; c < 3; ++c)
+      for (const InflowFace& face : m_inflow[s][c]) prescribed[c][face.index] = 1;
+  }
+  m_pressure->configure(m_vel, m_solid, m_outflow, prescribed);
+  // The inflow basis: the face values a unit inflow component puts on the domain.
+  std::array<MacVelocity, 3> basis{m_vel, m_vel, m_vel};
+  for (std::size_t c = 0; c < 3; ++c) {
+    std::array<std::vector<double>*, 3> comps{&basis[c].u, &basis[c].v, &basis[c].w};
+    for (auto* f : comps) std::fill(f->begin(), f->end(), 0.0);
+    for (std::size_t s = 0; s < 6; ++s) {
+      if (m_outflow[s]) continue;
+      for (const InflowFace& face : m_inflow[s][c]) (*comps[c])[face.index] = face.factor;
+    }
+    for (std::size_t n = 0; n < basis[c].u.size(); ++n) basis[c].u[n] *= m_uKeep[n];
+    for (std::size_t n = 0; n < basis[c].v.size(); ++n) basis[c].v[n] *= m_vKeep[n];
+    for (std::size_t n = 0; n < basis[c].w.size(); ++n) basis[c].w[n] *= m_wKeep[n];
+  }
+  m_pressure->setInflowBasis(basis);
+}
+
+void WindField::setWind(double speedMps, double directionDeg) {
+  assert(std::isfinite(speedMps) && std::isfinite(directionDeg));
+  m_speedMps = std::max(0.0, speedMps);
+  m_directionDeg = directionDeg;
+  classifySides();
+}
+
+Vec3 WindField::inflowVelocity(double heightAboveGroundM) const {
+  const Vec3 d = windDirection(m_directionDeg);
+  const Vec3 cross(-d.z(), 0.0, d.x());
+  const double u = m_speedMps * logLawFactor(heightAboveGroundM, m_def.wind.referenceHeightM, m_def.wind.roughnessLengthM);
+  return u * (m_gusts.speedFactor() * d + m_gusts.crossFraction() * cross + m_gusts.verticalFraction() * worldUp());
+}
+
+void WindField::advect(double dtS) {
+  // Semi-Lagrangian advection (Stam 1999, §2.3): each face value is the old field at
+  // the point the air came from, x − dt·u(x), traced in lattice coordinates. The
+  // velocity at a face uses the face's own component and the average of the four
+  // nearest faces of each other component (clamped at the domain's edge).
+  const int nx = m_vel.nx, ny = m_vel.ny, nz = m_vel.nz;
+  const double* u = m_vel.u.data();
+  const double* v = m_vel.v.data();
+  const double* w = m_vel.w.data();
+  const double tx = dtS / m_vel.cellM.x(), ty = dtS / m_vel.cellM.y(), tz = dtS / m_vel.cellM.z();
+  if (maxAbs(m_vel.u) * tx <= 1.0 && maxAbs(m_vel.v) * ty <= 1.0 && maxAbs(m_vel.w) * tz <= 1.0) {
+    advectNear(dtS);
+    return;
+  }
+  const auto U = [&](int i, int j, int k) { return u[i + (nx + 1) * (j + ny * k)]; };
+  const auto V = [&](int i, int j, int k) { return v[i + nx * (j + (ny + 1) * k)]; };
+  const auto W = [&](int i, int j, int k) { return w[i + nx * (j + ny * k)]; };
+
+  double* un = m_next.u.data();
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i <= nx; ++i) {
+        const int a = std::max(i - 1, 0), b = std::min(i, nx - 1);
+        const double uu = U(i, j, k);
+        const double vv = 0.25 * (V(a, j, k) + V(b, j, k) + V(a, j + 1, k) + V(b, j + 1, k));
+        const double ww = 0.25 * (W(a, j, k) + W(b, j, k) + W(a, j, k + 1) + W(b, j, k + 1));
+        un[i + (nx + 1) * (j + ny * k)] = sampleLattice(u, nx + 1, ny, nz, i - tx * uu, j - ty * vv, k - tz * ww);
+      }
+  double* vn = m_next.v.data();
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j <= ny; ++j) {
+      const int a = std::max(j - 1, 0), b = std::min(j, ny - 1);
+      for (int i = 0; i < nx; ++i) {
+        const double uu = 0.25 * (U(i, a, k) + U(i + 1, a, k) + U(i, b, k) + U(i + 1, b, k));
+        const double vv = V(i, j, k);
+        const double ww = 0.25 * (W(i, a, k) + W(i, b, k) + W(i, a, k + 1) + W(i, b, k + 1));
+        vn[i + nx * (j + (ny + 1) * k)] = sampleLattice(v, nx, ny + 1, nz, i - tx * uu, j - ty * vv, k - tz * ww);
+      }
+    }
+  double* wn = m_next.w.data();
+  for (int k = 0; k <= nz; ++k) {
+    const int a = std::max(k - 1, 0), b = std::min(k, nz - 1);
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const double uu = 0.25 * (U(i, j, a) + U(i + 1, j, a) + U(i, j, b) + U(i + 1, j, b));
+        const double vv = 0.25 * (V(i, j, a) + V(i, j + 1, a) + V(i, j, b) + V(i, j + 1, b));
+        const double ww = W(i, j, k);
+        wn[i + nx * (j + ny * k)] = sampleLattice(w, nx, ny, nz + 1, i - tx * uu, j - ty * vv, k - tz * ww);
+      }
+  }
+  std::swap(m_vel.u, m_next.u);
+  std::swap(m_vel.v, m_next.v);
+  std::swap(m_vel.w, m_next.w);
+}
+
+void WindField::advectNear(double dtS) {
+  // The same semi-Lagrangian step as advect(), for Courant numbers ≤ 1 (see sampleNear),
+  // with row pointers so the inner loops do no index arithmetic beyond i.
+  const int nx = m_vel.nx, ny = m_vel.ny, nz = m_vel.nz;
+  const std::ptrdiff_t usx = nx + 1, vsx = nx, wsx = nx;
+  const double* u = m_vel.u.data();
+  const double* v = m_vel.v.data();
+  const double* w = m_vel.w.data();
+  const double tx = dtS / m_vel.cellM.x(), ty = dtS / m_vel.cellM.y(), tz = dtS / m_vel.cellM.z();
+  double* un = m_next.u.data();
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const double* ur = u + usx * (j + ny * k);
+      const double* v0 = v + vsx * (j + (ny + 1) * k);
+      const double* v1 = v0 + vsx;
+      const double* w0 = w + wsx * (j + ny * k);
+      const double* w1 = w0 + wsx * ny;
+      double* out = un + usx * (j + ny * k);
+      for (int i = 0; i <= nx; ++i) {
+        const int a = std::max(i - 1, 0), b = std::min(i, nx - 1);
+        const double vv = 0.25 * (v0[a] + v0[b] + v1[a] + v1[b]);
+        const double ww = 0.25 * (w0[a] + w0[b] + w1[a] + w1[b]);
+        out[i] = sampleNear(u, nx + 1, ny, nz, i, j, k, -tx * ur[i], -ty * vv, -tz * ww);
+      }
+    }
+  double* vn = m_next.v.data();
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j <= ny; ++j) {
+      const int a = std::max(j - 1, 0), b = std::min(j, ny - 1);
+      const double* ua = u + usx * (a + ny * k);
+      const double* ub = u + usx * (b + ny * k);
+      const double* vr = v + vsx * (j + (ny + 1) * k);
+      const double* wa0 = w + wsx * (a + ny * k);
+      const double* wb0 = w + wsx * (b + ny * k);
+      const double* wa1 = wa0 + wsx * ny;
+      const double* wb1 = wb0 + wsx * ny;
+      double* out = vn + vsx * (j + (ny + 1) * k);
+      for (int i = 0; i < nx; ++i) {
+        const double uu = 0.25 * (ua[i] + ua[i + 1] + ub[i] + ub[i + 1]);
+        const double ww = 0.25 * (wa0[i] + wb0[i] + wa1[i] + wb1[i]);
+        out[i] = sampleNear(v, nx, ny + 1, nz, i, j, k, -tx * uu, -ty * vr[i], -tz * ww);
+      }
+    }
+  double* wn = m_next.w.data();
+  for (int k = 0; k <= nz; ++k) {
+    const int a = std::max(k - 1, 0), b = std::min(k, nz - 1);
+    for (int j = 0; j < ny; ++j) {
+      const double* ua = u + usx * (j + ny * a);
+      const double* ub = u + usx * (j + ny * b);
+      const double* va0 = v + vsx * (j + (ny + 1) * a);
+      const double* vb0 = v + vsx * (j + (ny + 1) * b);
+      const double* wr = w + wsx * (j + ny * k);
+      double* out = wn + wsx * (j + ny * k);
+      for (int i = 0; i < nx; ++i) {
+        const double uu = 0.25 * (ua[i] + ua[i + 1] + ub[i] + ub[i + 1]);
+        const double vv = 0.25 * (va0[i] + va0[i + vsx] + vb0[i] + vb0[i + vsx]);
+        out[i] = sampleNear(w, nx, ny, nz + 1, i, j, k, -tx * uu, -ty * vv, -tz * wr[i]);
+      }
+    }
+  }
+  std::swap(m_vel.u, m_next.u);
+  std::swap(m_vel.v, m_next.v);
+  std::swap(m_vel.w, m_next.w);
+}
+
+void WindField::diffuse(double dtS) {
+  // Implicit diffusion (Stam 1999, §2.2): (1 − ν dt ∇²) u_new = u, solved by Jacobi
+  // sweeps until the update is below 1e-10 of the field (the system is strongly
+  // diagonally dominant for air, so a few sweeps converge); edges are zero-gradient.
+  const double nu = m_def.solver.viscosityM2ps;
+  const double ax = nu * dtS / (m_vel.cellM.x() * m_vel.cellM.x());
+  const double ay = nu * dtS / (m_vel.cellM.y() * m_vel.cellM.y());
+  const double az = nu * dtS / (m_vel.cellM.z() * m_vel.cellM.z());
+  const double denom = 1.0 + 2.0 * (ax + ay + az);
+  const auto solve = [&](std::vector<double>& f, std::vector<double>& scratch, int sx, int sy, int sz) {
+    const std::vector<double> source = f;
+    for (int sweep = 0; sweep < 100; ++sweep) {
+      double change = 0.0, size = 0.0;
+      for (int k = 0; k < sz; ++k)
+        for (int j = 0; j < sy; ++j)
+          for (int i = 0; i < sx; ++i) {
+            const auto at = [&](int a, int b, int c) {
+              return f[static_cast<std::size_t>(std::clamp(a, 0, sx - 1) + sx * (std::clamp(b, 0, sy - 1) + sy * std::clamp(c, 0, sz - 1)))];
+            };
+            const std::size_t idx = static_cast<std::size_t>(i + sx * (j + sy * k));
+            const double x = (source[idx] + ax * (at(i - 1, j, k) + at(i + 1, j, k)) + ay * (at(i, j - 1, k) + at(i, j + 1, k)) +
+                              az * (at(i, j, k - 1) + at(i, j, k + 1))) / denom;
+            change = std::max(change, std::abs(x - f[idx]));
+            size = std::max(size, std::abs(x));
+            scratch[idx] = x;
+          }
+      std::swap(f, scratch);
+      if (change <= 1e-10 * size) break;
+    }
+  };
+  solve(m_vel.u, m_next.u, m_vel.nx + 1, m_vel.ny, m_vel.nz);
+  solve(m_vel.v, m_next.v, m_vel.nx, m_vel.ny + 1, m_vel.nz);
+  solve(m_vel.w, m_next.w, m_vel.nx, m_vel.ny, m_vel.nz + 1);
+}
+
+void WindField::applyBoundaries() {
+  const Vec3 d = windDirection(m_directionDeg);
+  const Vec3 cross(-d.z(), 0.0, d.x());
+  const Vec3 inflow = m_speedMps * (m_gusts.speedFactor() * d + m_gusts.crossFraction() * cross +
+                                    m_gusts.verticalFraction() * worldUp());
+  m_inflowMps = inflow;
+  std::array<std::vector<double>*, 3> comps{&m_vel.u, &m_vel.v, &m_vel.w};
+  for (std::size_t s = 0; s < 6; ++s) {
+    if (m_outflow[s]) continue;
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      double* f = comps[axis]->data();
+      const double value = inflow[static_cast<Eigen::Index>(axis)];
+      for (const InflowFace& face : m_inflow[s][axis]) f[face.index] = face.factor * value;
+    }
+  }
+  // Terrain faces and the ground/lid carry no normal flow (multiplying keeps it branch-free).
+  for (std::size_t n = 0; n < m_vel.u.size(); ++n) m_vel.u[n] *= m_uKeep[n];
+  for (std::size_t n = 0; n < m_vel.v.size(); ++n) m_vel.v[n] *= m_vKeep[n];
+  for (std::size_t n = 0; n < m_vel.w.size(); ++n) m_vel.w[n] *= m_wKeep[n];
+}
+
+void WindField::step(double dtS) {
+  TAKO_PROFILE_SCOPE("fluid.step");
+  assert(dtS > 0.0);
+  m_gusts.step(dtS);
+  advect(dtS);
+  if (m_def.solver.viscosityM2ps > 0.0) diffuse(dtS);
+  applyBoundaries();
+  m_stats = m_pressure->project(m_vel, m_def.solver.tolerance, static_cast<int>(m_def.solver.maxIterations),
+                                m_inflowMps - m_lastInflowMps);
+  m_lastInflowMps = m_inflowMps;
+  m_timeS += dtS;
+}
+
+bool WindField::isSolid(int i, int j, int k) const {
+  return m_pressure->solidCells()[static_cast<std::size_t>(i + m_vel.nx * (j + m_vel.ny * k))] != 0;
+}
+
+std::shared_ptr<const WindSnapshot> WindField::snapshot() const {
+  auto s = std::make_shared<WindSnapshot>();
+  s->velocity = m_vel;
+  s->solidCells = m_pressure->solidCells();
+  s->timeS = m_timeS;
+  s->stats = m_stats;
+  return s;
+}
+
+double WindField::divergenceRms() const { return m_pressure->divergenceRms(m_vel); }
+
+void WindField::hashInto(StateHash& h) const {
+  h.add(m_timeS);
+  h.add(m_speedMps);
+  h.add(m_directionDeg);
+  for (double x : m_vel.u) h.add(x);
+  for (double x : m_vel.v) h.add(x);
+  for (double x : m_vel.w) h.add(x);
+  m_gusts.hashInto(h);
+  m_pressure->hashInto(h);
+}
+
+}  // namespace tako::fluid

@@ -1,0 +1,78 @@
+// tako-bench-fluid: the cost of one wind step (the engine's WindField) at 16³ to
+// 128³, side by side with Stam's published method at the same grid, with each
+// solver's relative divergence residual reported as a counter. One core, no threads.
+
+#include "StamReference.h"
+#include "tako/core/Rng.h"
+#include "tako/fluid/EnvironmentDef.h"
+#include "tako/fluid/WindField.h"
+
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+using namespace tako;
+
+fluid::EnvironmentDef loadDef(const std::string& name, int cells) {
+  const std::string path = std::string(TAKO_SOURCE_DIR) + "/content/environments/" + name + ".json";
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  auto def = fluid::parseEnvironmentText(text.str(), path);
+  if (!def.ok()) {
+    std::fprintf(stderr, "%s\n", def.error().describe().c_str());
+    std::abort();
+  }
+  def->solver.cells = cells;
+  return *def;
+}
+
+constexpr double kDtS = 0.01;  // the simulation's default wind step (DESIGN.md)
+
+void windStep(benchmark::State& state, const std::string& env) {
+  const auto def = loadDef(env, static_cast<int>(state.range(0)));
+  fluid::WindField wind(def, fluid::buildAnalyticTerrain(def), Rng(7));
+  // Settle past the start: 1 s of wind, so the warm-started solver is in its steady regime.
+  for (int i = 0; i < 100; ++i) wind.step(kDtS);
+  double iterations = 0.0, worstRelative = 0.0, steps = 0.0;
+  for (auto _ : state) {
+    wind.step(kDtS);
+    iterations += wind.stats().iterations;
+    worstRelative = std::max(worstRelative, wind.stats().relativeResidual());
+    steps += 1.0;
+  }
+  state.counters["cg_iterations"] = iterations / steps;
+  state.counters["worst_rel_residual"] = worstRelative;
+  state.counters["cells"] = static_cast<double>(state.range(0) * state.range(0) * state.range(0));
+}
+
+void BM_WindStepFlat(benchmark::State& state) { windStep(state, "flat-field"); }
+void BM_WindStepHill(benchmark::State& state) { windStep(state, "hill"); }
+
+void BM_StamReference(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  // Same box as flat-field's default (2·(30 + 1) m), same 6 m/s, the original's viscosity 0.0007.
+  bench::StamReference stam(n, 62.0, 6.0, 0.0007);
+  for (int i = 0; i < 100; ++i) stam.step(kDtS);
+  for (auto _ : state) {
+    stam.step(kDtS);
+    benchmark::DoNotOptimize(stam);
+  }
+  bench::StamReference::Residual r;
+  stam.step(kDtS, &r);
+  state.counters["rel_residual"] = r.beforeRms > 0.0 ? r.afterRms / r.beforeRms : 0.0;
+  state.counters["div_before_rms"] = r.beforeRms;
+  state.counters["div_after_rms"] = r.afterRms;
+}
+
+}  // namespace
+
+BENCHMARK(BM_WindStepFlat)->Arg(16)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WindStepHill)->Arg(16)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StamReference)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,43 @@
+#pragma once
+// The reference the wind solver is measured against: Jos Stam's stable fluids as in
+// his published code ("Real-Time Fluid Dynamics for Games", GDC 2003, solver.c),
+// in 3D — a collocated (N+2)³ grid, implicit diffusion and the pressure Poisson
+// equation each solved by 20 Gauss–Seidel sweeps, projection before and after
+// advection. Only the boundary is adapted to wind, as the paper does (§4.1): the
+// upwind plane x = 0 is forced to the inflow, the downwind plane copies its
+// neighbour (open), the other walls are Stam's (normal component mirrored).
+// Lives in the benchmark, never in the engine.
+
+#include <cstddef>
+#include <vector>
+
+namespace tako::bench {
+
+class StamReference {
+ public:
+  /// n cells per side of a cube of side sizeM (m), uniform inflow inflowMps along +X.
+  StamReference(int n, double sizeM, double inflowMps, double viscosityM2ps);
+  struct Residual {
+    double beforeRms = 0.0;  ///< RMS central-difference divergence (1/s) before the final projection
+    double afterRms = 0.0;   ///< … and after it
+  };
+  /// One velocity step (Stam's vel_step); fills `residual` when given (not timed).
+  void step(double dtS, Residual* residual = nullptr);
+  double checksum() const;
+
+ private:
+  std::size_t at(int i, int j, int k) const { return static_cast<std::size_t>(i + (m_n + 2) * (j + (m_n + 2) * k)); }
+  void setBoundary(int b, std::vector<double>& x) const;
+  void linSolve(int b, std::vector<double>& x, const std::vector<double>& x0, double a, double c) const;
+  void diffuse(int b, std::vector<double>& x, const std::vector<double>& x0, double dtS) const;
+  void advect(int b, std::vector<double>& d, const std::vector<double>& d0, const std::vector<double>& u,
+              const std::vector<double>& v, const std::vector<double>& w, double dtS) const;
+  void project(std::vector<double>& p, std::vector<double>& div);
+  double divergenceRms() const;
+
+  int m_n;
+  double m_hM, m_inflowMps, m_viscosity;
+  std::vector<double> m_u, m_v, m_w, m_u0, m_v0, m_w0;
+};
+
+}  // namespace tako::bench
