@@ -1,0 +1,847 @@
+#include "tako/physics/PhysicsWorld.h"
+
+#include "tako/core/Profile.h"
+#include "tako/physics/ExtensionLimit.h"
+#include "tako/physics/RopeDrag.h"
+
+#include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
+#include <BulletSoftBody/btSoftBody.h>
+#include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
+#include <BulletSoftBody/btSoftRigidDynamicsWorld.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <vector>
+
+namespace tako::physics {
+namespace {
+
+// Collision groups: kites collide with the terrain only. Sensors and ropes collide with
+// nothing in Bullet (a rope must not collide with its own kite, STACK.md); the ropes'
+// ground contact is handled here, against the same heightfield.
+constexpr int kGroupTerrain = 1 << 6;
+constexpr int kGroupKite = 1 << 7;
+constexpr int kGroupSensor = 1 << 8;
+constexpr int kGroupRope = 1 << 9;
+constexpr int kTerrainUserIndex = -2;
+
+constexpr double kSensorMassKg = 0.001;   // STACK.md: a 1 g sphere between rope and kite
+constexpr double kSensorRadiusM = 0.01;
+constexpr double kContactDistanceM = 0.005;  // a manifold point this close counts as touching
+
+btVector3 toBt(const Vec3& v) {
+  return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
+}
+Vec3 toVec(const btVector3& v) {
+  return Vec3(static_cast<double>(v.x()), static_cast<double>(v.y()), static_cast<double>(v.z()));
+}
+btQuaternion toBt(const Quat& q) {
+  return btQuaternion(static_cast<btScalar>(q.x()), static_cast<btScalar>(q.y()), static_cast<btScalar>(q.z()),
+                      static_cast<btScalar>(q.w()));
+}
+Quat toQuat(const btQuaternion& q) {
+  return Quat(static_cast<double>(q.w()), static_cast<double>(q.x()), static_cast<double>(q.y()),
+              static_cast<double>(q.z()));
+}
+Mat3 toMat(const btMatrix3x3& m) {
+  Mat3 out;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out(r, c) = static_cast<double>(m[r][c]);
+  return out;
+}
+
+}  // namespace
+
+struct Rope {
+  btSoftBody* body = nullptr;
+  bool isString = false;
+  std::uint32_t kite = 0;
+  std::vector<int> chain;          // Bullet node indices in chain order
+  std::vector<double> restLengthsM;
+  std::vector<int> parkedNodes;    // spare nodes for the reel (mass 0, unlinked)
+  RopeDragParams drag;
+  double massPerMeterKg = 0.0;
+  double segmentLengthM = 0.0;
+  double maxStrain = 0.01;
+  double maxLengthM = 0.0;
+  // Work arrays so that a step allocates nothing.
+  std::vector<Vec3> positions, velocities, before, forces;
+  std::vector<double> inverseMasses;
+  ChainProjectionScratch scratch;
+};
+
+struct Kite {
+  KiteBodyDef def;
+  btRigidBody* body = nullptr;
+  btCollisionShape* boxShape = nullptr;
+  btCollisionShape* compoundShape = nullptr;
+  Mat3 principalToBody = Mat3::Identity();  // kite body axes = principalToBody · Bullet body axes
+  bool held = false;
+  // String and its sensors (STACK.md "A kite that flies").
+  int stringRope = -1;
+  std::vector<RopeHandle> tails;
+  btRigidBody* kiteSensor = nullptr;
+  btRigidBody* handSensor = nullptr;
+  btPoint2PointConstraint* kiteJoint = nullptr;
+  btPoint2PointConstraint* handJoint = nullptr;
+  btJointFeedback kiteFeedback;
+  btJointFeedback handFeedback;
+  Vec3 handPositionWorldM = Vec3::Zero();
+  Vec3 handTargetWorldM = Vec3::Zero();
+  double reelRateMps = 0.0;
+  LineReading reading;
+  bool readingPrimed = false;
+  // Ground state.
+  bool inContact = false;
+  bool grounded = false;
+  double groundedTimerS = 0.0;
+};
+
+struct PhysicsWorld::Impl {
+  PhysicsWorldDef def;
+  Heightfield terrain;
+  std::vector<float> terrainHeights;
+  btSoftBodyRigidBodyCollisionConfiguration* collisionConfig = nullptr;
+  btCollisionDispatcher* dispatcher = nullptr;
+  btDbvtBroadphase* broadphase = nullptr;
+  btSequentialImpulseConstraintSolver* solver = nullptr;
+  btSoftRigidDynamicsWorld* world = nullptr;
+  btHeightfieldTerrainShape* terrainShape = nullptr;
+  btRigidBody* terrainBody = nullptr;
+  btSphereShape* sensorShape = nullptr;
+  std::vector<std::unique_ptr<Kite>> kites;
+  std::vector<std::unique_ptr<Rope>> ropes;
+  StrainReport strain;
+  std::uint64_t steps = 0;
+
+  ~Impl();
+  Kite* kite(KiteHandle h) const { return h.index < kites.size() ? kites[h.index].get() : nullptr; }
+  Rope* rope(RopeHandle h) const { return h.index < ropes.size() ? ropes[h.index].get() : nullptr; }
+
+  btRigidBody* makeSensor(const Vec3& positionWorldM);
+  Rope* makeRope(const std::vector<Vec3>& nodePositions, const std::vector<double>& restLengthsM, int capacity);
+  void setNodeMasses(Rope& rope, std::size_t chainIndex);
+  void relink(Rope& rope);
+  void updateReel(Kite& kite, double dtS);
+  void readTension(Kite& kite, double dtS);
+  void groundRope(Rope& rope);
+  void limitExtension(Rope& rope, double dtS);
+  void detectGround(double dtS);
+  StepStatus check() const;
+  Vec3 bridleWorld(const Kite& kite) const;
+};
+
+PhysicsWorld::Impl::~Impl() {
+  if (!world) return;
+  for (auto& k : kites) {
+    if (k->kiteJoint) world->removeConstraint(k->kiteJoint);
+    if (k->handJoint) world->removeConstraint(k->handJoint);
+    delete k->kiteJoint;
+    delete k->handJoint;
+  }
+  for (auto& r : ropes) {
+    world->removeSoftBody(r->body);
+    delete r->body;
+  }
+  for (auto& k : kites) {
+    for (btRigidBody* b : {k->body, k->kiteSensor, k->handSensor}) {
+      if (!b) continue;
+      world->removeRigidBody(b);
+      delete b;
+    }
+    delete k->compoundShape;
+    delete k->boxShape;
+  }
+  if (terrainBody) {
+    world->removeRigidBody(terrainBody);
+    delete terrainBody;
+  }
+  delete terrainShape;
+  delete sensorShape;
+  delete world;
+  delete solver;
+  delete broadphase;
+  delete dispatcher;
+  delete collisionConfig;
+}
+
+Result<std::unique_ptr<PhysicsWorld>> PhysicsWorld::create(const PhysicsWorldDef& def, const Heightfield& terrain) {
+  TAKO_TRY(validate(def));
+  auto impl = std::make_unique<Impl>();
+  impl->def = def;
+  impl->terrain = terrain;
+  impl->collisionConfig = new btSoftBodyRigidBodyCollisionConfiguration();
+  impl->dispatcher = new btCollisionDispatcher(impl->collisionConfig);
+  impl->broadphase = new btDbvtBroadphase();
+  impl->solver = new btSequentialImpulseConstraintSolver();
+  impl->world = new btSoftRigidDynamicsWorld(impl->dispatcher, impl->broadphase, impl->solver, impl->collisionConfig);
+  // Soft bodies take gravity from the world info, not from setGravity: set both (STACK.md).
+  impl->world->setGravity(toBt(def.gravityWorldMps2));
+  btSoftBodyWorldInfo& info = impl->world->getWorldInfo();
+  info.m_gravity = toBt(def.gravityWorldMps2);
+  info.air_density = static_cast<btScalar>(def.airDensityKgM3);
+  info.water_density = 0;
+  info.m_sparsesdf.Initialize();
+  impl->sensorShape = new btSphereShape(static_cast<btScalar>(kSensorRadiusM));
+
+  if (!terrain.empty()) {
+    // Bullet reads the heights in place: keep a float copy for the world's lifetime.
+    impl->terrainHeights.reserve(terrain.heightsM().size());
+    for (double h : terrain.heightsM()) impl->terrainHeights.push_back(static_cast<float>(h));
+    const double minH = terrain.minHeightM(), maxH = terrain.maxHeightM();
+    impl->terrainShape = new btHeightfieldTerrainShape(
+        static_cast<int>(terrain.countX()), static_cast<int>(terrain.countZ()), impl->terrainHeights.data(),
+        static_cast<btScalar>(minH), static_cast<btScalar>(maxH), 1, false);
+    impl->terrainShape->setLocalScaling(btVector3(static_cast<btScalar>(terrain.spacingM()), 1,
+                                                  static_cast<btScalar>(terrain.spacingM())));
+    // Bullet centres the grid on the body's origin, halfway between the lowest and highest sample.
+    btTransform t;
+    t.setIdentity();
+    t.setOrigin(toBt(Vec3(terrain.originXM() + 0.5 * terrain.sizeXM(), 0.5 * (minH + maxH),
+                          terrain.originZM() + 0.5 * terrain.sizeZM())));
+    btRigidBody::btRigidBodyConstructionInfo ci(0, nullptr, impl->terrainShape);
+    ci.m_startWorldTransform = t;
+    ci.m_friction = static_cast<btScalar>(def.groundFriction);
+    impl->terrainBody = new btRigidBody(ci);
+    impl->terrainBody->setUserIndex(kTerrainUserIndex);
+    impl->world->addRigidBody(impl->terrainBody, kGroupTerrain, kGroupKite);
+  }
+  return std::unique_ptr<PhysicsWorld>(new PhysicsWorld(std::move(impl)));
+}
+
+PhysicsWorld::PhysicsWorld(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
+PhysicsWorld::~PhysicsWorld() = default;
+
+Result<KiteHandle> PhysicsWorld::addKite(const KiteBodyDef& def, const Pose& pose, const Vec3& velocityWorldMps) {
+  TAKO_TRY(validate(def));
+  if (!pose.positionWorldM.allFinite() || !pose.orientationWorld.coeffs().allFinite() || !velocityWorldMps.allFinite())
+    return makeError("", "addKite", "expected a finite pose and velocity");
+  auto kite = std::make_unique<Kite>();
+  kite->def = def;
+  // Bullet wants a diagonal inertia in the body's own frame: use the principal axes of
+  // the given tensor, and remember how they sit in the kite's body frame.
+  Vec3 principalInertia = def.inertiaBodyKgM2.diagonal();
+  const Mat3& inertia = def.inertiaBodyKgM2;
+  const double offDiagonal = std::abs(inertia(0, 1)) + std::abs(inertia(0, 2)) + std::abs(inertia(1, 2));
+  if (offDiagonal > 1e-12 * inertia.trace()) {
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia);
+    kite->principalToBody = eig.eigenvectors();
+    if (kite->principalToBody.determinant() < 0.0) kite->principalToBody.col(2) *= -1.0;
+    principalInertia = eig.eigenvalues();
+  }
+  kite->boxShape = new btBoxShape(toBt(def.collisionHalfExtentsM));
+  btCollisionShape* shape = kite->boxShape;
+  if (!kite->principalToBody.isIdentity()) {
+    // The box is laid out in kite axes; the body's frame is the principal one.
+    auto* compound = new btCompoundShape();
+    btTransform child;
+    child.setIdentity();
+    child.setRotation(toBt(Quat(Mat3(kite->principalToBody.transpose()))));
+    compound->addChildShape(child, kite->boxShape);
+    kite->compoundShape = compound;
+    shape = compound;
+  }
+  btTransform t;
+  t.setIdentity();
+  t.setOrigin(toBt(pose.positionWorldM));
+  t.setRotation(toBt(Quat(pose.orientationWorld.normalized().toRotationMatrix() * kite->principalToBody)));
+  btRigidBody::btRigidBodyConstructionInfo ci(static_cast<btScalar>(def.massKg), nullptr, shape, toBt(principalInertia));
+  ci.m_startWorldTransform = t;
+  ci.m_friction = static_cast<btScalar>(m_impl->def.groundFriction);
+  kite->body = new btRigidBody(ci);
+  kite->body->setActivationState(DISABLE_DEACTIVATION);
+  kite->body->setLinearVelocity(toBt(velocityWorldMps));
+  kite->body->setUserIndex(static_cast<int>(m_impl->kites.size()));
+  m_impl->world->addRigidBody(kite->body, kGroupKite, kGroupTerrain);
+  m_impl->kites.push_back(std::move(kite));
+  return KiteHandle{static_cast<std::uint32_t>(m_impl->kites.size() - 1)};
+}
+
+btRigidBody* PhysicsWorld::Impl::makeSensor(const Vec3& positionWorldM) {
+  btVector3 inertia;
+  sensorShape->calculateLocalInertia(static_cast<btScalar>(kSensorMassKg), inertia);
+  btRigidBody::btRigidBodyConstructionInfo ci(static_cast<btScalar>(kSensorMassKg), nullptr, sensorShape, inertia);
+  ci.m_startWorldTransform.setIdentity();
+  ci.m_startWorldTransform.setOrigin(toBt(positionWorldM));
+  auto* sensor = new btRigidBody(ci);
+  // The sensor must not weigh on the reading: no gravity (set before it enters the world).
+  sensor->setFlags(sensor->getFlags() | BT_DISABLE_WORLD_GRAVITY);
+  sensor->setGravity(btVector3(0, 0, 0));
+  sensor->setActivationState(DISABLE_DEACTIVATION);
+  world->addRigidBody(sensor, kGroupSensor, 0);
+  return sensor;
+}
+
+Rope* PhysicsWorld::Impl::makeRope(const std::vector<Vec3>& nodePositions, const std::vector<double>& restLengthsM,
+                                   int capacity) {
+  // All nodes the rope may ever need are made now: Bullet keeps pointers to its nodes, so
+  // the node array must never grow. Spare nodes are parked (mass 0, unlinked) at the first node.
+  std::vector<btVector3> x(static_cast<std::size_t>(capacity), toBt(nodePositions.front()));
+  std::vector<btScalar> m(static_cast<std::size_t>(capacity), 0);
+  for (std::size_t i = 0; i < nodePositions.size(); ++i) x[i] = toBt(nodePositions[i]);
+  auto rope = std::make_unique<Rope>();
+  rope->body = new btSoftBody(&world->getWorldInfo(), capacity, x.data(), m.data());
+  for (std::size_t i = 0; i < nodePositions.size(); ++i) rope->chain.push_back(static_cast<int>(i));
+  for (int i = capacity - 1; i >= static_cast<int>(nodePositions.size()); --i) rope->parkedNodes.push_back(i);
+  rope->restLengthsM = restLengthsM;
+  btSoftBody* sb = rope->body;
+  sb->m_cfg.piterations = def.ropeIterations;
+  sb->m_cfg.kDP = static_cast<btScalar>(def.ropeVelocityDamping);
+  sb->m_cfg.collisions = 0;
+  sb->m_materials[0]->m_kLST = 1;
+  sb->setActivationState(DISABLE_DEACTIVATION);
+  world->addSoftBody(sb, kGroupRope, 0);
+  ropes.push_back(std::move(rope));
+  return ropes.back().get();
+}
+
+void PhysicsWorld::Impl::setNodeMasses(Rope& rope, std::size_t chainIndex) {
+  // A node carries half of each adjacent segment (lumped masses, §3.4).
+  const std::size_t n = rope.chain.size();
+  double lengthM = 0.0;
+  if (chainIndex > 0) lengthM += 0.5 * rope.restLengthsM[chainIndex - 1];
+  if (chainIndex + 1 < n) lengthM += 0.5 * rope.restLengthsM[chainIndex];
+  rope.body->setMass(rope.chain[chainIndex], static_cast<btScalar>(lengthM * rope.massPerMeterKg));
+}
+
+void PhysicsWorld::Impl::relink(Rope& rope) {
+  btSoftBody* sb = rope.body;
+  sb->m_links.resize(0);
+  for (std::size_t j = 0; j + 1 < rope.chain.size(); ++j) {
+    sb->appendLink(rope.chain[j], rope.chain[j + 1]);
+    btSoftBody::Link& link = sb->m_links[sb->m_links.size() - 1];
+    link.m_rl = static_cast<btScalar>(rope.restLengthsM[j]);
+    link.m_c1 = link.m_rl * link.m_rl;
+  }
+  // Bullet's own constant update would reset the rest lengths to the current
+  // (stretched) lengths: do only the mass-dependent part here, and keep it off.
+  sb->m_bUpdateRtCst = false;
+  sb->updateLinkConstants();
+}
+
+Vec3 PhysicsWorld::Impl::bridleWorld(const Kite& kite) const {
+  const btTransform& t = kite.body->getWorldTransform();
+  return toVec(t * toBt(kite.principalToBody.transpose() * kite.def.bridlePointBodyM));
+}
+
+Result<RopeHandle> PhysicsWorld::attachString(KiteHandle kiteHandle, const Vec3& handPositionWorldM, const LineDef& def) {
+  Kite* kite = m_impl->kite(kiteHandle);
+  if (!kite) return makeError("", "attachString", "no such kite");
+  if (kite->stringRope >= 0) return makeError("", "attachString", "the kite already has a string");
+  TAKO_TRY(validate(def));
+  if (!handPositionWorldM.allFinite()) return makeError("", "attachString", "expected a finite hand position");
+  const Vec3 bridle = m_impl->bridleWorld(*kite);
+  const double distanceM = (bridle - handPositionWorldM).norm();
+  if (distanceM > def.lengthM * (1.0 + def.maxStrain))
+    return makeError("", "LineDef.lengthM", "the kite's bridle is farther from the hand than the line is long");
+
+  // Equal segments near the requested length, laid straight from the hand to the bridle.
+  const int segments = std::max(2, static_cast<int>(std::lround(def.lengthM / def.segmentLengthM)));
+  const double restM = def.lengthM / segments;
+  std::vector<Vec3> nodes;
+  for (int i = 0; i <= segments; ++i)
+    nodes.push_back(handPositionWorldM + (bridle - handPositionWorldM) * (static_cast<double>(i) / segments));
+  const int capacity = static_cast<int>(std::ceil(def.maxLengthM / (0.5 * def.segmentLengthM))) + 2;
+  Rope* rope = m_impl->makeRope(nodes, std::vector<double>(static_cast<std::size_t>(segments), restM),
+                                std::max(capacity, segments + 1));
+  rope->isString = true;
+  rope->kite = kiteHandle.index;
+  rope->massPerMeterKg = def.massPerMeterKg;
+  rope->segmentLengthM = def.segmentLengthM;
+  rope->maxStrain = def.maxStrain;
+  rope->maxLengthM = def.maxLengthM;
+  rope->drag = RopeDragParams{m_impl->def.airDensityKgM3, def.diameterM, def.dragCoefficient, 0.0};
+  for (std::size_t i = 0; i < rope->chain.size(); ++i) m_impl->setNodeMasses(*rope, i);
+  m_impl->relink(*rope);
+
+  // Tension sensors at both ends (STACK.md): 1 g spheres without gravity, joined by
+  // point-to-point constraints whose joint feedback is the force through them.
+  btDynamicsWorld* world = m_impl->world;
+  kite->kiteSensor = m_impl->makeSensor(bridle);
+  kite->handSensor = m_impl->makeSensor(handPositionWorldM);
+  kite->kiteJoint = new btPoint2PointConstraint(*kite->body, *kite->kiteSensor,
+                                                toBt(kite->principalToBody.transpose() * kite->def.bridlePointBodyM),
+                                                btVector3(0, 0, 0));
+  kite->handJoint = new btPoint2PointConstraint(*kite->handSensor, btVector3(0, 0, 0));
+  kite->kiteJoint->setJointFeedback(&kite->kiteFeedback);
+  kite->handJoint->setJointFeedback(&kite->handFeedback);
+  kite->kiteJoint->enableFeedback(true);
+  kite->handJoint->enableFeedback(true);
+  world->addConstraint(kite->kiteJoint, true);
+  world->addConstraint(kite->handJoint, true);
+  rope->body->appendAnchor(rope->chain.back(), kite->kiteSensor, btVector3(0, 0, 0), true, 1);
+  rope->body->appendAnchor(rope->chain.front(), kite->handSensor, btVector3(0, 0, 0), true, 1);
+
+  kite->handPositionWorldM = handPositionWorldM;
+  kite->handTargetWorldM = handPositionWorldM;
+  kite->stringRope = static_cast<int>(m_impl->ropes.size() - 1);
+  kite->reading.handPositionWorldM = handPositionWorldM;
+  kite->reading.lengthM = def.lengthM;
+  kite->reading.segments = segments;
+  return RopeHandle{static_cast<std::uint32_t>(kite->stringRope)};
+}
+
+Result<RopeHandle> PhysicsWorld::addTail(KiteHandle kiteHandle, std::size_t attachIndex, const TailDef& def) {
+  Kite* kite = m_impl->kite(kiteHandle);
+  if (!kite) return makeError("", "addTail", "no such kite");
+  if (attachIndex >= kite->def.tailPointsBodyM.size())
+    return makeError("", "addTail", "the kite has no tail point with that index");
+  TAKO_TRY(validate(def));
+  const Vec3 localPivot = kite->principalToBody.transpose() * kite->def.tailPointsBodyM[attachIndex];
+  const Vec3 top = toVec(kite->body->getWorldTransform() * toBt(localPivot));
+  // Hung straight down from its tail point, at rest length.
+  const double restM = def.lengthM / def.segments;
+  std::vector<Vec3> nodes;
+  for (int i = 0; i <= def.segments; ++i) nodes.push_back(top - worldUp() * (restM * i));
+  Rope* rope = m_impl->makeRope(nodes, std::vector<double>(static_cast<std::size_t>(def.segments), restM),
+                                def.segments + 1);
+  rope->isString = false;
+  rope->kite = kiteHandle.index;
+  rope->massPerMeterKg = def.massKg / def.lengthM;
+  rope->segmentLengthM = restM;
+  rope->maxStrain = def.maxStrain;
+  rope->maxLengthM = def.lengthM;
+  rope->drag = RopeDragParams{m_impl->def.airDensityKgM3, def.widthM, def.crossFlowCd, def.tangentialCf};
+  for (std::size_t i = 0; i < rope->chain.size(); ++i) m_impl->setNodeMasses(*rope, i);
+  m_impl->relink(*rope);
+  rope->body->appendAnchor(rope->chain.front(), kite->body, toBt(localPivot), true, 1);
+  const RopeHandle handle{static_cast<std::uint32_t>(m_impl->ropes.size() - 1)};
+  kite->tails.push_back(handle);
+  return handle;
+}
+
+void PhysicsWorld::setHandTarget(KiteHandle kite, const Vec3& positionWorldM) {
+  Kite* k = m_impl->kite(kite);
+  if (k && positionWorldM.allFinite()) k->handTargetWorldM = positionWorldM;
+}
+
+void PhysicsWorld::reel(KiteHandle kite, double rateMps) {
+  Kite* k = m_impl->kite(kite);
+  if (k && std::isfinite(rateMps)) k->reelRateMps = rateMps;
+}
+
+void PhysicsWorld::setKiteHeld(KiteHandle kite, bool held) {
+  Kite* k = m_impl->kite(kite);
+  if (!k) return;
+  k->held = held;
+  // A zero motion factor makes the body immovable to the solver while it stays dynamic.
+  const btScalar factor = held ? 0 : 1;
+  k->body->setLinearFactor(btVector3(factor, factor, factor));
+  k->body->setAngularFactor(factor);
+  if (held) {
+    k->body->setLinearVelocity(btVector3(0, 0, 0));
+    k->body->setAngularVelocity(btVector3(0, 0, 0));
+  }
+}
+
+RopeHandle PhysicsWorld::stringOf(KiteHandle kite) const {
+  const Kite* k = m_impl->kite(kite);
+  return (k && k->stringRope >= 0) ? RopeHandle{static_cast<std::uint32_t>(k->stringRope)} : RopeHandle{};
+}
+
+std::span<const RopeHandle> PhysicsWorld::tailsOf(KiteHandle kite) const {
+  const Kite* k = m_impl->kite(kite);
+  return k ? std::span<const RopeHandle>(k->tails) : std::span<const RopeHandle>();
+}
+
+std::size_t PhysicsWorld::ropeNodeCount(RopeHandle rope) const {
+  const Rope* r = m_impl->rope(rope);
+  return r ? r->chain.size() : 0;
+}
+
+void PhysicsWorld::ropeNodePositions(RopeHandle rope, std::span<Vec3> out) const {
+  const Rope* r = m_impl->rope(rope);
+  if (!r) return;
+  assert(out.size() == r->chain.size());
+  for (std::size_t i = 0; i < r->chain.size() && i < out.size(); ++i)
+    out[i] = toVec(r->body->m_nodes[r->chain[i]].m_x);
+}
+
+void PhysicsWorld::ropeNodeVelocities(RopeHandle rope, std::span<Vec3> out) const {
+  const Rope* r = m_impl->rope(rope);
+  if (!r) return;
+  assert(out.size() == r->chain.size());
+  for (std::size_t i = 0; i < r->chain.size() && i < out.size(); ++i)
+    out[i] = toVec(r->body->m_nodes[r->chain[i]].m_v);
+}
+
+void PhysicsWorld::ropeRestLengths(RopeHandle rope, std::span<double> out) const {
+  const Rope* r = m_impl->rope(rope);
+  if (!r) return;
+  assert(out.size() == r->restLengthsM.size());
+  std::copy_n(r->restLengthsM.begin(), std::min(out.size(), r->restLengthsM.size()), out.begin());
+}
+
+void PhysicsWorld::applyKiteLoads(KiteHandle kite, const Vec3& forceWorldN, const Vec3& momentWorldNm) {
+  Kite* k = m_impl->kite(kite);
+  if (!k || !forceWorldN.allFinite() || !momentWorldNm.allFinite()) return;
+  // Rigid-body forces are cleared once per stepSimulation call, so they hold for the one step.
+  k->body->applyCentralForce(toBt(forceWorldN));
+  k->body->applyTorque(toBt(momentWorldNm));
+}
+
+void PhysicsWorld::applyRopeDrag(RopeHandle rope, std::span<const Vec3> windWorldMps) {
+  Rope* r = m_impl->rope(rope);
+  if (!r || windWorldMps.size() != r->chain.size()) return;
+  const std::size_t n = r->chain.size();
+  r->positions.resize(n);
+  r->velocities.resize(n);
+  r->forces.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const btSoftBody::Node& node = r->body->m_nodes[r->chain[i]];
+    r->positions[i] = toVec(node.m_x);
+    r->velocities[i] = toVec(node.m_v);
+  }
+  ropeDragForces(r->positions, r->velocities, windWorldMps, r->drag, r->forces);
+  // Node forces are cleared inside every Bullet substep; with one substep per step
+  // (stepSimulation(dt, 0, dt)) they act for exactly this step (STACK.md).
+  for (std::size_t i = 0; i < n; ++i)
+    if (r->forces[i].allFinite()) r->body->addForce(toBt(r->forces[i]), r->chain[i]);
+}
+
+void PhysicsWorld::Impl::updateReel(Kite& kite, double dtS) {
+  if (kite.stringRope < 0 || kite.reelRateMps == 0.0) return;
+  Rope& rope = *ropes[static_cast<std::size_t>(kite.stringRope)];
+  double totalM = 0.0;
+  for (double l : rope.restLengthsM) totalM += l;
+  double deltaM = kite.reelRateMps * dtS;
+  // Pay out up to the reel's capacity; reel in down to two half segments.
+  if (deltaM > 0.0) deltaM = std::min(deltaM, rope.maxLengthM - totalM);
+  const double minFirstM = 0.5 * rope.segmentLengthM;
+  if (deltaM < 0.0 && rope.chain.size() <= 3) deltaM = std::max(deltaM, minFirstM - rope.restLengthsM[0]);
+  if (deltaM == 0.0) return;
+  rope.restLengthsM[0] += deltaM;
+  btSoftBody* sb = rope.body;
+  bool topologyChanged = false;
+  if (rope.restLengthsM[0] > 1.5 * rope.segmentLengthM && !rope.parkedNodes.empty()) {
+    // Split the hand segment: a new node one rest length before the old second node.
+    const int newNode = rope.parkedNodes.back();
+    rope.parkedNodes.pop_back();
+    const double firstM = rope.restLengthsM[0] - rope.segmentLengthM;
+    const double t = firstM / rope.restLengthsM[0];
+    btSoftBody::Node& hand = sb->m_nodes[rope.chain[0]];
+    btSoftBody::Node& next = sb->m_nodes[rope.chain[1]];
+    btSoftBody::Node& added = sb->m_nodes[newNode];
+    const btScalar tb = static_cast<btScalar>(t);
+    added.m_x = hand.m_x + (next.m_x - hand.m_x) * tb;
+    added.m_q = added.m_x;
+    added.m_v = hand.m_v + (next.m_v - hand.m_v) * tb;
+    added.m_f = btVector3(0, 0, 0);
+    // Insert at index 1 (push and rotate: GCC 12 misreports vector::insert as a null dereference).
+    rope.chain.push_back(newNode);
+    std::rotate(rope.chain.begin() + 1, rope.chain.end() - 1, rope.chain.end());
+    rope.restLengthsM[0] = firstM;
+    rope.restLengthsM.push_back(rope.segmentLengthM);
+    std::rotate(rope.restLengthsM.begin() + 1, rope.restLengthsM.end() - 1, rope.restLengthsM.end());
+    topologyChanged = true;
+  } else if (rope.restLengthsM[0] < minFirstM && rope.chain.size() > 3) {
+    // Merge the hand segment into the next one and park the node between them.
+    const int removed = rope.chain[1];
+    rope.restLengthsM[1] += rope.restLengthsM[0];
+    rope.restLengthsM.erase(rope.restLengthsM.begin());
+    rope.chain.erase(rope.chain.begin() + 1);
+    sb->setMass(removed, 0);
+    btSoftBody::Node& parked = sb->m_nodes[removed];
+    parked.m_x = sb->m_nodes[rope.chain[0]].m_x;
+    parked.m_q = parked.m_x;
+    parked.m_v = btVector3(0, 0, 0);
+    parked.m_f = btVector3(0, 0, 0);
+    rope.parkedNodes.push_back(removed);
+    topologyChanged = true;
+  }
+  for (std::size_t i = 0; i < std::min<std::size_t>(3, rope.chain.size()); ++i) setNodeMasses(rope, i);
+  if (topologyChanged) {
+    relink(rope);
+  } else {
+    btSoftBody::Link& first = sb->m_links[0];
+    first.m_rl = static_cast<btScalar>(rope.restLengthsM[0]);
+    first.m_c1 = first.m_rl * first.m_rl;
+    sb->m_bUpdateRtCst = false;
+    sb->updateLinkConstants();
+  }
+}
+
+void PhysicsWorld::Impl::readTension(Kite& kite, double dtS) {
+  if (kite.stringRope < 0) return;
+  LineReading& r = kite.reading;
+  // The kite joint pulls the sensor (body B) against the line, so the line's force on
+  // the kite is its negative (body A's feedback is scaled by the kite's motion factor,
+  // which is zero while the kite is held); likewise the hand joint holds its sensor
+  // against the line, so the line's force on the hand is the negative of that.
+  r.kiteForceWorldN = -toVec(kite.kiteFeedback.m_appliedForceBodyB);
+  r.handForceWorldN = -toVec(kite.handFeedback.m_appliedForceBodyA);
+  r.tensionAtKiteN = r.kiteForceWorldN.norm();
+  r.tensionAtHandN = r.handForceWorldN.norm();
+  // One-pole low-pass y += a·(x − y), a = 1 − exp(−dt/τ): exact for a first-order
+  // lag of time constant τ, whose delay at low frequency is τ.
+  const double tau = def.tensionFilterTimeS;
+  const double a = (tau > 0.0 && kite.readingPrimed) ? 1.0 - std::exp(-dtS / tau) : 1.0;
+  r.kiteForceFilteredWorldN += a * (r.kiteForceWorldN - r.kiteForceFilteredWorldN);
+  r.handForceFilteredWorldN += a * (r.handForceWorldN - r.handForceFilteredWorldN);
+  r.tensionAtKiteFilteredN = r.kiteForceFilteredWorldN.norm();
+  r.tensionAtHandFilteredN = r.handForceFilteredWorldN.norm();
+  kite.readingPrimed = true;
+  const Rope& rope = *ropes[static_cast<std::size_t>(kite.stringRope)];
+  r.handPositionWorldM = kite.handPositionWorldM;
+  r.lengthM = 0.0;
+  for (double l : rope.restLengthsM) r.lengthM += l;
+  r.segments = static_cast<int>(rope.restLengthsM.size());
+}
+
+void PhysicsWorld::Impl::groundRope(Rope& rope) {
+  if (terrain.empty()) return;
+  // Bullet's soft-rigid contact ignores concave shapes (its signed-distance field is
+  // for convex ones), so rope nodes meet the ground here: pushed up to the surface,
+  // their inward velocity removed and their sliding slowed by Coulomb friction.
+  const double maxX = terrain.originXM() + terrain.sizeXM(), maxZ = terrain.originZM() + terrain.sizeZM();
+  const std::size_t first = rope.isString ? 1 : 0;  // the hand end is driven, not grounded
+  for (std::size_t i = first; i < rope.chain.size(); ++i) {
+    btSoftBody::Node& node = rope.body->m_nodes[rope.chain[i]];
+    if (node.m_im <= 0) continue;
+    const double x = static_cast<double>(node.m_x.x()), z = static_cast<double>(node.m_x.z());
+    if (x < terrain.originXM() || x > maxX || z < terrain.originZM() || z > maxZ) continue;
+    const double groundM = terrain.heightAt(x, z);
+    if (static_cast<double>(node.m_x.y()) >= groundM) continue;
+    node.m_x.setY(static_cast<btScalar>(groundM));
+    const Vec3 normal = terrain.normalAt(x, z);
+    Vec3 v = toVec(node.m_v);
+    const double vn = v.dot(normal);
+    if (vn < 0.0) {
+      v -= vn * normal;
+      const Vec3 vt = v;
+      const double speedT = vt.norm();
+      const double dropT = def.groundFriction * -vn;
+      v = speedT > dropT ? Vec3(vt * (1.0 - dropT / speedT)) : Vec3::Zero();
+    }
+    node.m_v = toBt(v);
+  }
+}
+
+void PhysicsWorld::Impl::limitExtension(Rope& rope, double dtS) {
+  const std::size_t n = rope.chain.size();
+  rope.positions.resize(n);
+  rope.before.resize(n);
+  rope.inverseMasses.resize(n);
+  btSoftBody* sb = rope.body;
+  for (std::size_t i = 0; i < n; ++i) {
+    const btSoftBody::Node& node = sb->m_nodes[rope.chain[i]];
+    rope.positions[i] = toVec(node.m_x);
+    rope.inverseMasses[i] = static_cast<double>(node.m_im);
+  }
+  rope.before = rope.positions;
+  // The ends: the hand is driven (fixed for the projection); a tail's top hangs on the
+  // kite (≥ 40 × heavier than a tail); the string's kite end moves with the kite's
+  // effective inverse mass at the bridle along the line, 1/m + (r×n)·I⁻¹·(r×n).
+  Kite& kite = *kites[rope.kite];
+  rope.inverseMasses[0] = 0.0;
+  Vec3 leverWorldM = Vec3::Zero();
+  Mat3 inverseInertiaWorld = Mat3::Zero();
+  if (rope.isString) {
+    if (kite.held) {
+      rope.inverseMasses[n - 1] = 0.0;
+    } else {
+      leverWorldM = bridleWorld(kite) - toVec(kite.body->getCenterOfMassPosition());
+      inverseInertiaWorld = toMat(kite.body->getInvInertiaTensorWorld());
+      const Vec3 d = rope.positions[n - 1] - rope.positions[n - 2];
+      const Vec3 dir = d.norm() > 0.0 ? Vec3(d.normalized()) : Vec3::UnitY();
+      const Vec3 rn = leverWorldM.cross(dir);
+      rope.inverseMasses[n - 1] = 1.0 / kite.def.massKg + rn.dot(inverseInertiaWorld * rn);
+    }
+  }
+  const ChainProjectionStats stats = def.extensionProjection
+                                         ? projectChainExtension(rope.positions, rope.inverseMasses, rope.restLengthsM,
+                                                                 rope.maxStrain, def.projectionIterations, rope.scratch)
+                                         : ChainProjectionStats{0, maxChainStrain(rope.positions, rope.restLengthsM),
+                                                                maxChainStrain(rope.positions, rope.restLengthsM)};
+  strain.beforeLimitThisStep = std::max(strain.beforeLimitThisStep, stats.maxStrainBefore);
+  strain.thisStep = std::max(strain.thisStep, stats.maxStrainAfter);
+  if (rope.isString) {
+    // Impulse into the chain at an end = the line's pull on what holds that end.
+    const double perDt2 = 1.0 / (dtS * dtS);
+    kite.reading.handLimitForceWorldN = stats.startImpulseKgM * perDt2;
+    kite.reading.kiteLimitForceWorldN = stats.endImpulseKgM * perDt2;
+  }
+  if (stats.iterations == 0) return;
+  // Positions moved by Δx: velocities change by Δx/dt, as in Goldenthal's velocity update.
+  const btScalar invDt = static_cast<btScalar>(1.0 / dtS);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 delta = rope.positions[i] - rope.before[i];
+    if (delta.isZero(0.0)) continue;
+    btSoftBody::Node& node = sb->m_nodes[rope.chain[i]];
+    node.m_x = toBt(rope.positions[i]);
+    node.m_v += toBt(delta) * invDt;
+  }
+  // The kite end's move is the bridle's: turn it into the position impulse J = Δx/w and
+  // move and spin the kite by J/m and I⁻¹(r×J), with the matching velocity change.
+  if (rope.isString && !kite.held) {
+    const Vec3 delta = rope.positions[n - 1] - rope.before[n - 1];
+    if (!delta.isZero(0.0) && rope.inverseMasses[n - 1] > 0.0) {
+      const Vec3 impulse = delta / rope.inverseMasses[n - 1];
+      const Vec3 moveM = impulse / kite.def.massKg;
+      const Vec3 turnRad = inverseInertiaWorld * leverWorldM.cross(impulse);
+      btTransform t = kite.body->getWorldTransform();
+      t.setOrigin(t.getOrigin() + toBt(moveM));
+      const double angle = turnRad.norm();
+      if (angle > 0.0) {
+        const Quat q = Quat(Eigen::AngleAxisd(angle, turnRad / angle)) * toQuat(t.getRotation());
+        t.setRotation(toBt(q.normalized()));
+      }
+      kite.body->setWorldTransform(t);
+      kite.body->setLinearVelocity(kite.body->getLinearVelocity() + toBt(moveM / dtS));
+      kite.body->setAngularVelocity(kite.body->getAngularVelocity() + toBt(turnRad / dtS));
+      kite.kiteSensor->setWorldTransform(btTransform(btQuaternion::getIdentity(), toBt(bridleWorld(kite))));
+      kite.kiteSensor->setLinearVelocity(
+          kite.body->getVelocityInLocalPoint(toBt(bridleWorld(kite)) - kite.body->getCenterOfMassPosition()));
+    }
+  }
+}
+
+void PhysicsWorld::Impl::detectGround(double dtS) {
+  for (auto& k : kites) k->inContact = false;
+  // A kite touches the ground when a contact manifold between it and the terrain has a
+  // point within kContactDistanceM.
+  const int manifolds = dispatcher->getNumManifolds();
+  for (int i = 0; i < manifolds; ++i) {
+    const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
+    const int a = m->getBody0()->getUserIndex(), b = m->getBody1()->getUserIndex();
+    int kiteIndex = -1;
+    if (a == kTerrainUserIndex && b >= 0) kiteIndex = b;
+    if (b == kTerrainUserIndex && a >= 0) kiteIndex = a;
+    if (kiteIndex < 0 || static_cast<std::size_t>(kiteIndex) >= kites.size()) continue;
+    for (int p = 0; p < m->getNumContacts(); ++p)
+      if (static_cast<double>(m->getContactPoint(p).getDistance()) < kContactDistanceM) kites[static_cast<std::size_t>(kiteIndex)]->inContact = true;
+  }
+  // Grounded: lying still on the ground for a while, not bouncing or sliding through.
+  for (auto& k : kites) {
+    const double speed = toVec(k->body->getLinearVelocity()).norm();
+    const double spin = toVec(k->body->getAngularVelocity()).norm();
+    const bool resting = k->inContact && speed < def.groundedSpeedMps && spin < def.groundedAngularSpeedRadps;
+    k->groundedTimerS = resting ? k->groundedTimerS + dtS : 0.0;
+    k->grounded = resting && k->groundedTimerS >= def.groundedTimeS;
+  }
+}
+
+StepStatus PhysicsWorld::Impl::check() const {
+  auto fail = [](StepStatus::Kind kind, std::string message) { return StepStatus{kind, std::move(message)}; };
+  for (std::size_t i = 0; i < kites.size(); ++i) {
+    const Kite& k = *kites[i];
+    const Vec3 x = toVec(k.body->getCenterOfMassPosition());
+    const Vec3 v = toVec(k.body->getLinearVelocity());
+    const Vec3 w = toVec(k.body->getAngularVelocity());
+    const std::string name = "kite[" + std::to_string(i) + "]";
+    if (!x.allFinite() || !v.allFinite() || !w.allFinite())
+      return fail(StepStatus::Kind::nonFinite, name + ": position or velocity is not finite");
+    if (v.norm() > def.runawaySpeedMps)
+      return fail(StepStatus::Kind::runaway, name + ": speed " + std::to_string(v.norm()) + " m/s");
+    const LineReading& r = k.reading;
+    if (!std::isfinite(r.tensionAtHandN) || !std::isfinite(r.tensionAtKiteN))
+      return fail(StepStatus::Kind::nonFinite, name + ": line tension is not finite");
+    if (std::max(r.tensionAtHandN, r.tensionAtKiteN) > def.runawayTensionN)
+      return fail(StepStatus::Kind::runaway,
+                  name + ": line tension " + std::to_string(std::max(r.tensionAtHandN, r.tensionAtKiteN)) + " N");
+  }
+  for (std::size_t i = 0; i < ropes.size(); ++i) {
+    const Rope& r = *ropes[i];
+    for (std::size_t j = 0; j < r.chain.size(); ++j) {
+      const btSoftBody::Node& node = r.body->m_nodes[r.chain[j]];
+      const Vec3 x = toVec(node.m_x), v = toVec(node.m_v);
+      const std::string name = "rope[" + std::to_string(i) + "].node[" + std::to_string(j) + "]";
+      if (!x.allFinite() || !v.allFinite())
+        return fail(StepStatus::Kind::nonFinite, name + ": position or velocity is not finite");
+      if (v.norm() > def.runawaySpeedMps)
+        return fail(StepStatus::Kind::runaway, name + ": speed " + std::to_string(v.norm()) + " m/s");
+    }
+  }
+  return {};
+}
+
+StepStatus PhysicsWorld::step(double dtS) {
+  TAKO_PROFILE_SCOPE("physics.step");
+  Impl& w = *m_impl;
+  if (!(dtS > 0.0) || !std::isfinite(dtS)) return StepStatus{StepStatus::Kind::nonFinite, "step: dt must be positive"};
+  // Inputs: the hand moves toward its target at a clamped speed, the reel pays out or in.
+  for (auto& k : w.kites) {
+    if (k->stringRope < 0) continue;
+    const Vec3 toTarget = k->handTargetWorldM - k->handPositionWorldM;
+    const double maxMoveM = w.def.maxHandSpeedMps * dtS;
+    const double distM = toTarget.norm();
+    k->handPositionWorldM += distM > maxMoveM ? Vec3(toTarget * (maxMoveM / distM)) : toTarget;
+    k->handJoint->setPivotB(toBt(k->handPositionWorldM));
+    w.updateReel(*k, dtS);
+    k->kiteFeedback = btJointFeedback();
+    k->handFeedback = btJointFeedback();
+  }
+  // One Bullet step per call: soft-body forces are cleared in every internal substep, so
+  // substeps would drop the rope drag after the first (STACK.md).
+  {
+    TAKO_PROFILE_SCOPE("physics.bullet");
+    w.world->stepSimulation(static_cast<btScalar>(dtS), 0, static_cast<btScalar>(dtS));
+  }
+  // Eq. 5 and §3.5: the tensions are read before the shortening pass.
+  for (auto& k : w.kites) w.readTension(*k, dtS);
+  {
+    TAKO_PROFILE_SCOPE("physics.extension_limit");
+    w.strain.beforeLimitThisStep = 0.0;
+    w.strain.thisStep = 0.0;
+    for (auto& r : w.ropes) {
+      w.groundRope(*r);
+      w.limitExtension(*r, dtS);
+    }
+    w.strain.beforeLimitRun = std::max(w.strain.beforeLimitRun, w.strain.beforeLimitThisStep);
+    w.strain.run = std::max(w.strain.run, w.strain.thisStep);
+  }
+  w.detectGround(dtS);
+  ++w.steps;
+  return w.check();
+}
+
+KiteState PhysicsWorld::kiteState(KiteHandle kite) const {
+  const Kite* k = m_impl->kite(kite);
+  if (!k) return {};
+  KiteState s;
+  const btTransform& t = k->body->getWorldTransform();
+  s.pose.positionWorldM = toVec(t.getOrigin());
+  s.pose.orientationWorld = Quat(toQuat(t.getRotation()).toRotationMatrix() * k->principalToBody.transpose());
+  s.velocityWorldMps = toVec(k->body->getLinearVelocity());
+  s.angularVelocityWorldRadps = toVec(k->body->getAngularVelocity());
+  s.inGroundContact = k->inContact;
+  s.grounded = k->grounded;
+  return s;
+}
+
+LineReading PhysicsWorld::lineReading(KiteHandle kite) const {
+  const Kite* k = m_impl->kite(kite);
+  return k ? k->reading : LineReading{};
+}
+
+StrainReport PhysicsWorld::strain() const { return m_impl->strain; }
+
+std::uint64_t PhysicsWorld::stepCount() const { return m_impl->steps; }
+
+void PhysicsWorld::hashInto(StateHash& hash) const {
+  hash.add(static_cast<std::uint64_t>(m_impl->steps));
+  for (const auto& k : m_impl->kites) {
+    const btTransform& t = k->body->getWorldTransform();
+    hash.add(toVec(t.getOrigin()));
+    hash.add(toQuat(t.getRotation()));
+    hash.add(toVec(k->body->getLinearVelocity()));
+    hash.add(toVec(k->body->getAngularVelocity()));
+    hash.add(k->grounded);
+    hash.add(k->handPositionWorldM);
+    for (const btRigidBody* s : {k->kiteSensor, k->handSensor})
+      if (s) hash.add(toVec(s->getWorldTransform().getOrigin()));
+  }
+  for (const auto& r : m_impl->ropes) {
+    for (int idx : r->chain) {
+      hash.add(toVec(r->body->m_nodes[idx].m_x));
+      hash.add(toVec(r->body->m_nodes[idx].m_v));
+    }
+    for (double l : r->restLengthsM) hash.add(l);
+  }
+}
+
+}  // namespace tako::physics

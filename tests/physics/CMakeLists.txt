@@ -1,0 +1,3 @@
+tako_add_test(physics
+  SOURCES RopeDragTest.cpp ExtensionLimitTest.cpp PhysicsWorldTest.cpp
+  LIBS tako::physics)
