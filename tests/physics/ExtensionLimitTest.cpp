@@ -54,6 +54,20 @@ TEST(ExtensionLimit, ZigzagChainBetweenTwoWeightedEndsConvergesInFewIterations) 
   EXPECT_LT((x[30] - original[30]).norm(), 0.1 * (x[29] - original[29]).norm());
 }
 
+TEST(ExtensionLimit, NearlyStraightChainBetweenHeavyEndsEndsWithinTheLimit) {
+  // The hard case for the linearisation: 2.5 % stretch, 1 % zigzag, a fixed and a heavy end.
+  std::vector<Vec3> x;
+  for (int i = 0; i <= 60; ++i) x.emplace_back(0.51 * i, (i % 2) * 0.05, 0.0);
+  std::vector<double> w(61, 2000.0);
+  w[0] = 0.0;
+  w[60] = 5.0;
+  const std::vector<double> rest(60, 0.5);
+  ChainProjectionScratch scratch;
+  const ChainProjectionStats s = projectChainExtension(x, w, rest, 0.01, 4, scratch);
+  EXPECT_LE(s.maxStrainAfter, 0.01);
+  EXPECT_EQ(x[0], Vec3::Zero());
+}
+
 TEST(ExtensionLimit, SlackAndWithinLimitSegmentsAreNotTouched) {
   std::vector<Vec3> x = {Vec3(0, 0, 0), Vec3(0.3, 0, 0), Vec3(0.8, 0, 0), Vec3(1.304, 0, 0)};
   const std::vector<Vec3> original = x;

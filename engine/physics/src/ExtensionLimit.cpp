@@ -80,12 +80,36 @@ ChainProjectionStats projectChainExtension(std::span<Vec3> positionsWorldM, std:
     stats.startImpulseKgM += scratch.directions[0] * scratch.lambda[0];
     stats.endImpulseKgM -= scratch.directions[segments - 1] * scratch.lambda[segments - 1];
     // x ← x − M⁻¹ ∇Cᵀ δλ: node i is pulled along its two segments' directions.
+    scratch.previous.assign(positionsWorldM.begin(), positionsWorldM.end());
     for (std::size_t i = 0; i < nodes; ++i) {
       if (inverseMasses[i] == 0.0) continue;
       Vec3 move = Vec3::Zero();
       if (i < segments) move += scratch.directions[i] * scratch.lambda[i];
       if (i > 0) move -= scratch.directions[i - 1] * scratch.lambda[i - 1];
       positionsWorldM[i] += inverseMasses[i] * move;
+    }
+    // A nearly straight taut chain between heavy ends is shortened mostly by sideways
+    // moves, to which its length is only second-order sensitive: the linearised step
+    // overshoots. Halve it (at most three times) while it makes the worst strain worse.
+    const double previousStrain = stats.maxStrainAfter;
+    stats.maxStrainAfter = maxChainStrain(positionsWorldM, restLengthsM);
+    for (int halving = 0; halving < 3 && stats.maxStrainAfter > previousStrain; ++halving) {
+      for (std::size_t i = 0; i < nodes; ++i)
+        positionsWorldM[i] = 0.5 * (positionsWorldM[i] + scratch.previous[i]);
+      stats.maxStrainAfter = maxChainStrain(positionsWorldM, restLengthsM);
+    }
+  }
+  // Still over the limit after the iterations: finish with one follow-the-leader pass
+  // (Müller et al. 2012) from the first node, which puts every segment within the limit
+  // exactly, at the price of ignoring the masses in this last correction. The chain's
+  // first node is the anchored one (the hand, or a tail's top); fixed nodes stay.
+  if (stats.maxStrainAfter > maxStrain) {
+    stats.usedFollowTheLeader = true;
+    for (std::size_t j = 0; j < segments; ++j) {
+      const Vec3 d = positionsWorldM[j + 1] - positionsWorldM[j];
+      const double lengthM = d.norm();
+      const double limitM = (1.0 + targetStrain) * restLengthsM[j];
+      if (lengthM > limitM && inverseMasses[j + 1] > 0.0) positionsWorldM[j + 1] = positionsWorldM[j] + d * (limitM / lengthM);
     }
     stats.maxStrainAfter = maxChainStrain(positionsWorldM, restLengthsM);
   }

@@ -95,6 +95,7 @@ struct Kite {
   double reelRateMps = 0.0;
   LineReading reading;
   bool readingPrimed = false;
+  bool totalsPrimed = false;
   // Ground state.
   bool inContact = false;
   bool grounded = false;
@@ -128,6 +129,7 @@ struct PhysicsWorld::Impl {
   void relink(Rope& rope);
   void updateReel(Kite& kite, double dtS);
   void readTension(Kite& kite, double dtS);
+  void filterTotals(Kite& kite, double dtS);
   void groundRope(Rope& rope);
   void limitExtension(Rope& rope, double dtS);
   void detectGround(double dtS);
@@ -592,6 +594,16 @@ void PhysicsWorld::Impl::readTension(Kite& kite, double dtS) {
   r.segments = static_cast<int>(rope.restLengthsM.size());
 }
 
+void PhysicsWorld::Impl::filterTotals(Kite& kite, double dtS) {
+  // The same one-pole filter as the sensor readings (see readTension).
+  LineReading& r = kite.reading;
+  const double tau = def.tensionFilterTimeS;
+  const double a = (tau > 0.0 && kite.totalsPrimed) ? 1.0 - std::exp(-dtS / tau) : 1.0;
+  r.handForceTotalFilteredWorldN += a * (r.handForceWorldN + r.handLimitForceWorldN - r.handForceTotalFilteredWorldN);
+  r.kiteForceTotalFilteredWorldN += a * (r.kiteForceWorldN + r.kiteLimitForceWorldN - r.kiteForceTotalFilteredWorldN);
+  kite.totalsPrimed = true;
+}
+
 void PhysicsWorld::Impl::groundRope(Rope& rope) {
   if (terrain.empty()) return;
   // Bullet's soft-rigid contact ignores concave shapes (its signed-distance field is
@@ -664,8 +676,14 @@ void PhysicsWorld::Impl::limitExtension(Rope& rope, double dtS) {
     const double perDt2 = 1.0 / (dtS * dtS);
     kite.reading.handLimitForceWorldN = stats.startImpulseKgM * perDt2;
     kite.reading.kiteLimitForceWorldN = stats.endImpulseKgM * perDt2;
+    // A movable kite end: its whole move (the finishing pass included) is the impulse Δx/w.
+    if (rope.inverseMasses[n - 1] > 0.0)
+      kite.reading.kiteLimitForceWorldN = (rope.positions[n - 1] - rope.before[n - 1]) / rope.inverseMasses[n - 1] * perDt2;
+    filterTotals(kite, dtS);
   }
-  if (stats.iterations == 0) return;
+  if (stats.iterations > 0) ++strain.projections;
+  if (stats.usedFollowTheLeader) ++strain.followTheLeaderPasses;
+  if (stats.iterations == 0 && !stats.usedFollowTheLeader) return;
   // Positions moved by Δx: velocities change by Δx/dt, as in Goldenthal's velocity update.
   const btScalar invDt = static_cast<btScalar>(1.0 / dtS);
   for (std::size_t i = 0; i < n; ++i) {

@@ -66,6 +66,10 @@ struct LineReading {
   /// above (those come before the shortening pass, as in the paper); add it for the total.
   Vec3 handLimitForceWorldN = Vec3::Zero();
   Vec3 kiteLimitForceWorldN = Vec3::Zero();
+  /// Sensor reading plus limit force, through the same filter: the whole pull of the line
+  /// (N, world). Prefer these for haptics when the limit is busy (gusts, hard pulls).
+  Vec3 handForceTotalFilteredWorldN = Vec3::Zero();
+  Vec3 kiteForceTotalFilteredWorldN = Vec3::Zero();
   double tensionAtHandN = 0.0;          ///< |handForceWorldN| (N)
   double tensionAtKiteN = 0.0;          ///< |kiteForceWorldN| (N)
   double tensionAtHandFilteredN = 0.0;  ///< |handForceFilteredWorldN| (N)
@@ -81,6 +85,8 @@ struct StrainReport {
   double thisStep = 0.0;             ///< after the extension limit
   double beforeLimitRun = 0.0;       ///< the largest beforeLimitThisStep so far
   double run = 0.0;                  ///< the largest thisStep so far
+  std::uint64_t projections = 0;           ///< rope projections that had work to do, so far
+  std::uint64_t followTheLeaderPasses = 0; ///< of those, how many needed the finishing pass
 };
 
 /// How the last step went.
