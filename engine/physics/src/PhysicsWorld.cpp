@@ -106,6 +106,7 @@ struct PhysicsWorld::Impl {
   PhysicsWorldDef def;
   Heightfield terrain;
   std::vector<float> terrainHeights;
+  double terrainMaxM = 0.0;  // highest sample (m): rope nodes above it skip the ground test
   btSoftBodyRigidBodyCollisionConfiguration* collisionConfig = nullptr;
   btCollisionDispatcher* dispatcher = nullptr;
   btDbvtBroadphase* broadphase = nullptr;
@@ -195,6 +196,7 @@ Result<std::unique_ptr<PhysicsWorld>> PhysicsWorld::create(const PhysicsWorldDef
     impl->terrainHeights.reserve(terrain.heightsM().size());
     for (double h : terrain.heightsM()) impl->terrainHeights.push_back(static_cast<float>(h));
     const double minH = terrain.minHeightM(), maxH = terrain.maxHeightM();
+    impl->terrainMaxM = maxH;
     impl->terrainShape = new btHeightfieldTerrainShape(
         static_cast<int>(terrain.countX()), static_cast<int>(terrain.countZ()), impl->terrainHeights.data(),
         static_cast<btScalar>(minH), static_cast<btScalar>(maxH), 1, false);
@@ -347,7 +349,9 @@ Result<RopeHandle> PhysicsWorld::attachString(KiteHandle kiteHandle, const Vec3&
   std::vector<Vec3> nodes;
   for (int i = 0; i <= segments; ++i)
     nodes.push_back(handPositionWorldM + (bridle - handPositionWorldM) * (static_cast<double>(i) / segments));
-  const int capacity = static_cast<int>(std::ceil(def.maxLengthM / (0.5 * def.segmentLengthM))) + 2;
+  // Enough nodes for the longest line the reel can pay out: every segment but the hand's
+  // is at least min(restM, segmentLengthM) long.
+  const int capacity = static_cast<int>(std::ceil(def.maxLengthM / std::min(restM, def.segmentLengthM))) + 2;
   Rope* rope = m_impl->makeRope(nodes, std::vector<double>(static_cast<std::size_t>(segments), restM),
                                 std::max(capacity, segments + 1));
   rope->isString = true;
@@ -613,7 +617,7 @@ void PhysicsWorld::Impl::groundRope(Rope& rope) {
   const std::size_t first = rope.isString ? 1 : 0;  // the hand end is driven, not grounded
   for (std::size_t i = first; i < rope.chain.size(); ++i) {
     btSoftBody::Node& node = rope.body->m_nodes[rope.chain[i]];
-    if (node.m_im <= 0) continue;
+    if (node.m_im <= 0 || static_cast<double>(node.m_x.y()) >= terrainMaxM) continue;
     const double x = static_cast<double>(node.m_x.x()), z = static_cast<double>(node.m_x.z());
     if (x < terrain.originXM() || x > maxX || z < terrain.originZM() || z > maxZ) continue;
     const double groundM = terrain.heightAt(x, z);
@@ -744,34 +748,40 @@ void PhysicsWorld::Impl::detectGround(double dtS) {
 }
 
 StepStatus PhysicsWorld::Impl::check() const {
-  auto fail = [](StepStatus::Kind kind, std::string message) { return StepStatus{kind, std::move(message)}; };
+  // Names are built only on failure: this runs every step.
+  auto fail = [](StepStatus::Kind kind, const std::string& where, const std::string& what) {
+    return StepStatus{kind, where + ": " + what};
+  };
+  auto kiteName = [](std::size_t i) { return "kite[" + std::to_string(i) + "]"; };
+  auto nodeName = [](std::size_t i, std::size_t j) {
+    return "rope[" + std::to_string(i) + "].node[" + std::to_string(j) + "]";
+  };
   for (std::size_t i = 0; i < kites.size(); ++i) {
     const Kite& k = *kites[i];
     const Vec3 x = toVec(k.body->getCenterOfMassPosition());
     const Vec3 v = toVec(k.body->getLinearVelocity());
     const Vec3 w = toVec(k.body->getAngularVelocity());
-    const std::string name = "kite[" + std::to_string(i) + "]";
     if (!x.allFinite() || !v.allFinite() || !w.allFinite())
-      return fail(StepStatus::Kind::nonFinite, name + ": position or velocity is not finite");
+      return fail(StepStatus::Kind::nonFinite, kiteName(i), "position or velocity is not finite");
     if (v.norm() > def.runawaySpeedMps)
-      return fail(StepStatus::Kind::runaway, name + ": speed " + std::to_string(v.norm()) + " m/s");
+      return fail(StepStatus::Kind::runaway, kiteName(i), "speed " + std::to_string(v.norm()) + " m/s");
     const LineReading& r = k.reading;
     if (!std::isfinite(r.tensionAtHandN) || !std::isfinite(r.tensionAtKiteN))
-      return fail(StepStatus::Kind::nonFinite, name + ": line tension is not finite");
-    if (std::max(r.tensionAtHandN, r.tensionAtKiteN) > def.runawayTensionN)
-      return fail(StepStatus::Kind::runaway,
-                  name + ": line tension " + std::to_string(std::max(r.tensionAtHandN, r.tensionAtKiteN)) + " N");
+      return fail(StepStatus::Kind::nonFinite, kiteName(i), "line tension is not finite");
+    const double tensionN = std::max(r.tensionAtHandN, r.tensionAtKiteN);
+    if (tensionN > def.runawayTensionN)
+      return fail(StepStatus::Kind::runaway, kiteName(i), "line tension " + std::to_string(tensionN) + " N");
   }
+  const double maxSpeed2 = def.runawaySpeedMps * def.runawaySpeedMps;
   for (std::size_t i = 0; i < ropes.size(); ++i) {
     const Rope& r = *ropes[i];
     for (std::size_t j = 0; j < r.chain.size(); ++j) {
       const btSoftBody::Node& node = r.body->m_nodes[r.chain[j]];
       const Vec3 x = toVec(node.m_x), v = toVec(node.m_v);
-      const std::string name = "rope[" + std::to_string(i) + "].node[" + std::to_string(j) + "]";
       if (!x.allFinite() || !v.allFinite())
-        return fail(StepStatus::Kind::nonFinite, name + ": position or velocity is not finite");
-      if (v.norm() > def.runawaySpeedMps)
-        return fail(StepStatus::Kind::runaway, name + ": speed " + std::to_string(v.norm()) + " m/s");
+        return fail(StepStatus::Kind::nonFinite, nodeName(i, j), "position or velocity is not finite");
+      if (v.squaredNorm() > maxSpeed2)
+        return fail(StepStatus::Kind::runaway, nodeName(i, j), "speed " + std::to_string(v.norm()) + " m/s");
     }
   }
   return {};
