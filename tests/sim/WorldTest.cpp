@@ -8,13 +8,15 @@
 namespace tako::sim {
 namespace {
 
-ScenarioDef emptyScenario(std::uint64_t seed) {
-  ScenarioDef s;
-  s.name = "empty";
-  s.durationS = 0.5;
-  s.seed = seed;
-  s.environment.name = "flat-field";
-  return s;
+// A world with no kites over flat ground: the clock, wind and hash alone.
+WorldDef emptyScenario(std::uint64_t seed) {
+  WorldDef def;
+  def.scenario.name = "empty";
+  def.scenario.durationS = 0.5;
+  def.scenario.seed = seed;
+  def.environment.wind.gust.amplitudeFraction = 0.1;  // so that the seed shows in the hash
+  def.terrain = Heightfield::flat(-100, -100, 200, 200, 4.0);
+  return def;
 }
 
 TEST(World, RunsToTheScenarioDurationInFixedSteps) {

@@ -18,11 +18,12 @@ void writeTraceRows(std::ostream& out, const World& world) {
   char line[512];
   for (std::size_t i = 0; i < world.kiteCount(); ++i) {
     const KiteSample& s = world.kiteSample(i);
-    std::snprintf(line, sizeof line, "%.6f,%zu,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.8f,%.6f,%.6f,%.6f,%s\n",
+    std::snprintf(line, sizeof line, "%.6f,%zu,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.8f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%s\n",
                   world.timeS(), i, world.kiteName(i).c_str(), s.kitePositionM.x(), s.kitePositionM.y(),
                   s.kitePositionM.z(), s.kitePositionM.y(), elevationDeg(s), s.tensionAtHandN, s.tensionAtKiteN,
                   lateralOffsetM(s, world.meanWindDirection()), s.maxStrain, s.angleOfAttackDeg, s.lineOutM,
-                  s.handPositionM.y(), kiteStateName(s.state));
+                  s.handPositionM.x(), s.handPositionM.y(), s.handPositionM.z(), s.windAtKiteMps.norm(),
+                  kiteStateName(s.state));
     out << line;
   }
 }
@@ -31,7 +32,7 @@ void writeTraceRows(std::ostream& out, const World& world) {
 
 std::string traceHeader() {
   return "t_s,kite_index,kite,x_m,y_m,z_m,altitude_m,elevation_deg,tension_hand_N,tension_kite_N,lateral_m,"
-         "max_strain,alpha_deg,line_out_m,hand_y_m,state\n";
+         "max_strain,alpha_deg,line_out_m,hand_x_m,hand_y_m,hand_z_m,wind_at_kite_mps,state\n";
 }
 
 RunSummary run(World& world, const RunOptions& options) {

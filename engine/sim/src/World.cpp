@@ -314,7 +314,8 @@ void World::refreshSamples() {
     s.lineOutM = line.lengthM;
     s.state = body.grounded ? KiteState::Grounded : KiteState::Flying;
     // Angle of attack of the airflow relative to the kite at its CG: asin(|Û·n|).
-    const Vec3 relative = impl.windAt(body.pose.positionWorldM) - body.velocityWorldMps;
+    s.windAtKiteMps = impl.windAt(body.pose.positionWorldM);
+    const Vec3 relative = s.windAtKiteMps - body.velocityWorldMps;
     const Vec3 normal = body.pose.orientationWorld * Vec3::UnitZ();
     const double speed = relative.norm();
     s.angleOfAttackDeg = speed > 1e-9 ? radToDeg(std::asin(std::min(1.0, std::abs(relative.dot(normal)) / speed))) : 0.0;

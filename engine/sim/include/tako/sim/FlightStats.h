@@ -51,6 +51,7 @@ struct KiteSample {
   double maxStrain = 0.0;              ///< worst segment strain of string and tails this step (fraction)
   double angleOfAttackDeg = 0.0;       ///< the kite's mean angle of attack (deg)
   double lineOutM = 0.0;               ///< string length paid out (m)
+  Vec3 windAtKiteMps = Vec3::Zero();   ///< the wind at the kite's CG (world, m/s)
   KiteState state = KiteState::Flying;
 };
 
