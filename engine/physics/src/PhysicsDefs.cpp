@@ -67,6 +67,8 @@ Status validate(const PhysicsWorldDef& def) {
     return fieldError("PhysicsWorldDef", "ropeIterations", "expected 2 to 1000 (1 diverges, STACK.md)");
   if (!std::isfinite(def.ropeVelocityDamping) || def.ropeVelocityDamping < 0.0 || def.ropeVelocityDamping > 1.0)
     return fieldError("PhysicsWorldDef", "ropeVelocityDamping", "expected 0 to 1");
+  if (def.tailIterations < 2 || def.tailIterations > 1000)
+    return fieldError("PhysicsWorldDef", "tailIterations", "expected 2 to 1000 (1 diverges, STACK.md)");
   if (def.projectionIterations < 1 || def.projectionIterations > 100)
     return fieldError("PhysicsWorldDef", "projectionIterations", "expected 1 to 100");
   if (!positive(def.maxHandSpeedMps)) return fieldError("PhysicsWorldDef", "maxHandSpeedMps", "expected a positive speed");

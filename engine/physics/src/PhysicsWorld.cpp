@@ -406,6 +406,7 @@ Result<RopeHandle> PhysicsWorld::addTail(KiteHandle kiteHandle, std::size_t atta
   Rope* rope = m_impl->makeRope(nodes, std::vector<double>(static_cast<std::size_t>(def.segments), restM),
                                 def.segments + 1);
   rope->isString = false;
+  rope->body->m_cfg.piterations = m_impl->def.tailIterations;
   rope->kite = kiteHandle.index;
   rope->massPerMeterKg = def.massKg / def.lengthM;
   rope->segmentLengthM = restM;

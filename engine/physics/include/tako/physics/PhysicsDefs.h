@@ -54,7 +54,10 @@ struct TailDef {
 struct PhysicsWorldDef {
   Vec3 gravityWorldMps2 = Vec3(0.0, -9.8, 0.0);  ///< gravity (m/s², world), rigid and soft bodies alike
   double airDensityKgM3 = 1.21;                   ///< air density for rope drag (kg/m³), the paper's value
-  int ropeIterations = 10;        ///< Bullet's soft-body position iterations (piterations); ≥ 2 (STACK.md)
+  int ropeIterations = 10;        ///< Bullet's soft-body position iterations (piterations) for strings; ≥ 2 (STACK.md)
+  /// The same for tails: they carry little load, nobody reads their tension and the
+  /// projection bounds their strain, so fewer iterations do (≥ 2).
+  int tailIterations = 4;
   /// Bullet's soft-body velocity damping kDP (per step, 0–1): every node's velocity loses this
   /// fraction each step. Not physical (it damps rigid motion too); 0 in flight, used to settle statics.
   double ropeVelocityDamping = 0.0;
