@@ -33,9 +33,11 @@ struct Scene {
   std::vector<Vec3> wind;
   int step = 0;
 
-  Scene(int segments, int iterations, bool projection, double pull, double gustAmplitude, double windSpeed) {
+  Scene(int segments, int iterations, bool projection, double pull, double gustAmplitude, double windSpeed,
+        int tailIterations = PhysicsWorldDef{}.tailIterations) {
     PhysicsWorldDef def;
     def.ropeIterations = iterations;
+    def.tailIterations = tailIterations;
     def.extensionProjection = projection;
     world = std::move(PhysicsWorld::create(def, Heightfield::flat(-200.0, -200.0, 400.0, 400.0, 4.0)).value());
     const KiteBodyDef kiteDef;
@@ -116,9 +118,10 @@ BENCHMARK(BM_StepSegments)->Arg(15)->Arg(30)->Arg(60)->Arg(120)->Unit(benchmark:
 
 // Bullet's iterations alone against few iterations plus the projection, in a gale-like
 // load (40 N ± 50 % at 2 Hz, 15 m/s on the ropes): compare max_strain at equal cost.
-// Args: piterations, projection (0/1).
+// Args: piterations (string and tails alike), projection (0/1).
 void BM_StrainControl(benchmark::State& state) {
-  Scene scene(60, static_cast<int>(state.range(0)), state.range(1) != 0, 40.0, 0.5, 15.0);
+  const int iterations = static_cast<int>(state.range(0));
+  Scene scene(60, iterations, state.range(1) != 0, 40.0, 0.5, 15.0, iterations);
   for (int i = 0; i < 500; ++i) scene.advance();
   profile::reset();
   for (auto _ : state) scene.advance();
