@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
 #include <vector>
 
 namespace tako::physics {
@@ -282,6 +284,7 @@ std::uint64_t runScene(double loadN) {
       world->applyRopeDrag(r, wind);
     }
     world->setHandTarget(kite, hand + Vec3(-0.5 * t, 0.0, 0.0));
+    world->reel(kite, i < 1000 ? 1.0 : -1.5);  // the reel's splits and merges are in the hash too
     if (!world->step(kDt).ok()) return 0;
   }
   StateHash hash;
@@ -332,6 +335,54 @@ TEST(PhysicsWorld, RunawayIsReportedNotPropagated) {
   }
   EXPECT_EQ(status.kind, StepStatus::Kind::runaway);
   EXPECT_FALSE(status.message.empty());
+}
+
+TEST(PhysicsWorld, NonFiniteInputIsReportedByTheNextStep) {
+  auto world = makeWorld(flatGround());
+  const KiteBodyDef kiteDef;
+  const KiteHandle kite = world->addKite(kiteDef, Pose{Vec3(20.0, 10.0, 0.0), Quat::Identity()}).value();
+  const RopeHandle rope = world->attachString(kite, Vec3(0.0, 1.0, 0.0), LineDef{}).value();
+  ASSERT_TRUE(world->step(kDt).ok());
+  world->applyKiteLoads(kite, Vec3(std::nan(""), 0.0, 0.0), Vec3::Zero());
+  const StepStatus status = world->step(kDt);
+  EXPECT_EQ(status.kind, StepStatus::Kind::nonFinite);
+  EXPECT_NE(status.message.find("applyKiteLoads"), std::string::npos);
+  // The state itself stayed finite, and a good step after it is fine again.
+  EXPECT_TRUE(world->kiteState(kite).pose.positionWorldM.allFinite());
+  EXPECT_TRUE(world->step(kDt).ok());
+  std::vector<Vec3> wind(world->ropeNodeCount(rope), Vec3(6.0, 0.0, 0.0));
+  wind[3].y() = std::numeric_limits<double>::infinity();
+  world->applyRopeDrag(rope, wind);
+  EXPECT_EQ(world->step(kDt).kind, StepStatus::Kind::nonFinite);
+}
+
+TEST(PhysicsWorld, KiteWithoutWindComesDownWithItsLineAndIsGrounded) {
+  // The no-wind case: nothing holds the kite up; it falls, the line and tails fall with
+  // it, everything ends on the ground and the kite is grounded, with no NaN.
+  auto world = makeWorld(flatGround());
+  const KiteBodyDef kiteDef;
+  const Vec3 hand(0.0, 1.0, 0.0);
+  const Vec3 bridle = hand + 29.9 * Vec3(std::cos(degToRad(50.0)), std::sin(degToRad(50.0)), 0.0);
+  const KiteHandle kite = world->addKite(kiteDef, Pose{bridle - kiteDef.bridlePointBodyM, Quat::Identity()}).value();
+  const RopeHandle rope = world->attachString(kite, hand, LineDef{}).value();
+  const RopeHandle tails[2] = {world->addTail(kite, 0, TailDef{}).value(), world->addTail(kite, 1, TailDef{}).value()};
+  bool grounded = false;
+  for (int i = 0; i < 20000 && !grounded; ++i) {
+    for (RopeHandle r : {rope, tails[0], tails[1]}) stillAirDrag(*world, r);
+    const StepStatus status = world->step(kDt);
+    ASSERT_TRUE(status.ok()) << status.message;
+    grounded = world->kiteState(kite).grounded;
+  }
+  EXPECT_TRUE(grounded);
+  EXPECT_LE(world->strain().run, 0.01);
+  for (RopeHandle r : {rope, tails[0], tails[1]}) {
+    std::vector<Vec3> x(world->ropeNodeCount(r));
+    world->ropeNodePositions(r, x);
+    for (std::size_t i = 1; i < x.size(); ++i) {
+      EXPECT_TRUE(x[i].allFinite());
+      EXPECT_GE(x[i].y(), -1e-6);  // nothing under the ground
+    }
+  }
 }
 
 TEST(PhysicsWorld, BadDefinitionsAreRejectedWithTheirField) {

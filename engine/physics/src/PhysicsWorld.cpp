@@ -119,6 +119,11 @@ struct PhysicsWorld::Impl {
   std::vector<std::unique_ptr<Rope>> ropes;
   StrainReport strain;
   std::uint64_t steps = 0;
+  std::string rejectedInput;  // the first input refused since the last step, reported by step()
+
+  void reject(std::string message) {
+    if (rejectedInput.empty()) rejectedInput = std::move(message);
+  }
 
   ~Impl();
   Kite* kite(KiteHandle h) const { return h.index < kites.size() ? kites[h.index].get() : nullptr; }
@@ -423,12 +428,22 @@ Result<RopeHandle> PhysicsWorld::addTail(KiteHandle kiteHandle, std::size_t atta
 
 void PhysicsWorld::setHandTarget(KiteHandle kite, const Vec3& positionWorldM) {
   Kite* k = m_impl->kite(kite);
-  if (k && positionWorldM.allFinite()) k->handTargetWorldM = positionWorldM;
+  if (!k) return;
+  if (!positionWorldM.allFinite()) {
+    m_impl->reject("setHandTarget: kite[" + std::to_string(kite.index) + "]: target is not finite");
+    return;
+  }
+  k->handTargetWorldM = positionWorldM;
 }
 
 void PhysicsWorld::reel(KiteHandle kite, double rateMps) {
   Kite* k = m_impl->kite(kite);
-  if (k && std::isfinite(rateMps)) k->reelRateMps = rateMps;
+  if (!k) return;
+  if (!std::isfinite(rateMps)) {
+    m_impl->reject("reel: kite[" + std::to_string(kite.index) + "]: rate is not finite");
+    return;
+  }
+  k->reelRateMps = rateMps;
 }
 
 void PhysicsWorld::setKiteHeld(KiteHandle kite, bool held) {
@@ -485,7 +500,12 @@ void PhysicsWorld::ropeRestLengths(RopeHandle rope, std::span<double> out) const
 
 void PhysicsWorld::applyKiteLoads(KiteHandle kite, const Vec3& forceWorldN, const Vec3& momentWorldNm) {
   Kite* k = m_impl->kite(kite);
-  if (!k || !forceWorldN.allFinite() || !momentWorldNm.allFinite()) return;
+  if (!k) return;
+  // A non-finite load is not applied; the next step reports it instead of running on.
+  if (!forceWorldN.allFinite() || !momentWorldNm.allFinite()) {
+    m_impl->reject("applyKiteLoads: kite[" + std::to_string(kite.index) + "]: force or moment is not finite");
+    return;
+  }
   // Rigid-body forces are cleared once per stepSimulation call, so they hold for the one step.
   k->body->applyCentralForce(toBt(forceWorldN));
   k->body->applyTorque(toBt(momentWorldNm));
@@ -493,7 +513,13 @@ void PhysicsWorld::applyKiteLoads(KiteHandle kite, const Vec3& forceWorldN, cons
 
 void PhysicsWorld::applyRopeDrag(RopeHandle rope, std::span<const Vec3> windWorldMps) {
   Rope* r = m_impl->rope(rope);
-  if (!r || windWorldMps.size() != r->chain.size()) return;
+  if (!r) return;
+  assert(windWorldMps.size() == r->chain.size());
+  if (windWorldMps.size() != r->chain.size()) {
+    m_impl->reject("applyRopeDrag: rope[" + std::to_string(rope.index) + "]: wind has " +
+                   std::to_string(windWorldMps.size()) + " entries for " + std::to_string(r->chain.size()) + " nodes");
+    return;
+  }
   const std::size_t n = r->chain.size();
   r->positions.resize(n);
   r->velocities.resize(n);
@@ -507,7 +533,11 @@ void PhysicsWorld::applyRopeDrag(RopeHandle rope, std::span<const Vec3> windWorl
   // Node forces are cleared inside every Bullet substep; with one substep per step
   // (stepSimulation(dt, 0, dt)) they act for exactly this step (STACK.md).
   for (std::size_t i = 0; i < n; ++i)
-    if (r->forces[i].allFinite()) r->body->addForce(toBt(r->forces[i]), r->chain[i]);
+    if (!r->forces[i].allFinite()) {
+      m_impl->reject("applyRopeDrag: rope[" + std::to_string(rope.index) + "]: wind or drag is not finite");
+      return;
+    }
+  for (std::size_t i = 0; i < n; ++i) r->body->addForce(toBt(r->forces[i]), r->chain[i]);
 }
 
 void PhysicsWorld::Impl::updateReel(Kite& kite, double dtS) {
@@ -825,6 +855,11 @@ StepStatus PhysicsWorld::step(double dtS) {
   }
   w.detectGround(dtS);
   ++w.steps;
+  if (!w.rejectedInput.empty()) {
+    StepStatus status{StepStatus::Kind::nonFinite, std::move(w.rejectedInput)};
+    w.rejectedInput.clear();
+    return status;
+  }
   return w.check();
 }
 

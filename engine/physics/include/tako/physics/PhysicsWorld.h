@@ -9,6 +9,8 @@
 /// Per simulation step the sim calls, in order: setHandTarget / reel (inputs) →
 /// ropeNodePositions / Velocities (to sample the wind) → applyKiteLoads, applyRopeDrag →
 /// step(dt). Forces are consumed by that step and must be given again the next one.
+/// An input that is not finite (a NaN force, wind or target) is refused, and the next
+/// step reports it as StepStatus::Kind::nonFinite, naming the call and the kite or rope.
 
 #include "tako/core/Heightfield.h"
 #include "tako/core/Math.h"
