@@ -110,10 +110,11 @@ TEST(KiteAero, MomentIsTheSumOfRCrossFOverElements) {
     }
     EXPECT_NEAR((f - l.forceWorldN).norm(), 0.0, 1e-12 * f.norm()) << name;
     EXPECT_NEAR((r * mBody - l.momentAboutCgWorldNm).norm(), 0.0, 1e-12 * f.norm()) << name;
-    // The diagnostic path and the hot path agree.
+    // The batched hot path and the scalar diagnostic path implement the rules twice;
+    // they agree to rounding (summation order differs: 1e-12 of the force).
     const AeroLoads hot = k.evaluate(s, winds, kRho);
-    EXPECT_EQ(hot.forceWorldN, l.forceWorldN);
-    EXPECT_EQ(hot.momentAboutCgWorldNm, l.momentAboutCgWorldNm);
+    EXPECT_NEAR((hot.forceWorldN - l.forceWorldN).norm(), 0.0, 1e-12 * f.norm()) << name;
+    EXPECT_NEAR((hot.momentAboutCgWorldNm - l.momentAboutCgWorldNm).norm(), 0.0, 1e-12 * f.norm()) << name;
   }
   // With one set (the rectangle) the weights are all 1: the plain Σ r × F.
   const KiteAero rect = kite("rectangle");
@@ -222,6 +223,30 @@ TEST(KiteAero, PerElementWindIsUsed) {
   const AeroLoads l = k.evaluate(at(q), winds, kRho);
   const AeroLoads u = k.evaluate(at(q), Vec3(6, 0, 0), kRho);
   EXPECT_GT(std::abs((l.momentAboutCgWorldNm - u.momentAboutCgWorldNm).dot(q * Vec3::UnitY())), 0.01);
+  // A uniform wind and the same wind given per element are the same loads (rounding only).
+  for (const std::string name : {"rectangle", "diamond", "yakko"}) {
+    const KiteAero kk = kite(name);
+    const Vec3 wind(5.5, 0.4, -0.3);
+    const std::vector<Vec3> same(kk.elementCount(), wind);
+    const KiteAeroState s = at(generic(), Vec3(0.2, 0.1, 0.3), Vec3(0.3, -0.2, 0.4));
+    const AeroLoads a = kk.evaluate(s, wind, kRho);
+    const AeroLoads b = kk.evaluate(s, same, kRho);
+    EXPECT_NEAR((a.forceWorldN - b.forceWorldN).norm(), 0.0, 1e-12 * a.forceWorldN.norm()) << name;
+    EXPECT_NEAR((a.momentAboutCgWorldNm - b.momentAboutCgWorldNm).norm(), 0.0, 1e-12 * a.forceWorldN.norm()) << name;
+  }
+}
+
+TEST(KiteAero, StillAirAndNonFiniteFreeOutput) {
+  // No relative airflow anywhere: no load, and no NaN from the 0/0 of the angle.
+  const KiteAero k = kite("diamond");
+  const AeroLoads l = k.evaluate(at(generic()), Vec3::Zero(), kRho);
+  EXPECT_EQ(l.forceWorldN, Vec3::Zero());
+  EXPECT_EQ(l.momentAboutCgWorldNm, Vec3::Zero());
+  // Flow exactly along one body axis (degenerate projections) stays finite.
+  for (int axis = 0; axis < 3; ++axis) {
+    const AeroLoads a = k.evaluate(at(Quat::Identity()), 6.0 * Vec3::Unit(axis), kRho);
+    EXPECT_TRUE(allFinite(a.forceWorldN) && allFinite(a.momentAboutCgWorldNm)) << axis;
+  }
 }
 
 }  // namespace

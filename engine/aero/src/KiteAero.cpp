@@ -1,7 +1,5 @@
 #include "tako/aero/KiteAero.h"
 
-#include "tako/core/Profile.h"
-
 #include <algorithm>
 #include <cmath>
 
@@ -69,6 +67,35 @@ Result<KiteAero> KiteAero::create(const KiteDef& def, const CoefficientTables& t
   };
   addSet(def.pitchSet, twoSets ? ElementSet::Pitch : ElementSet::Both);
   if (twoSets) addSet(def.rollSet, ElementSet::Roll);
+
+  // The same elements as batches for the hot path; padding lanes have zero area and
+  // weight, so they add nothing.
+  const std::size_t n = k.m_elements.size();
+  for (std::size_t b = 0; b * kBatch < n; ++b) {
+    Batch batch;
+    for (Lane* lane : {&batch.cx, &batch.cy, &batch.area, &batch.halfChord, &batch.chord, &batch.halfSpan, &batch.span,
+                       &batch.forceWeight, &batch.mwx, &batch.mwy, &batch.mwz}) {
+      lane->setZero();
+    }
+    for (int j = 0; j < kBatch && b * kBatch + static_cast<std::size_t>(j) < n; ++j) {
+      const Element& e = k.m_elements[b * kBatch + static_cast<std::size_t>(j)];
+      // The sail is the body's z = 0 plane: every piece of mass lies in it.
+      assert(e.centreBodyM.z() == 0.0);
+      batch.cx[j] = e.centreBodyM.x();
+      batch.cy[j] = e.centreBodyM.y();
+      batch.area[j] = e.areaM2;
+      batch.halfChord[j] = e.halfChordM;
+      batch.chord[j] = e.chordM;
+      batch.halfSpan[j] = e.halfSpanM;
+      batch.span[j] = e.spanM;
+      batch.forceWeight[j] = e.forceWeight;
+      batch.mwx[j] = e.momentWeightBody.x();
+      batch.mwy[j] = e.momentWeightBody.y();
+      batch.mwz[j] = e.momentWeightBody.z();
+      k.m_weightedAreaM2 += e.forceWeight * e.areaM2;
+    }
+    k.m_batches.push_back(batch);
+  }
   for (const auto& r : def.pitchSet) k.m_areaM2 += r.sizeM.prod();
   return k;
 }
@@ -209,18 +236,85 @@ AeroLoads KiteAero::evaluateImpl(const KiteAeroState& s, WindAt windBodyAt, doub
   return out;
 }
 
+AeroLoads KiteAero::evaluateBatches(const KiteAeroState& s, const Vec3* windWorld, const Vec3* uniformWindBody,
+                                    double rho) const {
+  // The same rules as evaluateImpl (read the comments there), element-parallel.
+  const Mat3 worldFromBody = s.orientationWorldFromBody.toRotationMatrix();
+  const Mat3 bodyFromWorld = worldFromBody.transpose();
+  const Vec3 v = bodyFromWorld * s.velocityWorldMps;
+  const Vec3 w = bodyFromWorld * s.angularVelocityWorldRadps;
+  const double halfRhoArea = 0.5 * rho * s.areaFactor;
+  const std::size_t n = m_elements.size();
+
+  Vec3 forceBody = Vec3::Zero();
+  Vec3 momentBody = Vec3::Zero();
+  double speedSum = 0.0;
+  Lane wx, wy, wz, cl, cd, rp, rr;
+  for (std::size_t b = 0; b < m_batches.size(); ++b) {
+    const Batch& e = m_batches[b];
+    // Wind in the body frame per lane (padding lanes: still air).
+    for (int j = 0; j < kBatch; ++j) {
+      const std::size_t i = b * kBatch + static_cast<std::size_t>(j);
+      const Vec3 wb = i >= n ? Vec3::Zero() : (uniformWindBody != nullptr ? *uniformWindBody : bodyFromWorld * windWorld[i]);
+      wx[j] = wb.x();
+      wy[j] = wb.y();
+      wz[j] = wb.z();
+    }
+    // U = wind − (v + ω × r), r = (cx, cy, 0).
+    const Lane ux = wx - v.x() + w.z() * e.cy;
+    const Lane uy = wy - v.y() - w.z() * e.cx;
+    const Lane uz = wz - v.z() - (w.x() * e.cy - w.y() * e.cx);
+    const Lane inPlane2 = ux * ux + uy * uy;
+    const Lane speed2 = inPlane2 + uz * uz;
+    const auto moving = speed2 > 1e-18;
+    const Lane speed = speed2.sqrt();
+    const Lane inPlane = inPlane2.sqrt();
+    const Lane aux = ux.abs(), auy = uy.abs(), auz = uz.abs();
+    const Lane pA = auz + inPlane, pP = auz + auy, pR = auz + aux;
+    const Lane wA = (pA > 0.0).select(auz / pA, 0.0);
+    const Lane wP = (pP > 0.0).select(auz / pP, 0.0);
+    const Lane wR = (pR > 0.0).select(auz / pR, 0.0);
+    const Lane invIn = (inPlane > 1e-12 * speed).select(inPlane.inverse(), 0.0);
+    for (int j = 0; j < kBatch; ++j) {
+      const Coefficients c = lookupLiftDrag(wA[j]);
+      cl[j] = c.cl;
+      cd[j] = c.cd;
+      rp[j] = lookup(m_r, wP[j]);
+      rr[j] = lookup(m_r, wR[j]);
+    }
+    const Lane q = halfRhoArea * e.area;
+    const Lane dragK = q * cd * speed;
+    const Lane liftK = (uz < 0.0).select(-q, q) * cl * speed * invIn;
+    const Lane fx = moving.select(dragK * ux - liftK * (uz * ux), 0.0);
+    const Lane fy = moving.select(dragK * uy - liftK * (uz * uy), 0.0);
+    const Lane fz = moving.select(dragK * uz + liftK * (speed2 - uz * uz), 0.0);
+    const Lane wpx = e.cx + (ux < 0.0).select(Lane::Ones(), -Lane::Ones()) * (e.halfSpan - rr * e.span);
+    const Lane wpy = e.cy + (uy < 0.0).select(Lane::Ones(), -Lane::Ones()) * (e.halfChord - rp * e.chord);
+    forceBody += Vec3((e.forceWeight * fx).sum(), (e.forceWeight * fy).sum(), (e.forceWeight * fz).sum());
+    momentBody += Vec3((e.mwx * wpy * fz).sum(), -(e.mwy * wpx * fz).sum(), (e.mwz * (wpx * fy - wpy * fx)).sum());
+    speedSum += (e.forceWeight * e.area * moving.select(speed, 0.0)).sum();
+  }
+
+  AeroLoads out;
+  out.meanAirspeedMps = m_weightedAreaM2 > 0.0 ? speedSum / m_weightedAreaM2 : 0.0;
+  const double kYaw = m_yawDamping * 0.5 * rho * out.meanAirspeedMps * m_areaM2 * s.areaFactor * m_chordM * m_chordM;
+  const Vec3 yawBody(0.0, 0.0, -kYaw * w.z());
+  out.forceWorldN = worldFromBody * forceBody;
+  out.momentAboutCgWorldNm = worldFromBody * (momentBody + yawBody);
+  out.yawDampingWorldNm = worldFromBody * yawBody;
+  return out;
+}
+
 AeroLoads KiteAero::evaluate(const KiteAeroState& state, std::span<const Vec3> windWorldAtElements,
                              double airDensityKgM3) const {
   assert(windWorldAtElements.size() == m_elements.size());
-  return evaluateImpl(
-      state, [&](const Mat3& bodyFromWorld, std::size_t i) -> Vec3 { return bodyFromWorld * windWorldAtElements[i]; },
-      airDensityKgM3, nullptr);
+  return evaluateBatches(state, windWorldAtElements.data(), nullptr, airDensityKgM3);
 }
 
 AeroLoads KiteAero::evaluate(const KiteAeroState& state, const Vec3& uniformWindWorldMps, double airDensityKgM3) const {
   // One wind for every element: turn it into the body frame once.
   const Vec3 windBody = state.orientationWorldFromBody.conjugate() * uniformWindWorldMps;
-  return evaluateImpl(state, [&](const Mat3&, std::size_t) -> const Vec3& { return windBody; }, airDensityKgM3, nullptr);
+  return evaluateBatches(state, nullptr, &windBody, airDensityKgM3);
 }
 
 AeroLoads KiteAero::evaluateWithDiagnostics(const KiteAeroState& state, std::span<const Vec3> windWorldAtElements,

@@ -160,7 +160,7 @@ void parseKiteDef(json::Object& o, KiteDef& def) {
 
   o.array(
       "tails",
-      [&](const json::Value& v, std::size_t i) {
+      [&](const json::Value& v, std::size_t) {
         auto t = v.asObject();
         if (!t) return;
         TailDef tail;
@@ -173,7 +173,6 @@ void parseKiteDef(json::Object& o, KiteDef& def) {
         t->optInteger("segments", tail.segments, 1, 1000);
         t->optNumber("cross_flow_cd", tail.crossFlowCd, json::Range::atLeast(0.0));
         t->optNumber("tangential_cf", tail.tangentialCf, json::Range::atLeast(0.0));
-        (void)i;
         def.tails.push_back(tail);
       },
       0, false);

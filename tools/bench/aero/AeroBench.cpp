@@ -79,6 +79,24 @@ void uniformWind(benchmark::State& state, const std::string& name) {
 }
 
 void BM_DiamondPerElementWind(benchmark::State& s) { perElementWind(s, "diamond"); }
+
+// The paper's diamond as it evaluated it: one element per rectangle (5 + 5), no cells.
+void BM_DiamondOneElementPerRectangle(benchmark::State& state) {
+  auto def = loadKiteFile(paths::contentPath("kites/diamond.json"));
+  if (!def.ok()) std::exit(1);
+  for (auto* set : {&def->pitchSet, &def->rollSet})
+    for (auto& r : *set) r.cellsX = r.cellsY = 1;
+  auto k = KiteAero::create(*def, tables());
+  if (!k.ok()) std::exit(1);
+  std::vector<Vec3> winds(k->elementCount(), Vec3(6.0, 0.1, -0.05));
+  KiteAeroState s = flyingState();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(s);
+    AeroLoads l = k->evaluate(s, winds, 1.21);
+    benchmark::DoNotOptimize(l);
+  }
+  state.counters["elements"] = static_cast<double>(k->elementCount());
+}
 void BM_DiamondUniformWind(benchmark::State& s) { uniformWind(s, "diamond"); }
 void BM_RectanglePerElementWind(benchmark::State& s) { perElementWind(s, "rectangle"); }
 void BM_YakkoPerElementWind(benchmark::State& s) { perElementWind(s, "yakko"); }
@@ -96,6 +114,7 @@ void BM_FrameDeflectionUpdate(benchmark::State& state) {
 }
 
 BENCHMARK(BM_DiamondPerElementWind);
+BENCHMARK(BM_DiamondOneElementPerRectangle);
 BENCHMARK(BM_DiamondUniformWind);
 BENCHMARK(BM_RectanglePerElementWind);
 BENCHMARK(BM_YakkoPerElementWind);

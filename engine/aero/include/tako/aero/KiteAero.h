@@ -116,12 +116,29 @@ class KiteAero {
     Vec3 momentWeightBody;   // share of the moment per body axis
     ElementSet set;
   };
+  // The hot path works on batches of kBatch elements held as arrays (structure of
+  // arrays), so that Eigen evaluates two elements per SIMD instruction.
+  static constexpr int kBatch = 8;
+  using Lane = Eigen::Array<double, kBatch, 1>;
+  struct Batch {
+    Lane cx, cy;                 // cell centre (m, body; z = 0)
+    Lane area;                   // cell area (m²); 0 for padding
+    Lane halfChord, chord;       // parent rectangle's height (m)
+    Lane halfSpan, span;         // parent rectangle's width (m)
+    Lane forceWeight;            // share of the force
+    Lane mwx, mwy, mwz;          // share of the moment per body axis
+  };
+  AeroLoads evaluateBatches(const KiteAeroState& state, const Vec3* windWorld, const Vec3* uniformWindBody,
+                            double rho) const;
+  // The scalar reference path (diagnostics); the batched path must agree with it.
   template <class WindAt>
   AeroLoads evaluateImpl(const KiteAeroState& state, WindAt windAt, double rho, std::vector<ElementDiagnostics>* diag) const;
   double lookup(const std::vector<double>& curve, double pseudoAngle) const;
   Coefficients lookupLiftDrag(double pseudoAngle) const;
 
   std::vector<Element> m_elements;
+  std::vector<Batch> m_batches;
+  double m_weightedAreaM2 = 0.0;  // Σ forceWeight·area, the normaliser of the mean airspeed
   std::vector<Vec3> m_points;
   std::vector<double> m_clcd;  // CL, CD interleaved, over 0–90° on the pseudo-angle grid (KiteAero.cpp)
   std::vector<double> m_r;     // r on the same grid
