@@ -3,6 +3,7 @@
 #include "tako/aero/Trim.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -234,6 +235,18 @@ TEST(KiteAero, PerElementWindIsUsed) {
     EXPECT_NEAR((a.forceWorldN - b.forceWorldN).norm(), 0.0, 1e-12 * a.forceWorldN.norm()) << name;
     EXPECT_NEAR((a.momentAboutCgWorldNm - b.momentAboutCgWorldNm).norm(), 0.0, 1e-12 * a.forceWorldN.norm()) << name;
   }
+}
+
+TEST(KiteAero, NonFiniteStateGivesNonFiniteLoadsWithoutCrashing) {
+  // The simulation reports NaN as a status (STYLE.md); aero must pass it on, not crash.
+  const KiteAero k = kite("diamond");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const AeroLoads a = k.evaluate(at(generic(), Vec3(nan, 0, 0)), Vec3(6, 0, 0), kRho);
+  EXPECT_FALSE(allFinite(a.forceWorldN));
+  std::vector<ElementDiagnostics> diag;
+  const std::vector<Vec3> winds(k.elementCount(), Vec3(nan, 0.0, 0.0));
+  const AeroLoads b = k.evaluateWithDiagnostics(at(generic()), winds, kRho, diag);
+  EXPECT_FALSE(allFinite(b.forceWorldN));
 }
 
 TEST(KiteAero, StillAirAndNonFiniteFreeOutput) {

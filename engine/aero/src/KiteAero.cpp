@@ -101,15 +101,17 @@ Result<KiteAero> KiteAero::create(const KiteDef& def, const CoefficientTables& t
 }
 
 double KiteAero::lookup(const std::vector<double>& curve, double w) const {
-  // w ∈ [0, 1] by construction, so only the top end needs a clamp.
-  const double u = w * kCacheSteps;
+  // w ∈ [0, 1] by construction; a NaN from a non-finite state reads sample 0 (the
+  // NaN still reaches the output, where the simulation checks it) instead of
+  // indexing outside the table.
+  const double u = w >= 0.0 ? w * kCacheSteps : 0.0;
   const int i = std::min(static_cast<int>(u), kCacheSteps - 1);
   const double* c = curve.data() + i;
   return lerp(c[0], c[1], u - i);
 }
 
 Coefficients KiteAero::lookupLiftDrag(double w) const {
-  const double u = w * kCacheSteps;
+  const double u = w >= 0.0 ? w * kCacheSteps : 0.0;  // NaN-safe, as lookup()
   const int i = std::min(static_cast<int>(u), kCacheSteps - 1);
   const double t = u - i;
   const double* c = m_clcd.data() + 2 * i;
@@ -153,8 +155,9 @@ AeroLoads KiteAero::evaluateImpl(const KiteAeroState& s, WindAt windBodyAt, doub
     Vec3 f = Vec3::Zero();
     Vec3 wp = e.centreBodyM;
     double speed = 0.0, cl = 0.0, cd = 0.0;
-    // Still air over this element: no force (and no angle to speak of).
-    if (speed2 > 1e-18) {
+    // Still air over this element: no force (and no angle to speak of). Written so
+    // that a NaN airflow takes the force path and shows up in the output.
+    if (!(speed2 <= 1e-18)) {
       speed = std::sqrt(speed2);
       const double inPlane = std::sqrt(inPlane2);
       const double absUx = std::abs(ux), absUy = std::abs(uy), absUz = std::abs(uz);
@@ -215,9 +218,10 @@ AeroLoads KiteAero::evaluateImpl(const KiteAeroState& s, WindAt windBodyAt, doub
       d.forceWorldN = worldFromBody * f;
       d.forceWeight = e.forceWeight;
       d.momentWeightBody = e.momentWeightBody;
-      d.alphaRad = speed2 > 1e-18 ? std::atan2(absUz, inPlane) : 0.0;
-      d.alphaPitchRad = speed2 > 1e-18 ? std::atan2(absUz, std::abs(uy)) : 0.0;
-      d.alphaRollRad = speed2 > 1e-18 ? std::atan2(absUz, std::abs(ux)) : 0.0;
+      const bool still = speed2 <= 1e-18;
+      d.alphaRad = still ? 0.0 : std::atan2(absUz, inPlane);
+      d.alphaPitchRad = still ? 0.0 : std::atan2(absUz, std::abs(uy));
+      d.alphaRollRad = still ? 0.0 : std::atan2(absUz, std::abs(ux));
       d.cl = cl;
       d.cd = cd;
       diag->push_back(d);
@@ -266,7 +270,7 @@ AeroLoads KiteAero::evaluateBatches(const KiteAeroState& s, const Vec3* windWorl
     const Lane uz = wz - v.z() - (w.x() * e.cy - w.y() * e.cx);
     const Lane inPlane2 = ux * ux + uy * uy;
     const Lane speed2 = inPlane2 + uz * uz;
-    const auto moving = speed2 > 1e-18;
+    const auto still = speed2 <= 1e-18;  // false for NaN, which must reach the output
     const Lane speed = speed2.sqrt();
     const Lane inPlane = inPlane2.sqrt();
     const Lane aux = ux.abs(), auy = uy.abs(), auz = uz.abs();
@@ -285,14 +289,14 @@ AeroLoads KiteAero::evaluateBatches(const KiteAeroState& s, const Vec3* windWorl
     const Lane q = halfRhoArea * e.area;
     const Lane dragK = q * cd * speed;
     const Lane liftK = (uz < 0.0).select(-q, q) * cl * speed * invIn;
-    const Lane fx = moving.select(dragK * ux - liftK * (uz * ux), 0.0);
-    const Lane fy = moving.select(dragK * uy - liftK * (uz * uy), 0.0);
-    const Lane fz = moving.select(dragK * uz + liftK * (speed2 - uz * uz), 0.0);
+    const Lane fx = still.select(0.0, dragK * ux - liftK * (uz * ux));
+    const Lane fy = still.select(0.0, dragK * uy - liftK * (uz * uy));
+    const Lane fz = still.select(0.0, dragK * uz + liftK * (speed2 - uz * uz));
     const Lane wpx = e.cx + (ux < 0.0).select(Lane::Ones(), -Lane::Ones()) * (e.halfSpan - rr * e.span);
     const Lane wpy = e.cy + (uy < 0.0).select(Lane::Ones(), -Lane::Ones()) * (e.halfChord - rp * e.chord);
     forceBody += Vec3((e.forceWeight * fx).sum(), (e.forceWeight * fy).sum(), (e.forceWeight * fz).sum());
     momentBody += Vec3((e.mwx * wpy * fz).sum(), -(e.mwy * wpx * fz).sum(), (e.mwz * (wpx * fy - wpy * fx)).sum());
-    speedSum += (e.forceWeight * e.area * moving.select(speed, 0.0)).sum();
+    speedSum += (e.forceWeight * e.area * still.select(0.0, speed)).sum();
   }
 
   AeroLoads out;
