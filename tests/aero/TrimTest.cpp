@@ -2,6 +2,7 @@
 
 #include "tako/aero/Trim.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -56,6 +57,57 @@ TEST(Trim, BridleBehindTheWorkingPointCannotTrim) {
   auto k = KiteAero::create(def, test::tables());
   ASSERT_TRUE(k.ok());
   EXPECT_FALSE(findTrim(*k, {}).ok());
+}
+
+}  // namespace
+}  // namespace tako::aero
+
+namespace tako::aero {
+namespace {
+
+// One degree of freedom: the kite pivots about a fixed bridle in the vertical plane,
+// α'' = M(α, α')/I_bridle, semi-implicit Euler at 1 ms (the simulation's step).
+// Returns the largest |α − trim| (rad) over the last second of `seconds`.
+double residualSwing(const KiteAero& k, double trimRad, double startOffsetRad, double seconds, bool withRotation) {
+  const TrimConditions c;
+  const Vec3 bridleBody = k.bridleBodyM();
+  const double m = k.massProperties().massKg;
+  const double inertia = k.massProperties().inertiaBodyKgM2(0, 0) +
+                         m * (bridleBody.y() * bridleBody.y() + bridleBody.z() * bridleBody.z());
+  double alpha = trimRad + startOffsetRad, rate = 0.0, worst = 0.0;
+  const double dt = 1e-3;
+  const int steps = static_cast<int>(seconds / dt);
+  for (int i = 0; i < steps; ++i) {
+    KiteAeroState s;
+    s.orientationWorldFromBody = trimOrientation(alpha);
+    const Vec3 cgFromBridle = -(s.orientationWorldFromBody * bridleBody);
+    // Raising α is a rotation about −x_body = −Z_world.
+    const Vec3 omega = withRotation ? Vec3(0.0, 0.0, -rate) : Vec3::Zero();
+    s.angularVelocityWorldRadps = omega;
+    s.velocityWorldMps = omega.cross(cgFromBridle);
+    const AeroLoads l = k.evaluate(s, Vec3(c.windSpeedMps, 0.0, 0.0), c.airDensityKgM3);
+    const Vec3 weight(0.0, -m * c.gravityMps2, 0.0);
+    const double moment = -(l.momentAboutCgWorldNm + cgFromBridle.cross(l.forceWorldN + weight)).z();
+    rate += moment / inertia * dt;
+    alpha += rate * dt;
+    if (i * dt >= seconds - 1.0) worst = std::max(worst, std::abs(alpha - trimRad));
+  }
+  return worst;
+}
+
+TEST(Trim, ReleasedOffTrimTheRectangleSettlesBecauseRotationIsDamped) {
+  // STACK.md: with v + ω × r per element the plate's pitch is damped; without it
+  // (ω left out of the airflow, as in the original) the swing does not die out.
+  const KiteAero k = test::kite("rectangle");
+  auto t = findTrim(k, {});
+  ASSERT_TRUE(t.ok());
+  const double start = degToRad(10.0);
+  const double damped = residualSwing(k, t->alphaRad, start, 5.0, true);
+  const double undamped = residualSwing(k, t->alphaRad, start, 5.0, false);
+  // Settled: within 0.5° after 4–5 s (the rate of decay comes from the physics, not a
+  // tuned constant); the undamped swing keeps most of its 10° amplitude.
+  EXPECT_LT(damped, degToRad(0.5));
+  EXPECT_GT(undamped, degToRad(5.0));
 }
 
 }  // namespace
