@@ -253,16 +253,30 @@ AeroLoads KiteAero::evaluateBatches(const KiteAeroState& s, const Vec3* windWorl
   Vec3 forceBody = Vec3::Zero();
   Vec3 momentBody = Vec3::Zero();
   double speedSum = 0.0;
+  // Eigen 3.4 does not vectorise select() or sign(), so the degenerate cases are
+  // handled with max() guards instead of branches: a guarded quotient is 0 exactly
+  // where its numerator is 0 (see the comments on each line).
+  constexpr double kTiny = 1e-300;
   Lane wx, wy, wz, cl, cd, rp, rr;
   for (std::size_t b = 0; b < m_batches.size(); ++b) {
     const Batch& e = m_batches[b];
-    // Wind in the body frame per lane (padding lanes: still air).
-    for (int j = 0; j < kBatch; ++j) {
-      const std::size_t i = b * kBatch + static_cast<std::size_t>(j);
-      const Vec3 wb = i >= n ? Vec3::Zero() : (uniformWindBody != nullptr ? *uniformWindBody : bodyFromWorld * windWorld[i]);
-      wx[j] = wb.x();
-      wy[j] = wb.y();
-      wz[j] = wb.z();
+    // Wind in the body frame per lane (padding lanes: still air, and zero area).
+    if (uniformWindBody != nullptr) {
+      wx.setConstant(uniformWindBody->x());
+      wy.setConstant(uniformWindBody->y());
+      wz.setConstant(uniformWindBody->z());
+    } else {
+      Lane gx, gy, gz;
+      for (int j = 0; j < kBatch; ++j) {
+        const std::size_t i = b * kBatch + static_cast<std::size_t>(j);
+        const Vec3 g = i < n ? windWorld[i] : Vec3::Zero();
+        gx[j] = g.x();
+        gy[j] = g.y();
+        gz[j] = g.z();
+      }
+      wx = bodyFromWorld(0, 0) * gx + bodyFromWorld(0, 1) * gy + bodyFromWorld(0, 2) * gz;
+      wy = bodyFromWorld(1, 0) * gx + bodyFromWorld(1, 1) * gy + bodyFromWorld(1, 2) * gz;
+      wz = bodyFromWorld(2, 0) * gx + bodyFromWorld(2, 1) * gy + bodyFromWorld(2, 2) * gz;
     }
     // U = wind − (v + ω × r), r = (cx, cy, 0).
     const Lane ux = wx - v.x() + w.z() * e.cy;
@@ -270,15 +284,18 @@ AeroLoads KiteAero::evaluateBatches(const KiteAeroState& s, const Vec3* windWorl
     const Lane uz = wz - v.z() - (w.x() * e.cy - w.y() * e.cx);
     const Lane inPlane2 = ux * ux + uy * uy;
     const Lane speed2 = inPlane2 + uz * uz;
-    const auto still = speed2 <= 1e-18;  // false for NaN, which must reach the output
     const Lane speed = speed2.sqrt();
     const Lane inPlane = inPlane2.sqrt();
     const Lane aux = ux.abs(), auy = uy.abs(), auz = uz.abs();
-    const Lane pA = auz + inPlane, pP = auz + auy, pR = auz + aux;
-    const Lane wA = (pA > 0.0).select(auz / pA, 0.0);
-    const Lane wP = (pP > 0.0).select(auz / pP, 0.0);
-    const Lane wR = (pR > 0.0).select(auz / pR, 0.0);
-    const Lane invIn = (inPlane > 1e-12 * speed).select(inPlane.inverse(), 0.0);
+    // Pseudo-angles: a sum is 0 only when |U_z| (the numerator) is 0 too.
+    const Lane wA = auz / (auz + inPlane).max(kTiny);
+    const Lane wP = auz / (auz + auy).max(kTiny);
+    const Lane wR = auz / (auz + aux).max(kTiny);
+    // Signs as x/|x|: 0 at x = 0, where what they multiply vanishes (CL(0) = 0; r = ½
+    // puts the working point at the centre).
+    const Lane sgnX = ux / aux.max(kTiny), sgnY = uy / auy.max(kTiny), sgnZ = uz / auz.max(kTiny);
+    // |U_x|, |U_y| ≤ |U_in-plane|, so these ratios stay bounded as it vanishes.
+    const Lane invIn = inPlane.max(kTiny).inverse();
     for (int j = 0; j < kBatch; ++j) {
       const Coefficients c = lookupLiftDrag(wA[j]);
       cl[j] = c.cl;
@@ -288,15 +305,15 @@ AeroLoads KiteAero::evaluateBatches(const KiteAeroState& s, const Vec3* windWorl
     }
     const Lane q = halfRhoArea * e.area;
     const Lane dragK = q * cd * speed;
-    const Lane liftK = (uz < 0.0).select(-q, q) * cl * speed * invIn;
-    const Lane fx = still.select(0.0, dragK * ux - liftK * (uz * ux));
-    const Lane fy = still.select(0.0, dragK * uy - liftK * (uz * uy));
-    const Lane fz = still.select(0.0, dragK * uz + liftK * (speed2 - uz * uz));
-    const Lane wpx = e.cx + (ux < 0.0).select(Lane::Ones(), -Lane::Ones()) * (e.halfSpan - rr * e.span);
-    const Lane wpy = e.cy + (uy < 0.0).select(Lane::Ones(), -Lane::Ones()) * (e.halfChord - rp * e.chord);
+    const Lane liftK = sgnZ * q * cl * speed;  // lift = liftK·(−U_z U_x/|U_in|, −U_z U_y/|U_in|, |U_in|)
+    const Lane fx = dragK * ux - liftK * uz * ux * invIn;
+    const Lane fy = dragK * uy - liftK * uz * uy * invIn;
+    const Lane fz = dragK * uz + liftK * inPlane;
+    const Lane wpx = e.cx - sgnX * (e.halfSpan - rr * e.span);
+    const Lane wpy = e.cy - sgnY * (e.halfChord - rp * e.chord);
     forceBody += Vec3((e.forceWeight * fx).sum(), (e.forceWeight * fy).sum(), (e.forceWeight * fz).sum());
     momentBody += Vec3((e.mwx * wpy * fz).sum(), -(e.mwy * wpx * fz).sum(), (e.mwz * (wpx * fy - wpy * fx)).sum());
-    speedSum += (e.forceWeight * e.area * still.select(0.0, speed)).sum();
+    speedSum += (e.forceWeight * e.area * speed).sum();
   }
 
   AeroLoads out;
