@@ -83,7 +83,8 @@ TEST(Csv, MissingFile) {
 
 TEST(Csv, WorkingPointMustNotDecrease) {
   std::string s = "alpha_deg,r\n";
-  for (int a = 20; a <= 90; ++a) s += std::to_string(a) + "," + std::to_string(a == 50 ? 0.3 : 0.2873 + (a - 20) * 0.003) + "\n";
+  for (int a = 20; a <= 90; ++a)
+    s += std::to_string(a) + "," + std::to_string(a == 50 ? 0.3 : 0.2873 + (a - 20) * 0.003) + "\n";
   auto r = loadWorkingPointTable(writeTemp("r.csv", s));
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().field, "line 32, column r");

@@ -163,7 +163,8 @@ TEST(KiteAero, SplittingTheSameOutlineBarelyChangesTheForce) {
   KiteDef six = one;
   six.pitchSet.clear();
   for (int iy = 0; iy < 3; ++iy)
-    for (int ix = 0; ix < 2; ++ix) six.pitchSet.push_back({Vec2(-0.2 + 0.4 * ix, -0.4 + 0.4 * iy), Vec2(0.4, 0.4), 1, 1});
+    for (int ix = 0; ix < 2; ++ix)
+      six.pitchSet.push_back({Vec2(-0.2 + 0.4 * ix, -0.4 + 0.4 * iy), Vec2(0.4, 0.4), 1, 1});
   auto a = KiteAero::create(one, test::tables());
   auto b = KiteAero::create(six, test::tables());
   ASSERT_TRUE(a.ok() && b.ok());

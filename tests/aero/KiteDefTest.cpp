@@ -99,14 +99,16 @@ std::string kiteText(const std::string& pitchSet, const std::string& extra = "",
 }
 
 TEST(KiteDef, OverlappingRectanglesAreNamed) {
-  const Error e = kiteError(kiteText(R"([{"center_m": [0, 0], "size_m": [1, 1]}, {"center_m": [0.5, 0], "size_m": [1, 1]}])"));
+  const Error e =
+      kiteError(kiteText(R"([{"center_m": [0, 0], "size_m": [1, 1]}, {"center_m": [0.5, 0], "size_m": [1, 1]}])"));
   EXPECT_EQ(e.field, "pitch_set[1]");
   EXPECT_NE(e.message.find("overlaps"), std::string::npos);
 }
 
 TEST(KiteDef, TouchingRectanglesAreFine) {
-  auto r = loadKiteFile(writeTemp("ok-kite.json",
-      kiteText(R"([{"center_m": [-0.5, 0], "size_m": [1, 1]}, {"center_m": [0.5, 0], "size_m": [1, 1]}])")));
+  auto r = loadKiteFile(
+      writeTemp("ok-kite.json",
+                kiteText(R"([{"center_m": [-0.5, 0], "size_m": [1, 1]}, {"center_m": [0.5, 0], "size_m": [1, 1]}])")));
   EXPECT_TRUE(r.ok()) << r.error().describe();
 }
 
@@ -122,7 +124,8 @@ TEST(KiteDef, BridleOffTheKiteIsNamed) {
 }
 
 TEST(KiteDef, NegativeMassIsNamed) {
-  const Error e = kiteError(kiteText(R"([{"center_m": [0, 0], "size_m": [1, 1]}])", R"(, "areal_density_kg_m2": -0.2)"));
+  const Error e =
+      kiteError(kiteText(R"([{"center_m": [0, 0], "size_m": [1, 1]}])", R"(, "areal_density_kg_m2": -0.2)"));
   EXPECT_EQ(e.field, "areal_density_kg_m2");
   const Error t = kiteError(kiteText(R"([{"center_m": [0, 0], "size_m": [1, 1]}])",
                                      R"(, "tails": [{"attach_m": [0, -0.5], "mass_kg": -1}])"));
@@ -130,13 +133,15 @@ TEST(KiteDef, NegativeMassIsNamed) {
 }
 
 TEST(KiteDef, UnknownCoefficientModelIsNamed) {
-  const Error e = kiteError(kiteText(R"([{"center_m": [0, 0], "size_m": [1, 1]}])", R"(, "coefficient_model": "wang")"));
+  const Error e =
+      kiteError(kiteText(R"([{"center_m": [0, 0], "size_m": [1, 1]}])", R"(, "coefficient_model": "wang")"));
   EXPECT_EQ(e.field, "coefficient_model");
   EXPECT_NE(e.message.find("\"bounded\""), std::string::npos);
 }
 
 TEST(KiteDef, TailOffTheKiteAndMismatchedSetsAreNamed) {
-  Error e = kiteError(kiteText(R"([{"center_m": [0, 0], "size_m": [1, 1]}])", R"(, "tails": [{"attach_m": [0, -0.6]}])"));
+  Error e =
+      kiteError(kiteText(R"([{"center_m": [0, 0], "size_m": [1, 1]}])", R"(, "tails": [{"attach_m": [0, -0.6]}])"));
   EXPECT_EQ(e.field, "tails[0].attach_m");
   e = kiteError(kiteText(R"([{"center_m": [0, 0], "size_m": [1, 1]}])",
                          R"(, "roll_set": [{"center_m": [0, 0], "size_m": [1, 0.5]}])"));
@@ -155,8 +160,8 @@ TEST(KiteDef, ModelOverrideReplacesTheFilesModel) {
   ASSERT_TRUE(paper.ok() && own.ok());
   EXPECT_EQ(paper->model(), CoefficientModel::Paper);
   EXPECT_EQ(own->model(), CoefficientModel::Bounded);
-  EXPECT_GT(paper->coefficientsAt(kPi / 2.0).cd, 2.0);   // 2·CD(45°) ≈ 2.38
-  EXPECT_LT(own->coefficientsAt(kPi / 2.0).cd, 1.3);     // ≈ 1.17
+  EXPECT_GT(paper->coefficientsAt(kPi / 2.0).cd, 2.0);  // 2·CD(45°) ≈ 2.38
+  EXPECT_LT(own->coefficientsAt(kPi / 2.0).cd, 1.3);    // ≈ 1.17
 }
 
 }  // namespace

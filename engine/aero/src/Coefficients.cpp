@@ -153,7 +153,8 @@ NormalTangential boundedLow(const CoefficientTables& t, double aspectRatio, doub
   }
   const LiftDragTable& ref = aspectRatio < lo ? t.lowAr : t.highAr;
   const double s = bounded::stallAngleRad(ref.aspectRatio) / bounded::stallAngleRad(aspectRatio);
-  const double k = std::min(1.0, bounded::liftSlopePerRad(aspectRatio) / (bounded::liftSlopePerRad(ref.aspectRatio) * s));
+  const double k =
+      std::min(1.0, bounded::liftSlopePerRad(aspectRatio) / (bounded::liftSlopePerRad(ref.aspectRatio) * s));
   // Stretch CL and the tangential part (not CN), so that the lift peak lands exactly
   // on the stall angle; CN then follows from CL = CN cos α − CT sin α (α ≤ 45° here).
   const double beta = std::min(s * alphaRad, kPi / 2.0);
@@ -186,8 +187,8 @@ namespace bounded {
 
 double stallAngleRad(double aspectRatio) {
   // Torres & Mueller (2004), AIAA J. 42(5): flat-plate stall angle (deg) against AR.
-  static constexpr std::array<std::pair<double, double>, 7> kPoints{{
-      {0.5, 44.0}, {0.75, 37.0}, {1.0, 34.0}, {1.25, 22.0}, {1.5, 20.0}, {2.0, 18.0}, {3.0, 18.0}}};
+  static constexpr std::array<std::pair<double, double>, 7> kPoints{
+      {{0.5, 44.0}, {0.75, 37.0}, {1.0, 34.0}, {1.25, 22.0}, {1.5, 20.0}, {2.0, 18.0}, {3.0, 18.0}}};
   if (aspectRatio <= kPoints.front().first) return degToRad(kPoints.front().second);
   for (std::size_t i = 1; i < kPoints.size(); ++i) {
     if (aspectRatio <= kPoints[i].first) {

@@ -52,7 +52,8 @@ Result<Table> read(const std::filesystem::path& path, const std::vector<std::str
       if (cells != expected) {
         std::string want;
         for (const auto& c : expected) want += (want.empty() ? "" : ",") + c;
-        return makeError(table.file, "line " + std::to_string(lineNo), "expected the header \"" + want + "\", got \"" + line + "\"");
+        return makeError(table.file, "line " + std::to_string(lineNo),
+                         "expected the header \"" + want + "\", got \"" + line + "\"");
       }
       table.columns = cells;
       table.values.assign(cells.size(), {});
@@ -96,8 +97,9 @@ Status checkUniformAxis(const Table& table, std::size_t column, double first, do
     const double d = a[i] - a[i - 1];
     // Strictly increasing first (the clearer message), then even spacing (no gaps).
     if (!(d > 0.0)) {
-      return makeError(table.file, lineLabel(table.lineOfRow[i], name),
-                       "values must increase strictly (" + std::to_string(a[i]) + " after " + std::to_string(a[i - 1]) + ")");
+      return makeError(
+          table.file, lineLabel(table.lineOfRow[i], name),
+          "values must increase strictly (" + std::to_string(a[i]) + " after " + std::to_string(a[i - 1]) + ")");
     }
     if (std::abs(d - step) > tol * std::max(1.0, std::abs(step))) {
       return makeError(table.file, lineLabel(table.lineOfRow[i], name),

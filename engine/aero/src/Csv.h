@@ -12,10 +12,10 @@
 namespace tako::aero::csv {
 
 struct Table {
-  std::string file;                          // the path, for error messages
-  std::vector<std::string> columns;          // header names, in file order
-  std::vector<std::vector<double>> values;   // values[column][row]
-  std::vector<int> lineOfRow;                // 1-based file line of each row
+  std::string file;                         // the path, for error messages
+  std::vector<std::string> columns;         // header names, in file order
+  std::vector<std::vector<double>> values;  // values[column][row]
+  std::vector<int> lineOfRow;               // 1-based file line of each row
 };
 
 // Reads `path`, requiring exactly the columns `expected` (in that order).

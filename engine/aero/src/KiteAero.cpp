@@ -47,7 +47,7 @@ Result<KiteAero> KiteAero::create(const KiteDef& def, const CoefficientTables& t
   const bool twoSets = !def.rollSet.empty();
   auto addSet = [&](const std::vector<RectangleDef>& set, ElementSet which) {
     const double fw = twoSets ? 0.5 : 1.0;
-    const Vec3 mw = which == ElementSet::Pitch ? Vec3(1.0, 0.0, 0.5)
+    const Vec3 mw = which == ElementSet::Pitch  ? Vec3(1.0, 0.0, 0.5)
                     : which == ElementSet::Roll ? Vec3(0.0, 1.0, 0.5)
                                                 : Vec3(1.0, 1.0, 1.0);
     for (const auto& r : set) {
@@ -57,8 +57,15 @@ Result<KiteAero> KiteAero::create(const KiteDef& def, const CoefficientTables& t
         for (std::int64_t ix = 0; ix < r.cellsX; ++ix) {
           const Vec3 file(r.centerM.x() - 0.5 * r.sizeM.x() + (static_cast<double>(ix) + 0.5) * cw,
                           r.centerM.y() - 0.5 * r.sizeM.y() + (static_cast<double>(iy) + 0.5) * ch, 0.0);
-          Element e{fileToBody(k.m_mass, file), cw * ch, 0.5 * r.sizeM.y(), 0.5 * r.sizeM.x(), r.sizeM.y(), r.sizeM.x(),
-                    fw, mw, which};
+          Element e{fileToBody(k.m_mass, file),
+                    cw * ch,
+                    0.5 * r.sizeM.y(),
+                    0.5 * r.sizeM.x(),
+                    r.sizeM.y(),
+                    r.sizeM.x(),
+                    fw,
+                    mw,
+                    which};
           k.m_elements.push_back(e);
           k.m_points.push_back(e.centreBodyM);
         }

@@ -140,7 +140,8 @@ void parseKiteDef(json::Object& o, KiteDef& def) {
     if (f->optInteger("bow_spar", def.frame.bowSpar, -1, 1000)) {
       const auto n = static_cast<std::int64_t>(def.frame.spars.size());
       if (def.frame.bowSpar >= n) {
-        f->fail("bow_spar", "expected −1 or a spar index below " + std::to_string(n) + ", got " + std::to_string(def.frame.bowSpar));
+        f->fail("bow_spar", "expected −1 or a spar index below " + std::to_string(n) + ", got " +
+                                std::to_string(def.frame.bowSpar));
       } else if (def.frame.bowSpar >= 0) {
         // Eq. 6 bends a spar across the span about the y axis; a tilted spar is another model.
         const SparDef& s = def.frame.spars[static_cast<std::size_t>(def.frame.bowSpar)];

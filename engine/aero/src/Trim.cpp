@@ -61,17 +61,20 @@ Result<TrimResult> findTrim(const KiteAero& kite, const TrimConditions& c) {
       t.lineElevationRad = std::atan2(pull.y(), pull.x());
       const double h = degToRad(0.05);
       t.pitchStiffnessNmPerRad =
-          (pitchMomentAboutBridleNm(kite, t.alphaRad + h, c) - pitchMomentAboutBridleNm(kite, t.alphaRad - h, c)) / (2.0 * h);
+          (pitchMomentAboutBridleNm(kite, t.alphaRad + h, c) - pitchMomentAboutBridleNm(kite, t.alphaRad - h, c)) /
+          (2.0 * h);
       if (pull.y() <= 0.0 || pull.x() <= 0.0) {
-        return makeError("", "trim", "at the trim angle the kite's net force does not hold the line taut from below "
-                                     "(too little lift for its weight)");
+        return makeError("", "trim",
+                         "at the trim angle the kite's net force does not hold the line taut from below "
+                         "(too little lift for its weight)");
       }
       return t;
     }
     a0 = a1;
     m0 = m1;
   }
-  return makeError("", "trim", "no stable trim: the pitch moment about the bridle never turns from raising to lowering α");
+  return makeError("", "trim",
+                   "no stable trim: the pitch moment about the bridle never turns from raising to lowering α");
 }
 
 }  // namespace tako::aero

@@ -25,10 +25,10 @@ const char* coefficientModelName(CoefficientModel model);
 
 /// One lift/drag table at a single aspect ratio, uniform steps in α.
 struct LiftDragTable {
-  double aspectRatio = 0.0;        ///< b/c of the plate the table was measured on
-  std::vector<double> alphaRad;    ///< angle of attack (rad), strictly increasing, uniform step
-  std::vector<double> cl;          ///< lift coefficient (–)
-  std::vector<double> cd;          ///< drag coefficient (–)
+  double aspectRatio = 0.0;      ///< b/c of the plate the table was measured on
+  std::vector<double> alphaRad;  ///< angle of attack (rad), strictly increasing, uniform step
+  std::vector<double> cl;        ///< lift coefficient (–)
+  std::vector<double> cd;        ///< drag coefficient (–)
 };
 
 /// The working-point table r(α): distance from the leading edge divided by the chord.
@@ -39,8 +39,8 @@ struct WorkingPointTable {
 
 /// Every table the models need.
 struct CoefficientTables {
-  LiftDragTable lowAr;         ///< the AR 0.68 table
-  LiftDragTable highAr;        ///< the AR 1.48 table
+  LiftDragTable lowAr;   ///< the AR 0.68 table
+  LiftDragTable highAr;  ///< the AR 1.48 table
   WorkingPointTable workingPoint;
 };
 

@@ -14,17 +14,17 @@ namespace tako::aero {
 
 /// The steady conditions of a trim.
 struct TrimConditions {
-  double windSpeedMps = 6.0;      ///< wind along world +X (m/s)
-  double airDensityKgM3 = 1.21;   ///< (kg/m³), the original's value
-  double gravityMps2 = 9.8;       ///< (m/s²), along world −Y
-  double areaFactor = 1.0;        ///< S / S_init (–)
+  double windSpeedMps = 6.0;     ///< wind along world +X (m/s)
+  double airDensityKgM3 = 1.21;  ///< (kg/m³), the original's value
+  double gravityMps2 = 9.8;      ///< (m/s²), along world −Y
+  double areaFactor = 1.0;       ///< S / S_init (–)
 };
 
 /// A trimmed kite.
 struct TrimResult {
-  double alphaRad = 0.0;           ///< angle of attack at trim (rad)
-  double tensionN = 0.0;           ///< line tension at the bridle (N)
-  double lineElevationRad = 0.0;   ///< the line's angle above the horizontal, hand to kite (rad)
+  double alphaRad = 0.0;                ///< angle of attack at trim (rad)
+  double tensionN = 0.0;                ///< line tension at the bridle (N)
+  double lineElevationRad = 0.0;        ///< the line's angle above the horizontal, hand to kite (rad)
   Vec3 aeroForceWorldN = Vec3::Zero();  ///< the aerodynamic force at trim (N, world)
   double pitchStiffnessNmPerRad = 0.0;  ///< d(pitch moment)/dα at trim (N·m/rad); < 0 is stable
 };
