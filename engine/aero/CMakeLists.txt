@@ -9,4 +9,5 @@ tako_add_module(aero
     src/KiteAero.cpp
     src/FrameDeflection.cpp
     src/Trim.cpp
+    src/AeroDebugDraw.cpp
   MODULES core)

@@ -1,5 +1,6 @@
 #include "TestSupport.h"
 
+#include "tako/aero/AeroDebugDraw.h"
 #include "tako/aero/Trim.h"
 
 #include <cmath>
@@ -261,6 +262,34 @@ TEST(KiteAero, StillAirAndNonFiniteFreeOutput) {
     const AeroLoads a = k.evaluate(at(Quat::Identity()), 6.0 * Vec3::Unit(axis), kRho);
     EXPECT_TRUE(allFinite(a.forceWorldN) && allFinite(a.momentAboutCgWorldNm)) << axis;
   }
+}
+
+}  // namespace
+}  // namespace tako::aero
+
+namespace tako::aero {
+namespace {
+
+TEST(AeroDebugDraw, OneArrowPerElementAtItsWorkingPoint) {
+  const KiteAero k = test::kite("diamond");
+  KiteAeroState s;
+  s.cgPositionWorldM = Vec3(1, 10, 2);
+  s.orientationWorldFromBody = trimOrientation(degToRad(25.0));
+  std::vector<ElementDiagnostics> diag;
+  const std::vector<Vec3> winds(k.elementCount(), Vec3(6, 0, 0));
+  (void)k.evaluateWithDiagnostics(s, winds, 1.21, diag);
+  DebugDrawQueue q;
+  drawAeroDiagnostics(diag, s, q, {0.1, 0.05});
+  q.publish();
+  const DebugFrame f = q.published();
+  ASSERT_EQ(f.arrows.size(), 2 * k.elementCount());
+  ASSERT_EQ(f.labels.size(), k.elementCount());
+  EXPECT_EQ(f.arrows[0].channel, "aero.forces");
+  EXPECT_NEAR((f.arrows[0].origin - diag[0].workingPointWorldM).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((f.arrows[0].vector - 0.1 * diag[0].forceWorldN).norm(), 0.0, 1e-12);
+  EXPECT_EQ(f.arrows[1].channel, "aero.airflow");
+  EXPECT_NEAR((f.arrows[1].vector - Vec3(0.3, 0, 0)).norm(), 0.0, 1e-12);  // still kite: U = wind
+  EXPECT_EQ(f.labels[0].text, "25.0°");
 }
 
 }  // namespace
