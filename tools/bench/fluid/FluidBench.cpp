@@ -5,10 +5,14 @@
 #include "StamReference.h"
 #include "tako/core/Rng.h"
 #include "tako/fluid/EnvironmentDef.h"
+#include "tako/fluid/Gusts.h"
 #include "tako/fluid/WindField.h"
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -55,18 +59,45 @@ void BM_WindStepHill(benchmark::State& state) { windStep(state, "hill"); }
 
 void BM_StamReference(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  // Same box as flat-field's default (2·(30 + 1) m), same 6 m/s, the original's viscosity 0.0007.
-  bench::StamReference stam(n, 62.0, 6.0, 0.0007);
-  for (int i = 0; i < 100; ++i) stam.step(kDtS);
+  // flat-field's wind (6 m/s, z0 0.03 m, the same gusts from the same seed) in a cube
+  // as wide as its box (2·(30 + 1) m), with the original simulator's viscosity 0.0007.
+  const auto def = loadDef("flat-field", n);
+  bench::StamReference stam(n, 62.0, 0.0007, def.wind.referenceHeightM, def.wind.roughnessLengthM);
+  fluid::GustModel gusts(def.wind, Rng(7));
+  const auto drive = [&] {
+    gusts.step(kDtS);
+    const Vec3 d = fluid::windDirection(def.wind.directionDeg), cross(-d.z(), 0.0, d.x());
+    const Vec3 v = def.wind.speedMps * (gusts.speedFactor() * d + gusts.crossFraction() * cross + gusts.verticalFraction() * worldUp());
+    stam.setInflow(v.x(), v.y(), v.z());
+  };
+  for (int i = 0; i < 100; ++i) {
+    drive();
+    stam.step(kDtS);
+  }
   for (auto _ : state) {
+    drive();
     stam.step(kDtS);
     benchmark::DoNotOptimize(stam);
   }
-  bench::StamReference::Residual r;
-  stam.step(kDtS, &r);
-  state.counters["rel_residual"] = r.beforeRms > 0.0 ? r.afterRms / r.beforeRms : 0.0;
-  state.counters["div_before_rms"] = r.beforeRms;
-  state.counters["div_after_rms"] = r.afterRms;
+  // Residuals over 50 further steps (outside the timed loop): the worst relative one.
+  double worst = 0.0;
+  for (int i = 0; i < 50; ++i) {
+    bench::StamReference::Residual r;
+    drive();
+    stam.step(kDtS, &r);
+    if (r.beforeRms > 0.0) worst = std::max(worst, r.afterRms / r.beforeRms);
+  }
+  state.counters["worst_rel_residual"] = worst;
+  // What the same step needs to reach our 1e-3: the residual after many more sweeps,
+  // from copies of the same state (not timed).
+  for (int sweeps : {200, 2000}) {
+    bench::StamReference copy = stam;
+    copy.setProjectionSweeps(sweeps);
+    bench::StamReference::Residual r;
+    drive();
+    copy.step(kDtS, &r);
+    state.counters["rel_residual_" + std::to_string(sweeps) + "_sweeps"] = r.beforeRms > 0.0 ? r.afterRms / r.beforeRms : 0.0;
+  }
 }
 
 }  // namespace

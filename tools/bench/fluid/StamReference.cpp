@@ -9,11 +9,21 @@ namespace {
 constexpr int kGaussSeidelIterations = 20;  // as in Stam's solver.c
 }
 
-StamReference::StamReference(int n, double sizeM, double inflowMps, double viscosityM2ps)
-    : m_n(n), m_hM(sizeM / n), m_inflowMps(inflowMps), m_viscosity(viscosityM2ps) {
+StamReference::StamReference(int n, double sizeM, double viscosityM2ps, double referenceHeightM, double roughnessM)
+    : m_n(n), m_hM(sizeM / n), m_viscosity(viscosityM2ps) {
   const std::size_t size = static_cast<std::size_t>((n + 2) * (n + 2) * (n + 2));
   for (auto* f : {&m_u, &m_v, &m_w, &m_u0, &m_v0, &m_w0}) f->assign(size, 0.0);
-  for (auto& x : m_u) x = inflowMps;
+  m_profile.assign(static_cast<std::size_t>(n + 2), 0.0);
+  for (int j = 1; j <= n; ++j) {
+    const double h = (j - 0.5) * m_hM;
+    m_profile[static_cast<std::size_t>(j)] = std::log((h + roughnessM) / roughnessM) / std::log((referenceHeightM + roughnessM) / roughnessM);
+  }
+}
+
+void StamReference::setInflow(double uxMps, double uyMps, double uzMps) {
+  m_inflow[0] = uxMps;
+  m_inflow[1] = uyMps;
+  m_inflow[2] = uzMps;
 }
 
 void StamReference::setBoundary(int b, std::vector<double>& x) const {
@@ -21,7 +31,7 @@ void StamReference::setBoundary(int b, std::vector<double>& x) const {
   // Stam's set_bnd, with the wind's inflow at x = 0 and an open outflow at x = N + 1.
   for (int j = 1; j <= n; ++j)
     for (int k = 1; k <= n; ++k) {
-      x[at(0, j, k)] = b == 1 ? m_inflowMps : 0.0;
+      x[at(0, j, k)] = b >= 1 ? m_inflow[b - 1] * m_profile[static_cast<std::size_t>(j)] : x[at(1, j, k)];
       x[at(n + 1, j, k)] = x[at(n, j, k)];
     }
   for (int i = 0; i <= n + 1; ++i)
@@ -36,10 +46,10 @@ void StamReference::setBoundary(int b, std::vector<double>& x) const {
     }
 }
 
-void StamReference::linSolve(int b, std::vector<double>& x, const std::vector<double>& x0, double a, double c) const {
+void StamReference::linSolve(int b, std::vector<double>& x, const std::vector<double>& x0, double a, double c, int sweeps) const {
   const int n = m_n;
   const std::size_t sy = static_cast<std::size_t>(n + 2), sz = sy * sy;
-  for (int it = 0; it < kGaussSeidelIterations; ++it) {
+  for (int it = 0; it < sweeps; ++it) {
     for (int k = 1; k <= n; ++k)
       for (int j = 1; j <= n; ++j)
         for (int i = 1; i <= n; ++i) {
@@ -52,7 +62,7 @@ void StamReference::linSolve(int b, std::vector<double>& x, const std::vector<do
 
 void StamReference::diffuse(int b, std::vector<double>& x, const std::vector<double>& x0, double dtS) const {
   const double a = dtS * m_viscosity / (m_hM * m_hM);
-  linSolve(b, x, x0, a, 1.0 + 6.0 * a);
+  linSolve(b, x, x0, a, 1.0 + 6.0 * a, kGaussSeidelIterations);
 }
 
 void StamReference::advect(int b, std::vector<double>& d, const std::vector<double>& d0, const std::vector<double>& u,
@@ -90,7 +100,7 @@ void StamReference::project(std::vector<double>& p, std::vector<double>& div) {
       }
   setBoundary(0, div);
   setBoundary(0, p);
-  linSolve(0, p, div, 1.0, 6.0);
+  linSolve(0, p, div, 1.0, 6.0, m_projectionSweeps);
   for (int k = 1; k <= n; ++k)
     for (int j = 1; j <= n; ++j)
       for (int i = 1; i <= n; ++i) {

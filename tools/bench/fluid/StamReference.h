@@ -15,8 +15,11 @@ namespace tako::bench {
 
 class StamReference {
  public:
-  /// n cells per side of a cube of side sizeM (m), uniform inflow inflowMps along +X.
-  StamReference(int n, double sizeM, double inflowMps, double viscosityM2ps);
+  /// n cells per side of a cube of side sizeM (m); the inflow at x = 0 follows a log
+  /// law (reference height and roughness in m) scaled by setInflow().
+  StamReference(int n, double sizeM, double viscosityM2ps, double referenceHeightM, double roughnessM);
+  /// The inflow velocity (m/s, world X, Y, Z) at the reference height for the next steps.
+  void setInflow(double uxMps, double uyMps, double uzMps);
   struct Residual {
     double beforeRms = 0.0;  ///< RMS central-difference divergence (1/s) before the final projection
     double afterRms = 0.0;   ///< … and after it
@@ -24,11 +27,14 @@ class StamReference {
   /// One velocity step (Stam's vel_step); fills `residual` when given (not timed).
   void step(double dtS, Residual* residual = nullptr);
   double checksum() const;
+  /// Gauss–Seidel sweeps of the projections (Stam's 20 by default); for measuring
+  /// what his method needs to reach a given residual.
+  void setProjectionSweeps(int sweeps) { m_projectionSweeps = sweeps; }
 
  private:
   std::size_t at(int i, int j, int k) const { return static_cast<std::size_t>(i + (m_n + 2) * (j + (m_n + 2) * k)); }
   void setBoundary(int b, std::vector<double>& x) const;
-  void linSolve(int b, std::vector<double>& x, const std::vector<double>& x0, double a, double c) const;
+  void linSolve(int b, std::vector<double>& x, const std::vector<double>& x0, double a, double c, int sweeps) const;
   void diffuse(int b, std::vector<double>& x, const std::vector<double>& x0, double dtS) const;
   void advect(int b, std::vector<double>& d, const std::vector<double>& d0, const std::vector<double>& u,
               const std::vector<double>& v, const std::vector<double>& w, double dtS) const;
@@ -36,7 +42,10 @@ class StamReference {
   double divergenceRms() const;
 
   int m_n;
-  double m_hM, m_inflowMps, m_viscosity;
+  int m_projectionSweeps = 20;
+  double m_hM, m_viscosity;
+  double m_inflow[3] = {0.0, 0.0, 0.0};
+  std::vector<double> m_profile;  // log-law factor per row j
   std::vector<double> m_u, m_v, m_w, m_u0, m_v0, m_w0;
 };
 

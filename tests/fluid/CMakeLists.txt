@@ -1,0 +1,3 @@
+tako_add_test(fluid
+  SOURCES EnvironmentDefTest.cpp WindFieldTest.cpp GustsTest.cpp
+  LIBS tako::fluid)
