@@ -1,0 +1,3 @@
+tako_add_test(assets
+  SOURCES EnvironmentLoaderTest.cpp
+  LIBS tako::assets)
