@@ -30,16 +30,19 @@ TEST(WindField, ProjectionReachesItsToleranceAndReportsIt) {
   for (const char* name : {"flat-field", "hill"}) {
     const auto def = shippedDef(name);
     WindField wind = makeField(def);
+    int iterations = 0;
     for (int i = 0; i < 100; ++i) {
       wind.step(kDtS);
+      iterations += wind.stats().iterations;
       const SolverStats& s = wind.stats();
       ASSERT_GT(s.residualBeforeRms, 0.0) << name << " step " << i;  // gusts always disturb the field
       EXPECT_LE(s.relativeResidual(), def.solver.tolerance) << name << " step " << i;
       // The CG residual is by construction the divergence left (A φ = −∇·u*); measured
       // afresh it agrees to round-off (1e-9 relative, far above double precision's 1e-16 × iterations).
       EXPECT_NEAR(wind.divergenceRms(), s.residualAfterRms, 1e-9 * s.residualBeforeRms + 1e-15) << name;
-      EXPECT_GT(s.iterations, 0);
     }
+    // The warm start alone sometimes suffices, but not on every step.
+    EXPECT_GT(iterations, 50) << name;
   }
 }
 

@@ -75,20 +75,6 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
     if (prescribed[c].size() == masks[c]->size())
       for (std::size_t q = 0; q < prescribed[c].size(); ++q)
         if (prescribed[c][q] != 0) (*masks[c])[q] = 0.0;
-  // Why: where two inflow planes meet (a corner column) a cell could end with every
-  // face prescribed and no equation; its faces toward other fluid cells stay free.
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j)
-      for (int i = 0; i < m_nx; ++i) {
-        if (!fluidAt(i, j, k)) continue;
-        const std::array<std::size_t, 6> faces{g.uIndex(i, j, k), g.uIndex(i + 1, j, k), g.vIndex(i, j, k),
-                                               g.vIndex(i, j + 1, k), g.wIndex(i, j, k), g.wIndex(i, j, k + 1)};
-        bool any = false;
-        for (std::size_t f = 0; f < 6; ++f) any = any || (*masks[f / 2])[faces[f]] != 0.0;
-        if (any) continue;
-        for (std::size_t f = 0; f < 6; ++f) (*masks[f / 2])[faces[f]] = open[f / 2][faces[f]];
-      }
-
   // The 7-point operator A = −∇² (scaled pressure φ = p·dt/ρ, so u ← u − ∇φ):
   // A_cc = Σ open faces 1/h², A_cn = −1/h² for each fluid neighbour n.
   const double ix2 = 1.0 / (m_cellM.x() * m_cellM.x());
@@ -105,14 +91,18 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
       for (int i = 0; i < m_nx; ++i) {
         if (!fluidAt(i, j, k)) continue;
         const std::size_t c = padded(i, j, k);
-        ++m_fluidCount;
-        m_fluid[c] = 1.0;
         m_diag[c] = ix2 * (m_uGrad[g.uIndex(i, j, k)] + m_uGrad[g.uIndex(i + 1, j, k)]) +
                     iy2 * (m_vGrad[g.vIndex(i, j, k)] + m_vGrad[g.vIndex(i, j + 1, k)]) +
                     iz2 * (m_wGrad[g.wIndex(i, j, k)] + m_wGrad[g.wIndex(i, j, k + 1)]);
         if (i + 1 < m_nx) m_offX[c] = ix2 * m_uGrad[g.uIndex(i + 1, j, k)];
         if (j + 1 < m_ny) m_offY[c] = iy2 * m_vGrad[g.vIndex(i, j + 1, k)];
         if (k + 1 < m_nz) m_offZ[c] = iz2 * m_wGrad[g.wIndex(i, j, k + 1)];
+        // Why: a cell whose faces are all prescribed (the inflow plane, made
+        // divergence-free by its boundary condition) has no unknown pressure.
+        if (m_diag[c] > 0.0) {
+          m_fluid[c] = 1.0;
+          ++m_fluidCount;
+        }
       }
 
   // MIC(0) factor (Bridson 2015, Fig. 5.7), in natural order; ghost cells stay 0.

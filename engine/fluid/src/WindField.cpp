@@ -190,6 +190,7 @@ void WindField::classifySides() {
   // Why: the inflow plane's faces are re-set every step, so they are boundary
   // conditions, not unknowns: the projection must not move them (if it did, the
   // next overwrite would undo its correction and re-create that divergence).
+  buildInnerFaces();
   std::array<std::vector<std::uint8_t>, 3> prescribed{std::vector<std::uint8_t>(m_vel.u.size(), 0),
                                                       std::vector<std::uint8_t>(m_vel.v.size(), 0),
                                                       std::vector<std::uint8_t>(m_vel.w.size(), 0)};
@@ -198,21 +199,61 @@ void WindField::classifySides() {
     for (std::size_t c = 0; c < 3; ++c)
       for (const InflowFace& face : m_inflow[s][c]) prescribed[c][face.index] = 1;
   }
+  for (const InnerFace& f : m_innerFaces) prescribed[f.axis][f.inner] = 1;
   m_pressure->configure(m_vel, m_solid, m_outflow, prescribed);
   // The inflow basis: the face values a unit inflow component puts on the domain.
   std::array<MacVelocity, 3> basis{m_vel, m_vel, m_vel};
   for (std::size_t c = 0; c < 3; ++c) {
-    std::array<std::vector<double>*, 3> comps{&basis[c].u, &basis[c].v, &basis[c].w};
-    for (auto* f : comps) std::fill(f->begin(), f->end(), 0.0);
-    for (std::size_t s = 0; s < 6; ++s) {
-      if (m_outflow[s]) continue;
-      for (const InflowFace& face : m_inflow[s][c]) (*comps[c])[face.index] = face.factor;
-    }
-    for (std::size_t n = 0; n < basis[c].u.size(); ++n) basis[c].u[n] *= m_uKeep[n];
-    for (std::size_t n = 0; n < basis[c].v.size(); ++n) basis[c].v[n] *= m_vKeep[n];
-    for (std::size_t n = 0; n < basis[c].w.size(); ++n) basis[c].w[n] *= m_wKeep[n];
+    for (auto* f : {&basis[c].u, &basis[c].v, &basis[c].w}) std::fill(f->begin(), f->end(), 0.0);
+    Vec3 unit = Vec3::Zero();
+    unit[static_cast<Eigen::Index>(c)] = 1.0;
+    imposeInflow(basis[c], unit);
   }
   m_pressure->setInflowBasis(basis);
+}
+
+void WindField::buildInnerFaces() {
+  // One inner face per cell of each inflow plane: ±X planes first, then ±Z planes
+  // skipping the corner cells the ±X planes already closed.
+  m_innerFaces.clear();
+  const int nx = m_vel.nx, ny = m_vel.ny, nz = m_vel.nz;
+  const auto isIn = [&](Side s) { return !m_outflow[static_cast<std::size_t>(s)]; };
+  const auto u = [&](int i, int j, int k) { return static_cast<std::uint32_t>(m_vel.uIndex(i, j, k)); };
+  const auto v = [&](int i, int j, int k) { return static_cast<std::uint32_t>(m_vel.vIndex(i, j, k)); };
+  const auto w = [&](int i, int j, int k) { return static_cast<std::uint32_t>(m_vel.wIndex(i, j, k)); };
+  for (int sideX = 0; sideX < 2; ++sideX) {
+    if (!isIn(sideX == 0 ? Side::MinX : Side::MaxX)) continue;
+    const int i = sideX == 0 ? 0 : nx - 1;
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j) {
+        InnerFace f;
+        f.axis = 0;
+        f.inner = sideX == 0 ? u(1, j, k) : u(nx - 1, j, k);
+        f.outer = sideX == 0 ? u(0, j, k) : u(nx, j, k);
+        f.sign = sideX == 0 ? 1.0 : -1.0;
+        f.tangentAxis = {1, 2};
+        f.tangent = {v(i, j, k), v(i, j + 1, k), w(i, j, k), w(i, j, k + 1)};
+        f.keep = m_uKeep[f.inner];
+        m_innerFaces.push_back(f);
+      }
+  }
+  for (int sideZ = 0; sideZ < 2; ++sideZ) {
+    if (!isIn(sideZ == 0 ? Side::MinZ : Side::MaxZ)) continue;
+    const int k = sideZ == 0 ? 0 : nz - 1;
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        if ((i == 0 && isIn(Side::MinX)) || (i == nx - 1 && isIn(Side::MaxX))) continue;
+        InnerFace f;
+        f.axis = 2;
+        f.inner = sideZ == 0 ? w(i, j, 1) : w(i, j, nz - 1);
+        f.outer = sideZ == 0 ? w(i, j, 0) : w(i, j, nz);
+        f.sign = sideZ == 0 ? 1.0 : -1.0;
+        f.tangentAxis = {0, 1};
+        f.tangent = {u(i, j, k), u(i + 1, j, k), v(i, j, k), v(i, j + 1, k)};
+        f.keep = m_wKeep[f.inner];
+        m_innerFaces.push_back(f);
+      }
+  }
 }
 
 void WindField::setWind(double speedMps, double directionDeg) {
@@ -387,22 +428,37 @@ void WindField::diffuse(double dtS) {
 void WindField::applyBoundaries() {
   const Vec3 d = windDirection(m_directionDeg);
   const Vec3 cross(-d.z(), 0.0, d.x());
-  const Vec3 inflow = m_speedMps * (m_gusts.speedFactor() * d + m_gusts.crossFraction() * cross +
-                                    m_gusts.verticalFraction() * worldUp());
-  m_inflowMps = inflow;
-  std::array<std::vector<double>*, 3> comps{&m_vel.u, &m_vel.v, &m_vel.w};
+  m_inflowMps = m_speedMps * (m_gusts.speedFactor() * d + m_gusts.crossFraction() * cross +
+                              m_gusts.verticalFraction() * worldUp());
+  imposeInflow(m_vel, m_inflowMps);
+}
+
+void WindField::imposeInflow(MacVelocity& field, const Vec3& inflowMps) const {
+  std::array<std::vector<double>*, 3> comps{&field.u, &field.v, &field.w};
   for (std::size_t s = 0; s < 6; ++s) {
     if (m_outflow[s]) continue;
     for (std::size_t axis = 0; axis < 3; ++axis) {
       double* f = comps[axis]->data();
-      const double value = inflow[static_cast<Eigen::Index>(axis)];
+      const double value = inflowMps[static_cast<Eigen::Index>(axis)];
       for (const InflowFace& face : m_inflow[s][axis]) f[face.index] = face.factor * value;
     }
   }
   // Terrain faces and the ground/lid carry no normal flow (multiplying keeps it branch-free).
-  for (std::size_t n = 0; n < m_vel.u.size(); ++n) m_vel.u[n] *= m_uKeep[n];
-  for (std::size_t n = 0; n < m_vel.v.size(); ++n) m_vel.v[n] *= m_vKeep[n];
-  for (std::size_t n = 0; n < m_vel.w.size(); ++n) m_vel.w[n] *= m_wKeep[n];
+  for (std::size_t n = 0; n < field.u.size(); ++n) field.u[n] *= m_uKeep[n];
+  for (std::size_t n = 0; n < field.v.size(); ++n) field.v[n] *= m_vKeep[n];
+  for (std::size_t n = 0; n < field.w.size(); ++n) field.w[n] *= m_wKeep[n];
+  // Why: each cell of the inflow plane gets the inner normal face that makes it
+  // divergence-free, so the plane is a complete, consistent boundary: the pressure
+  // problem starts behind it and no step leaves divergence in it for CG to chase.
+  const std::array<const double*, 3> h{&field.cellM.x(), &field.cellM.y(), &field.cellM.z()};
+  for (const InnerFace& f : m_innerFaces) {
+    const std::vector<double>& a = *comps[f.tangentAxis[0]];
+    const std::vector<double>& b = *comps[f.tangentAxis[1]];
+    const double tangential = (a[f.tangent[1]] - a[f.tangent[0]]) / *h[f.tangentAxis[0]] +
+                              (b[f.tangent[3]] - b[f.tangent[2]]) / *h[f.tangentAxis[1]];
+    std::vector<double>& n = *comps[f.axis];
+    n[f.inner] = (n[f.outer] - f.sign * *h[f.axis] * tangential) * f.keep;
+  }
 }
 
 void WindField::step(double dtS) {

@@ -97,7 +97,17 @@ class WindField {
     std::uint32_t index;  // into the component's array
     double factor;        // log-law factor at the face
   };
+  struct InnerFace {
+    std::uint32_t inner = 0, outer = 0;        // the plane's inner and outer normal faces
+    std::array<std::uint32_t, 4> tangent{};    // the cell's tangential faces: (a0, a1) on tangentAxis[0], (b0, b1) on [1]
+    std::array<std::uint8_t, 2> tangentAxis{};
+    std::uint8_t axis = 0;                     // the plane's normal axis
+    double sign = 1.0;                         // +1 on a min side, −1 on a max side
+    double keep = 1.0;                         // 0 when the inner face touches terrain
+  };
   void buildGeometry();
+  void buildInnerFaces();
+  void imposeInflow(MacVelocity& field, const Vec3& inflowMps) const;
   void classifySides();
   void advect(double dtS);
   void advectNear(double dtS);
@@ -112,6 +122,7 @@ class WindField {
   std::vector<double> m_uKeep, m_vKeep, m_wKeep;
   // Faces forced to the inflow, per side (−X, +X, −Z, +Z order as Side) and component.
   std::array<std::array<std::vector<InflowFace>, 3>, 6> m_inflow;
+  std::vector<InnerFace> m_innerFaces;
   std::array<bool, 6> m_outflow{};
   std::unique_ptr<PressureSolver> m_pressure;
   GustModel m_gusts;
