@@ -147,9 +147,14 @@ void PressureSolver::buildCoarse() {
   // pressure that varies across the whole domain, as an inflow change needs) slowly;
   // a coarse space of piecewise-constant aggregates handles exactly those (an
   // additive two-level Schwarz preconditioner; Toselli & Widlund 2005, ch. 2).
-  m_bx = std::max(1, m_nx / 4);
-  m_by = std::max(1, m_ny / 4);
-  m_bz = std::max(1, m_nz / 4);
+  // Aggregates per axis: as many as keep the dense coarse solve (≈ nc² operations)
+  // near a tenth of a fine iteration (≈ 15 operations per cell): nc ≈ √(1.4·N),
+  // capped at 10³ so the factor stays a few megabytes. 16³ → 4³, 64³ → 8³, 128³ → 10³.
+  const double cells = static_cast<double>(m_nx) * m_ny * m_nz;
+  const int perAxis = std::clamp(static_cast<int>(std::lround(std::cbrt(std::sqrt(1.4 * cells)))), 1, 10);
+  m_bx = std::max(1, (m_nx + perAxis - 1) / perAxis);
+  m_by = std::max(1, (m_ny + perAxis - 1) / perAxis);
+  m_bz = std::max(1, (m_nz + perAxis - 1) / perAxis);
   m_cx = (m_nx + m_bx - 1) / m_bx;
   m_cy = (m_ny + m_by - 1) / m_by;
   m_cz = (m_nz + m_bz - 1) / m_bz;
@@ -185,10 +190,15 @@ void PressureSolver::buildCoarse() {
   for (int r = 0; r < nc; ++r)
     for (int q = 0; q <= r; ++q) {
       double sum = ac[static_cast<std::size_t>(r * nc + q)];
-      for (int t = 0; t < q; ++t) sum -= m_coarseL[static_cast<std::size_t>(r * nc + t)] * m_coarseL[static_cast<std::size_t>(q * nc + t)];
+      const double* lr = m_coarseL.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(nc);
+      const double* lq = m_coarseL.data() + static_cast<std::size_t>(q) * static_cast<std::size_t>(nc);
+      for (int t = 0; t < q; ++t) sum -= lr[t] * lq[t];
       if (r == q) m_coarseL[static_cast<std::size_t>(r * nc + r)] = std::sqrt(std::max(sum, 1e-300));
       else m_coarseL[static_cast<std::size_t>(r * nc + q)] = sum / m_coarseL[static_cast<std::size_t>(q * nc + q)];
     }
+  m_coarseLt.assign(m_coarseL.size(), 0.0);
+  for (int r = 0; r < nc; ++r)
+    for (int q = 0; q <= r; ++q) m_coarseLt[static_cast<std::size_t>(q * nc + r)] = m_coarseL[static_cast<std::size_t>(r * nc + q)];
   m_coarseR.assign(static_cast<std::size_t>(nc) + 1, 0.0);
   m_coarseX.assign(static_cast<std::size_t>(nc) + 1, 0.0);
 }
@@ -276,12 +286,14 @@ void PressureSolver::applyPreconditioner(const std::vector<double>& r, std::vect
   for (std::size_t c = 0; c < r.size(); ++c) cr[agg[c]] += r[c];
   for (int a = 0; a < nc; ++a) {
     double sum = m_coarseR[static_cast<std::size_t>(a)];
-    for (int t = 0; t < a; ++t) sum -= m_coarseL[static_cast<std::size_t>(a * nc + t)] * m_coarseX[static_cast<std::size_t>(t)];
-    m_coarseX[static_cast<std::size_t>(a)] = sum / m_coarseL[static_cast<std::size_t>(a * nc + a)];
+    const double* row = m_coarseL.data() + static_cast<std::size_t>(a) * static_cast<std::size_t>(nc);
+    for (int t = 0; t < a; ++t) sum -= row[t] * m_coarseX[static_cast<std::size_t>(t)];
+    m_coarseX[static_cast<std::size_t>(a)] = sum / row[a];
   }
   for (int a = nc - 1; a >= 0; --a) {
     double sum = m_coarseX[static_cast<std::size_t>(a)];
-    for (int t = a + 1; t < nc; ++t) sum -= m_coarseL[static_cast<std::size_t>(t * nc + a)] * m_coarseX[static_cast<std::size_t>(t)];
+    const double* row = m_coarseLt.data() + static_cast<std::size_t>(a) * static_cast<std::size_t>(nc);
+    for (int t = a + 1; t < nc; ++t) sum -= row[t] * m_coarseX[static_cast<std::size_t>(t)];
     m_coarseX[static_cast<std::size_t>(a)] = sum / m_coarseL[static_cast<std::size_t>(a * nc + a)];
   }
   const double* cx = m_coarseX.data();

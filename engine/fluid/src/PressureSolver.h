@@ -64,11 +64,11 @@ class PressureSolver {
   std::vector<double> m_diag, m_offX, m_offY, m_offZ, m_fluid;
   std::vector<double> m_prec, m_mx, m_my, m_mz, m_chainForward, m_chainBackward;
   void buildCoarse();
-  // Two-level preconditioner: cells grouped into about 4 × 4 × 4 aggregates; the
+  // Two-level preconditioner: cells grouped into 4³ to 10³ aggregates; the
   // coarse operator Pᵀ A P (P piecewise constant on fluid cells) is factored densely.
   int m_bx = 1, m_by = 1, m_bz = 1, m_cx = 1, m_cy = 1, m_cz = 1;
   std::vector<int> m_aggregate;            // per padded cell, −1 for ghosts and solids
-  std::vector<double> m_coarseL;           // dense Cholesky factor (row-major, lower)
+  std::vector<double> m_coarseL, m_coarseLt; // dense Cholesky factor (row-major, lower) and its transpose
   std::vector<double> m_coarseR, m_coarseX;
   std::array<std::vector<double>, 3> m_basisPhi;
   std::vector<double> m_phi, m_rhs, m_r, m_z, m_s, m_t, m_q;

@@ -40,8 +40,10 @@ constexpr double kDtS = 0.01;  // the simulation's default wind step (DESIGN.md)
 void windStep(benchmark::State& state, const std::string& env) {
   const auto def = loadDef(env, static_cast<int>(state.range(0)));
   fluid::WindField wind(def, fluid::buildAnalyticTerrain(def), Rng(7));
-  // Settle past the start: 1 s of wind, so the warm-started solver is in its steady regime.
-  for (int i = 0; i < 100; ++i) wind.step(kDtS);
+  // Settle past the start (1 s of wind; 0.1 s on the big grids, whose steps are slow),
+  // so the warm-started solver is in its running regime.
+  const int settle = state.range(0) <= 32 ? 100 : 10;
+  for (int i = 0; i < settle; ++i) wind.step(kDtS);
   double iterations = 0.0, worstRelative = 0.0, steps = 0.0;
   for (auto _ : state) {
     wind.step(kDtS);
