@@ -1,8 +1,10 @@
 #include "TestSupport.h"
 
+#include "tako/aero/AeroDebugDraw.h"
 #include "tako/aero/Trim.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -110,10 +112,11 @@ TEST(KiteAero, MomentIsTheSumOfRCrossFOverElements) {
     }
     EXPECT_NEAR((f - l.forceWorldN).norm(), 0.0, 1e-12 * f.norm()) << name;
     EXPECT_NEAR((r * mBody - l.momentAboutCgWorldNm).norm(), 0.0, 1e-12 * f.norm()) << name;
-    // The diagnostic path and the hot path agree.
+    // The batched hot path and the scalar diagnostic path implement the rules twice;
+    // they agree to rounding (summation order differs: 1e-12 of the force).
     const AeroLoads hot = k.evaluate(s, winds, kRho);
-    EXPECT_EQ(hot.forceWorldN, l.forceWorldN);
-    EXPECT_EQ(hot.momentAboutCgWorldNm, l.momentAboutCgWorldNm);
+    EXPECT_NEAR((hot.forceWorldN - l.forceWorldN).norm(), 0.0, 1e-12 * f.norm()) << name;
+    EXPECT_NEAR((hot.momentAboutCgWorldNm - l.momentAboutCgWorldNm).norm(), 0.0, 1e-12 * f.norm()) << name;
   }
   // With one set (the rectangle) the weights are all 1: the plain Σ r × F.
   const KiteAero rect = kite("rectangle");
@@ -161,7 +164,8 @@ TEST(KiteAero, SplittingTheSameOutlineBarelyChangesTheForce) {
   KiteDef six = one;
   six.pitchSet.clear();
   for (int iy = 0; iy < 3; ++iy)
-    for (int ix = 0; ix < 2; ++ix) six.pitchSet.push_back({Vec2(-0.2 + 0.4 * ix, -0.4 + 0.4 * iy), Vec2(0.4, 0.4), 1, 1});
+    for (int ix = 0; ix < 2; ++ix)
+      six.pitchSet.push_back({Vec2(-0.2 + 0.4 * ix, -0.4 + 0.4 * iy), Vec2(0.4, 0.4), 1, 1});
   auto a = KiteAero::create(one, test::tables());
   auto b = KiteAero::create(six, test::tables());
   ASSERT_TRUE(a.ok() && b.ok());
@@ -222,6 +226,70 @@ TEST(KiteAero, PerElementWindIsUsed) {
   const AeroLoads l = k.evaluate(at(q), winds, kRho);
   const AeroLoads u = k.evaluate(at(q), Vec3(6, 0, 0), kRho);
   EXPECT_GT(std::abs((l.momentAboutCgWorldNm - u.momentAboutCgWorldNm).dot(q * Vec3::UnitY())), 0.01);
+  // A uniform wind and the same wind given per element are the same loads (rounding only).
+  for (const std::string name : {"rectangle", "diamond", "yakko"}) {
+    const KiteAero kk = kite(name);
+    const Vec3 wind(5.5, 0.4, -0.3);
+    const std::vector<Vec3> same(kk.elementCount(), wind);
+    const KiteAeroState s = at(generic(), Vec3(0.2, 0.1, 0.3), Vec3(0.3, -0.2, 0.4));
+    const AeroLoads a = kk.evaluate(s, wind, kRho);
+    const AeroLoads b = kk.evaluate(s, same, kRho);
+    EXPECT_NEAR((a.forceWorldN - b.forceWorldN).norm(), 0.0, 1e-12 * a.forceWorldN.norm()) << name;
+    EXPECT_NEAR((a.momentAboutCgWorldNm - b.momentAboutCgWorldNm).norm(), 0.0, 1e-12 * a.forceWorldN.norm()) << name;
+  }
+}
+
+TEST(KiteAero, NonFiniteStateGivesNonFiniteLoadsWithoutCrashing) {
+  // The simulation reports NaN as a status (STYLE.md); aero must pass it on, not crash.
+  const KiteAero k = kite("diamond");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const AeroLoads a = k.evaluate(at(generic(), Vec3(nan, 0, 0)), Vec3(6, 0, 0), kRho);
+  EXPECT_FALSE(allFinite(a.forceWorldN));
+  std::vector<ElementDiagnostics> diag;
+  const std::vector<Vec3> winds(k.elementCount(), Vec3(nan, 0.0, 0.0));
+  const AeroLoads b = k.evaluateWithDiagnostics(at(generic()), winds, kRho, diag);
+  EXPECT_FALSE(allFinite(b.forceWorldN));
+}
+
+TEST(KiteAero, StillAirAndNonFiniteFreeOutput) {
+  // No relative airflow anywhere: no load, and no NaN from the 0/0 of the angle.
+  const KiteAero k = kite("diamond");
+  const AeroLoads l = k.evaluate(at(generic()), Vec3::Zero(), kRho);
+  EXPECT_EQ(l.forceWorldN, Vec3::Zero());
+  EXPECT_EQ(l.momentAboutCgWorldNm, Vec3::Zero());
+  // Flow exactly along one body axis (degenerate projections) stays finite.
+  for (int axis = 0; axis < 3; ++axis) {
+    const AeroLoads a = k.evaluate(at(Quat::Identity()), 6.0 * Vec3::Unit(axis), kRho);
+    EXPECT_TRUE(allFinite(a.forceWorldN) && allFinite(a.momentAboutCgWorldNm)) << axis;
+  }
+}
+
+}  // namespace
+}  // namespace tako::aero
+
+namespace tako::aero {
+namespace {
+
+TEST(AeroDebugDraw, OneArrowPerElementAtItsWorkingPoint) {
+  const KiteAero k = test::kite("diamond");
+  KiteAeroState s;
+  s.cgPositionWorldM = Vec3(1, 10, 2);
+  s.orientationWorldFromBody = trimOrientation(degToRad(25.0));
+  std::vector<ElementDiagnostics> diag;
+  const std::vector<Vec3> winds(k.elementCount(), Vec3(6, 0, 0));
+  (void)k.evaluateWithDiagnostics(s, winds, 1.21, diag);
+  DebugDrawQueue q;
+  drawAeroDiagnostics(diag, s, q, {0.1, 0.05});
+  q.publish();
+  const DebugFrame f = q.published();
+  ASSERT_EQ(f.arrows.size(), 2 * k.elementCount());
+  ASSERT_EQ(f.labels.size(), k.elementCount());
+  EXPECT_EQ(f.arrows[0].channel, "aero.forces");
+  EXPECT_NEAR((f.arrows[0].origin - diag[0].workingPointWorldM).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((f.arrows[0].vector - 0.1 * diag[0].forceWorldN).norm(), 0.0, 1e-12);
+  EXPECT_EQ(f.arrows[1].channel, "aero.airflow");
+  EXPECT_NEAR((f.arrows[1].vector - Vec3(0.3, 0, 0)).norm(), 0.0, 1e-12);  // still kite: U = wind
+  EXPECT_EQ(f.labels[0].text, "25.0°");
 }
 
 }  // namespace

@@ -140,7 +140,8 @@ void parseKiteDef(json::Object& o, KiteDef& def) {
     if (f->optInteger("bow_spar", def.frame.bowSpar, -1, 1000)) {
       const auto n = static_cast<std::int64_t>(def.frame.spars.size());
       if (def.frame.bowSpar >= n) {
-        f->fail("bow_spar", "expected −1 or a spar index below " + std::to_string(n) + ", got " + std::to_string(def.frame.bowSpar));
+        f->fail("bow_spar", "expected −1 or a spar index below " + std::to_string(n) + ", got " +
+                                std::to_string(def.frame.bowSpar));
       } else if (def.frame.bowSpar >= 0) {
         // Eq. 6 bends a spar across the span about the y axis; a tilted spar is another model.
         const SparDef& s = def.frame.spars[static_cast<std::size_t>(def.frame.bowSpar)];
@@ -160,7 +161,7 @@ void parseKiteDef(json::Object& o, KiteDef& def) {
 
   o.array(
       "tails",
-      [&](const json::Value& v, std::size_t i) {
+      [&](const json::Value& v, std::size_t) {
         auto t = v.asObject();
         if (!t) return;
         TailDef tail;
@@ -173,7 +174,6 @@ void parseKiteDef(json::Object& o, KiteDef& def) {
         t->optInteger("segments", tail.segments, 1, 1000);
         t->optNumber("cross_flow_cd", tail.crossFlowCd, json::Range::atLeast(0.0));
         t->optNumber("tangential_cf", tail.tangentialCf, json::Range::atLeast(0.0));
-        (void)i;
         def.tails.push_back(tail);
       },
       0, false);

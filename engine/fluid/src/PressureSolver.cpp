@@ -75,20 +75,6 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
     if (prescribed[c].size() == masks[c]->size())
       for (std::size_t q = 0; q < prescribed[c].size(); ++q)
         if (prescribed[c][q] != 0) (*masks[c])[q] = 0.0;
-  // Why: where two inflow planes meet (a corner column) a cell could end with every
-  // face prescribed and no equation; its faces toward other fluid cells stay free.
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j)
-      for (int i = 0; i < m_nx; ++i) {
-        if (!fluidAt(i, j, k)) continue;
-        const std::array<std::size_t, 6> faces{g.uIndex(i, j, k), g.uIndex(i + 1, j, k), g.vIndex(i, j, k),
-                                               g.vIndex(i, j + 1, k), g.wIndex(i, j, k), g.wIndex(i, j, k + 1)};
-        bool any = false;
-        for (std::size_t f = 0; f < 6; ++f) any = any || (*masks[f / 2])[faces[f]] != 0.0;
-        if (any) continue;
-        for (std::size_t f = 0; f < 6; ++f) (*masks[f / 2])[faces[f]] = open[f / 2][faces[f]];
-      }
-
   // The 7-point operator A = −∇² (scaled pressure φ = p·dt/ρ, so u ← u − ∇φ):
   // A_cc = Σ open faces 1/h², A_cn = −1/h² for each fluid neighbour n.
   const double ix2 = 1.0 / (m_cellM.x() * m_cellM.x());
@@ -105,14 +91,18 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
       for (int i = 0; i < m_nx; ++i) {
         if (!fluidAt(i, j, k)) continue;
         const std::size_t c = padded(i, j, k);
-        ++m_fluidCount;
-        m_fluid[c] = 1.0;
         m_diag[c] = ix2 * (m_uGrad[g.uIndex(i, j, k)] + m_uGrad[g.uIndex(i + 1, j, k)]) +
                     iy2 * (m_vGrad[g.vIndex(i, j, k)] + m_vGrad[g.vIndex(i, j + 1, k)]) +
                     iz2 * (m_wGrad[g.wIndex(i, j, k)] + m_wGrad[g.wIndex(i, j, k + 1)]);
         if (i + 1 < m_nx) m_offX[c] = ix2 * m_uGrad[g.uIndex(i + 1, j, k)];
         if (j + 1 < m_ny) m_offY[c] = iy2 * m_vGrad[g.vIndex(i, j + 1, k)];
         if (k + 1 < m_nz) m_offZ[c] = iz2 * m_wGrad[g.wIndex(i, j, k + 1)];
+        // Why: a cell whose faces are all prescribed (the inflow plane, made
+        // divergence-free by its boundary condition) has no unknown pressure.
+        if (m_diag[c] > 0.0) {
+          m_fluid[c] = 1.0;
+          ++m_fluidCount;
+        }
       }
 
   // MIC(0) factor (Bridson 2015, Fig. 5.7), in natural order; ghost cells stay 0.
@@ -157,9 +147,14 @@ void PressureSolver::buildCoarse() {
   // pressure that varies across the whole domain, as an inflow change needs) slowly;
   // a coarse space of piecewise-constant aggregates handles exactly those (an
   // additive two-level Schwarz preconditioner; Toselli & Widlund 2005, ch. 2).
-  m_bx = std::max(1, m_nx / 4);
-  m_by = std::max(1, m_ny / 4);
-  m_bz = std::max(1, m_nz / 4);
+  // Aggregates per axis: as many as keep the dense coarse solve (≈ nc² operations)
+  // near a tenth of a fine iteration (≈ 15 operations per cell): nc ≈ √(1.4·N),
+  // capped at 10³ so the factor stays a few megabytes. 16³ → 4³, 64³ → 8³, 128³ → 10³.
+  const double cells = static_cast<double>(m_nx) * m_ny * m_nz;
+  const int perAxis = std::clamp(static_cast<int>(std::lround(std::cbrt(std::sqrt(1.4 * cells)))), 1, 10);
+  m_bx = std::max(1, (m_nx + perAxis - 1) / perAxis);
+  m_by = std::max(1, (m_ny + perAxis - 1) / perAxis);
+  m_bz = std::max(1, (m_nz + perAxis - 1) / perAxis);
   m_cx = (m_nx + m_bx - 1) / m_bx;
   m_cy = (m_ny + m_by - 1) / m_by;
   m_cz = (m_nz + m_bz - 1) / m_bz;
@@ -195,10 +190,15 @@ void PressureSolver::buildCoarse() {
   for (int r = 0; r < nc; ++r)
     for (int q = 0; q <= r; ++q) {
       double sum = ac[static_cast<std::size_t>(r * nc + q)];
-      for (int t = 0; t < q; ++t) sum -= m_coarseL[static_cast<std::size_t>(r * nc + t)] * m_coarseL[static_cast<std::size_t>(q * nc + t)];
+      const double* lr = m_coarseL.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(nc);
+      const double* lq = m_coarseL.data() + static_cast<std::size_t>(q) * static_cast<std::size_t>(nc);
+      for (int t = 0; t < q; ++t) sum -= lr[t] * lq[t];
       if (r == q) m_coarseL[static_cast<std::size_t>(r * nc + r)] = std::sqrt(std::max(sum, 1e-300));
       else m_coarseL[static_cast<std::size_t>(r * nc + q)] = sum / m_coarseL[static_cast<std::size_t>(q * nc + q)];
     }
+  m_coarseLt.assign(m_coarseL.size(), 0.0);
+  for (int r = 0; r < nc; ++r)
+    for (int q = 0; q <= r; ++q) m_coarseLt[static_cast<std::size_t>(q * nc + r)] = m_coarseL[static_cast<std::size_t>(r * nc + q)];
   m_coarseR.assign(static_cast<std::size_t>(nc) + 1, 0.0);
   m_coarseX.assign(static_cast<std::size_t>(nc) + 1, 0.0);
 }
@@ -286,12 +286,14 @@ void PressureSolver::applyPreconditioner(const std::vector<double>& r, std::vect
   for (std::size_t c = 0; c < r.size(); ++c) cr[agg[c]] += r[c];
   for (int a = 0; a < nc; ++a) {
     double sum = m_coarseR[static_cast<std::size_t>(a)];
-    for (int t = 0; t < a; ++t) sum -= m_coarseL[static_cast<std::size_t>(a * nc + t)] * m_coarseX[static_cast<std::size_t>(t)];
-    m_coarseX[static_cast<std::size_t>(a)] = sum / m_coarseL[static_cast<std::size_t>(a * nc + a)];
+    const double* row = m_coarseL.data() + static_cast<std::size_t>(a) * static_cast<std::size_t>(nc);
+    for (int t = 0; t < a; ++t) sum -= row[t] * m_coarseX[static_cast<std::size_t>(t)];
+    m_coarseX[static_cast<std::size_t>(a)] = sum / row[a];
   }
   for (int a = nc - 1; a >= 0; --a) {
     double sum = m_coarseX[static_cast<std::size_t>(a)];
-    for (int t = a + 1; t < nc; ++t) sum -= m_coarseL[static_cast<std::size_t>(t * nc + a)] * m_coarseX[static_cast<std::size_t>(t)];
+    const double* row = m_coarseLt.data() + static_cast<std::size_t>(a) * static_cast<std::size_t>(nc);
+    for (int t = a + 1; t < nc; ++t) sum -= row[t] * m_coarseX[static_cast<std::size_t>(t)];
     m_coarseX[static_cast<std::size_t>(a)] = sum / m_coarseL[static_cast<std::size_t>(a * nc + a)];
   }
   const double* cx = m_coarseX.data();

@@ -1,6 +1,9 @@
 #pragma once
-/// assets/EnvironmentLoader: environment files into fluid's EnvironmentDef plus the
-/// terrain's Heightfield (analytic shapes, or a heightmap PNG decoded with stb).
+/// assets/EnvironmentLoader: an environment file (content/environments/<name>.json)
+/// into fluid's EnvironmentDef plus the terrain Heightfield that fluid, physics and
+/// render share. Analytic terrain is built by fluid; heightmap PNGs (8- or 16-bit,
+/// grey or colour, read as luminance) are decoded here with stb, the only place
+/// images are read. Every error names the file and the field.
 
 #include "tako/core/Heightfield.h"
 #include "tako/core/Result.h"
@@ -11,14 +14,16 @@
 
 namespace tako::assets {
 
+/// A loaded environment: its definition and its terrain (m, world frame).
 struct Environment {
   fluid::EnvironmentDef def;
   Heightfield terrain;
+  std::filesystem::path file;  ///< the file it came from
 };
 
-/// Reads an environment file; a heightmap image is found relative to the file's folder.
+/// Loads an environment file; a heightmap's image path is relative to the file's folder.
 Result<Environment> loadEnvironmentFile(const std::filesystem::path& path);
-/// Reads content/environments/<name>.json.
+/// Loads content/environments/<name>.json (the content root from tako::paths).
 Result<Environment> loadEnvironment(const std::string& name);
 
 }  // namespace tako::assets
