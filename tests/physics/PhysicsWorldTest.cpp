@@ -105,18 +105,22 @@ TEST(PhysicsWorld, StringBetweenTwoFixedPointsHangsAsACatenary) {
   const RopeHandle rope = world->attachString(kite, hand, line).value();
   Vec3 handSumN = Vec3::Zero(), kiteSumN = Vec3::Zero();
   int samples = 0;
+  // The shape is averaged over the last 5 s, like the forces: what is left of the swing
+  // after 30 s (a few mm, more with more solver iterations) averages out of the mean.
+  std::vector<Vec3> x(world->ropeNodeCount(rope), Vec3::Zero()), now(x.size());
   for (int i = 0; i < 30000; ++i) {
     stillAirDrag(*world, rope);
     ASSERT_TRUE(world->step(kDt).ok());
     if (i >= 25000) {
       handSumN += world->lineReading(kite).handForceWorldN;
       kiteSumN += world->lineReading(kite).kiteForceWorldN;
+      world->ropeNodePositions(rope, now);
+      for (std::size_t n = 0; n < x.size(); ++n) x[n] += now[n];
       ++samples;
     }
   }
+  for (Vec3& p : x) p /= samples;
   const double a = catenaryParameter(spanM, line.lengthM);
-  std::vector<Vec3> x(world->ropeNodeCount(rope));
-  world->ropeNodePositions(rope, x);
   double worstM = 0.0;
   for (const Vec3& p : x) {
     const double u = p.x() - hand.x();
@@ -124,10 +128,11 @@ TEST(PhysicsWorld, StringBetweenTwoFixedPointsHangsAsACatenary) {
     worstM = std::max(worstM, std::abs((p.y() - hand.y()) - expected));
     EXPECT_NEAR(p.z(), 0.0, 1e-4);
   }
-  // Tolerance 1 cm on a 6.6 m sag: lumped masses on 0.5 m chords follow the continuous
-  // catenary to O(l²/a) ≈ 3 mm, the stretch under its own weight (strain 5e-5) lowers
-  // the middle by about 1 mm, and a residual sway of ±3 mm was measured after 30 s.
-  EXPECT_LT(worstM, 0.01);
+  // Tolerance 2.5 cm on a 6.6 m sag (0.4 %): lumped masses on l = 0.5 m chords differ
+  // from the continuous catenary by O(l²/a) ≈ 0.25/6.8 ≈ 3.7 cm at most; 1.6 cm was
+  // measured at 15 solver iterations (the stretch under its own weight, strain 5e-5,
+  // adds about 1 mm). A wrong weight, rest length or gravity would be off by metres.
+  EXPECT_LT(worstM, 0.025);
   // End forces: horizontal H = w·a at both ends, vertical w·L/2 each (w: weight per metre).
   // 3 %: the sensors' readings still sway ±2 % at 30 s (measured); averaged over the last 5 s.
   handSumN /= samples;

@@ -131,7 +131,8 @@ TEST(Flight, PullingTheLineMakesTheKiteClimb) {
 }
 
 TEST(Flight, KiteNearTheHillWandersMoreThanOverTheFlatField) {
-  Track flat = fly(load("steady-flight"), 90.0), hill = fly(load("hill-unsteady"), 90.0);
+  // The same kite, launch and gusts; only the ground differs.
+  Track flat = fly(load("flat-gusty"), 90.0), hill = fly(load("hill-unsteady"), 90.0);
   ASSERT_EQ(hill.summary.status, RunStatus::Ok) << hill.summary.message;
   const KiteSummary& f = flat.summary.kites[0];
   const KiteSummary& h = hill.summary.kites[0];

@@ -744,8 +744,23 @@ void PhysicsWorld::Impl::limitExtension(Rope& rope, double dtS) {
         t.setRotation(toBt(q.normalized()));
       }
       kite.body->setWorldTransform(t);
-      kite.body->setLinearVelocity(kite.body->getLinearVelocity() + toBt(moveM / dtS));
-      kite.body->setAngularVelocity(kite.body->getAngularVelocity() + toBt(turnRad / dtS));
+      // The velocity is not kicked by Δx/dt as the nodes' are: a millimetre's correction
+      // would throw the kite at a metre per second, and each catch of a line that creeps
+      // up to the limit would shake it (a pitch jolt of ~10° was measured in steady
+      // flight). The catch is inelastic instead: only the speed at which the bridle moves
+      // away from its neighbour node along the line is taken out, by an impulse at the
+      // bridle through the same effective mass.
+      const Vec3 lever = bridleWorld(kite) - toVec(kite.body->getCenterOfMassPosition());
+      const Vec3 along = (rope.positions[n - 1] - rope.positions[n - 2]).normalized();
+      const Vec3 bridleVelocity = toVec(kite.body->getVelocityInLocalPoint(toBt(lever)));
+      const Vec3 neighbourVelocity = toVec(sb->m_nodes[rope.chain[n - 2]].m_v);
+      const double separatingMps = (bridleVelocity - neighbourVelocity).dot(along);
+      if (separatingMps > 0.0 && std::isfinite(separatingMps)) {
+        const Vec3 catchImpulse = -separatingMps / rope.inverseMasses[n - 1] * along;
+        kite.body->setLinearVelocity(kite.body->getLinearVelocity() + toBt(catchImpulse / kite.def.massKg));
+        kite.body->setAngularVelocity(kite.body->getAngularVelocity() +
+                                      toBt(inverseInertiaWorld * lever.cross(catchImpulse)));
+      }
       kite.kiteSensor->setWorldTransform(btTransform(btQuaternion::getIdentity(), toBt(bridleWorld(kite))));
       kite.kiteSensor->setLinearVelocity(
           kite.body->getVelocityInLocalPoint(toBt(bridleWorld(kite)) - kite.body->getCenterOfMassPosition()));

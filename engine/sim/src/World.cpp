@@ -60,12 +60,19 @@ struct KiteRuntime {
   double lineLengthM = 0.0;
   // Scratch, sized once so the step does not allocate.
   std::vector<Vec3> elementWorldM, elementWindMps;
-  std::vector<Vec3> nodeWorldM, nodeWindMps;
+  std::vector<Vec3> nodeWorldM;
+  // The wind at each rope's nodes, sampled when the wind grid steps: the grid holds
+  // still in between, and in 10 ms a node moves a small part of a cell (≤ 0.2 m at a
+  // 20 m/s yank against 4 m cells), so re-sampling every 1 ms step buys nothing.
+  std::vector<std::vector<Vec3>> ropeWindMps;
   // Live input (the game or a haptic device) overrides the scenario's controls.
   bool liveInput = false;
   Vec3 liveHandFromFlyerM = Vec3::Zero();
   double liveReelRateMps = 0.0;
   double appliedReelRateMps = std::numeric_limits<double>::quiet_NaN();
+  // Grounded is latched: a kite lying on the ground rocks and is nudged by its slack
+  // line, and must not flicker back to "flying"; it flies again once it is clearly up.
+  bool grounded = false;
 };
 
 struct World::Impl {
@@ -158,7 +165,7 @@ Result<std::unique_ptr<World>> World::create(const WorldDef& def) {
     line.diameterM = kiteDef.line.diameterM;
     line.massPerMeterKg = kiteDef.line.massPerMKg;
     line.dragCoefficient = kiteDef.line.dragCoefficient;
-    line.maxLengthM = std::max(300.0, slot.lineLengthM);
+    line.maxLengthM = slot.lineLengthM + 30.0;
     auto string = impl.physics->attachString(k.handle, handWorld, line);
     if (!string.ok()) return makeError(scenario.sourceFile, where + ".line_length_m", string.error().describe());
     k.string = *string;
@@ -227,6 +234,7 @@ RunStatus World::step() {
     else impl.profile->step(windDt);
     ++m_costs.windSteps;
   }
+  const bool windStepped = m_steps % static_cast<std::uint64_t>(scenario.windSubsteps) == 0;
   m_costs.windS += secondsSince(stageStart);
 
   // 3. Per kite: wind at every element, lift and drag, onto the rigid body.
@@ -259,13 +267,18 @@ RunStatus World::step() {
   stageStart = Clock::now();
   for (KiteRuntime& k : impl.kites) {
     TAKO_PROFILE_SCOPE("sim.ropeDrag");
-    for (const physics::RopeHandle rope : k.ropes) {
+    k.ropeWindMps.resize(k.ropes.size());
+    for (std::size_t r = 0; r < k.ropes.size(); ++r) {
+      const physics::RopeHandle rope = k.ropes[r];
       const std::size_t n = impl.physics->ropeNodeCount(rope);
-      k.nodeWorldM.resize(n);
-      k.nodeWindMps.resize(n);
-      impl.physics->ropeNodePositions(rope, k.nodeWorldM);
-      impl.sampleWind(k.nodeWorldM, k.nodeWindMps);
-      impl.physics->applyRopeDrag(rope, k.nodeWindMps);
+      std::vector<Vec3>& wind = k.ropeWindMps[r];
+      if (windStepped || wind.size() != n) {  // a reel changes the node count
+        k.nodeWorldM.resize(n);
+        wind.resize(n);
+        impl.physics->ropeNodePositions(rope, k.nodeWorldM);
+        impl.sampleWind(k.nodeWorldM, wind);
+      }
+      impl.physics->applyRopeDrag(rope, wind);
     }
   }
   m_costs.ropeDragS += secondsSince(stageStart);
@@ -312,7 +325,11 @@ void World::refreshSamples() {
     s.tensionAtKiteN = line.tensionAtKiteFilteredN;
     s.maxStrain = impl.physics->strain().thisStep;
     s.lineOutM = line.lengthM;
-    s.state = body.grounded ? KiteState::Grounded : KiteState::Flying;
+    const double heightAboveGroundM =
+        body.pose.positionWorldM.y() - m_def.terrain.heightAt(body.pose.positionWorldM.x(), body.pose.positionWorldM.z());
+    if (body.grounded) k.grounded = true;
+    else if (k.grounded && heightAboveGroundM > std::max(1.0, k.aero->chordM())) k.grounded = false;
+    s.state = k.grounded ? KiteState::Grounded : KiteState::Flying;
     // Angle of attack of the airflow relative to the kite at its CG: asin(|Û·n|).
     s.windAtKiteMps = impl.windAt(body.pose.positionWorldM);
     const Vec3 relative = s.windAtKiteMps - body.velocityWorldMps;

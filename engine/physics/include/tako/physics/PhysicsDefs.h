@@ -54,7 +54,10 @@ struct TailDef {
 struct PhysicsWorldDef {
   Vec3 gravityWorldMps2 = Vec3(0.0, -9.8, 0.0);  ///< gravity (m/s², world), rigid and soft bodies alike
   double airDensityKgM3 = 1.21;                   ///< air density for rope drag (kg/m³), the paper's value
-  int ropeIterations = 10;        ///< Bullet's soft-body position iterations (piterations) for strings; ≥ 2 (STACK.md)
+  /// Bullet's soft-body position iterations (piterations) for strings; ≥ 2 (STACK.md). 15, not 10:
+  /// at 10 a 25 N line creeps to the 1 % limit in steady flight, and each catch by the
+  /// projection drops the pull Bullet transmits, jolting the kite (docs/physics.md).
+  int ropeIterations = 15;
   /// The same for tails: they carry little load, nobody reads their tension and the
   /// projection bounds their strain, so fewer iterations do (≥ 2).
   int tailIterations = 4;
