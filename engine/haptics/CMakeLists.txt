@@ -1,0 +1,11 @@
+# haptics: the device interface and its backends (OSC, game controllers, mouse and
+# keyboard, script and replay), the 1 kHz servo thread, workspace mapping, force
+# shaping and safety. Uses core only; SDL2 and liblo stay inside this module.
+tako_add_module(haptics
+  SOURCES
+    src/Mapping.cpp
+    src/ForceShaper.cpp
+    src/ServoLoop.cpp
+    src/ScriptedDevice.cpp
+  MODULES core
+  LIBS Threads::Threads)
