@@ -7,5 +7,8 @@ tako_add_module(haptics
     src/ForceShaper.cpp
     src/ServoLoop.cpp
     src/ScriptedDevice.cpp
+    src/OscSocket.cpp
+    src/OscDevice.cpp
   MODULES core
-  LIBS Threads::Threads)
+  LIBS Threads::Threads
+  PRIVATE_LIBS PkgConfig::LIBLO)
