@@ -9,6 +9,7 @@ tako_add_module(haptics
     src/ScriptedDevice.cpp
     src/OscSocket.cpp
     src/OscDevice.cpp
+    src/Replay.cpp
   MODULES core
   LIBS Threads::Threads
   PRIVATE_LIBS PkgConfig::LIBLO)
