@@ -10,6 +10,7 @@ tako_add_module(haptics
     src/OscSocket.cpp
     src/OscDevice.cpp
     src/Replay.cpp
+    src/ControllerDevice.cpp
   MODULES core
   LIBS Threads::Threads
-  PRIVATE_LIBS PkgConfig::LIBLO)
+  PRIVATE_LIBS PkgConfig::LIBLO SDL2::SDL2)
