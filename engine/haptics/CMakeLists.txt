@@ -11,6 +11,7 @@ tako_add_module(haptics
     src/OscDevice.cpp
     src/Replay.cpp
     src/ControllerDevice.cpp
+    src/MouseKeyboardDevice.cpp
   MODULES core
   LIBS Threads::Threads
   PRIVATE_LIBS PkgConfig::LIBLO SDL2::SDL2)

@@ -6,9 +6,15 @@
 /// It must not know the simulation: the game wires the two through HandExchange
 /// (Exchange.h), plain structs passed lock-free in both directions.
 
+#include "tako/haptics/ControllerDevice.h"
 #include "tako/haptics/Device.h"
 #include "tako/haptics/Exchange.h"
 #include "tako/haptics/ForceShaper.h"
 #include "tako/haptics/Mapping.h"
+#include "tako/haptics/MouseKeyboardDevice.h"
+#include "tako/haptics/OscDevice.h"
+#include "tako/haptics/OscProtocol.h"
+#include "tako/haptics/OscSocket.h"
+#include "tako/haptics/Replay.h"
 #include "tako/haptics/ScriptedDevice.h"
 #include "tako/haptics/ServoLoop.h"
