@@ -61,6 +61,8 @@ int HapticSim::receiveForces(double nowS) {
       continue;
     }
     m_forceN = f;
+    m_lastForceS = nowS;
+    m_hasForce = true;
     const std::int32_t echo = m_message.args[0].i;
     // Round trip: from sending a state to the first force that used it.
     if (echo != m_stats.lastEcho && echo > 0) {
@@ -77,6 +79,8 @@ int HapticSim::receiveForces(double nowS) {
 
 Status HapticSim::step(double nowS, double dtS) {
   receiveForces(nowS);
+  // The bridge's own watchdog: Tako silent for 10 ms means no force.
+  if (!m_hasForce || nowS - m_lastForceS > 0.010) m_forceN.setZero();
   haptics::DeviceSample target;
   if (m_motion) {
     target = m_motion->sample(nowS);

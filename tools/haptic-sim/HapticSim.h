@@ -47,7 +47,8 @@ class HapticSim {
   /// Says goodbye.
   Status sendBye();
   /// One device step at time nowS (s since the start): takes the forces that
-  /// arrived, advances the hand by dtS (s), sends the new state.
+  /// arrived, advances the hand by dtS (s), sends the new state. Like any bridge
+  /// (docs/osc-protocol.md) it zeroes the force when none arrived for 10 ms.
   Status step(double nowS, double dtS);
   /// Takes pending force messages without stepping (returns how many arrived).
   int receiveForces(double nowS);
@@ -77,6 +78,8 @@ class HapticSim {
   std::uint32_t m_buttons = 0;
   double m_reelRateMps = 0.0;
   std::int32_t m_sequence = 0;
+  double m_lastForceS = 0.0;
+  bool m_hasForce = false;
   HapticSimStats m_stats;
   std::vector<double> m_sendTimesS;  // ring indexed by sequence
   std::vector<double> m_roundTripsS;

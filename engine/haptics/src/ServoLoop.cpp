@@ -6,12 +6,18 @@
 #include <chrono>
 #include <cmath>
 
+#include <pthread.h>
+#include <sched.h>
+
+#include "tako/core/Log.h"
+
 namespace tako::haptics {
 
 Status validate(const ServoDef& def) {
   if (!std::isfinite(def.rateHz) || def.rateHz < 10.0 || def.rateHz > 10000.0) return makeError("", "servo.rate_hz", "expected a number in [10, 10000]");
   if (!std::isfinite(def.maxHandSpeedMps) || def.maxHandSpeedMps <= 0.0) return makeError("", "servo.max_hand_speed_mps", "expected a finite number > 0");
   if (!std::isfinite(def.spinS) || def.spinS < 0.0 || def.spinS * def.rateHz >= 1.0) return makeError("", "servo.spin_s", "expected a number in [0, one period)");
+  if (def.realtimePriority < 0 || def.realtimePriority > 99) return makeError("", "servo.realtime_priority", "expected 0 (off) or 1-99");
   TAKO_TRY(validate(def.mapping));
   TAKO_TRY(validate(def.shaping));
   return Status::success();
@@ -115,6 +121,15 @@ void ServoLoop::run() {
   using Clock = std::chrono::steady_clock;
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / m_def.rateHz));
   const auto spin = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(m_def.spinS));
+  // Real-time scheduling, when asked for and allowed, keeps other processes from
+  // preempting the loop (what the period's tail is made of on a busy machine).
+  if (m_def.realtimePriority > 0) {
+    sched_param param{};
+    param.sched_priority = m_def.realtimePriority;
+    const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+    m_realtime.store(error == 0, std::memory_order_release);
+    if (error != 0) log::warn("haptics: SCHED_FIFO refused (error ", error, "); the servo loop runs with normal scheduling");
+  }
   auto deadline = Clock::now();
   while (!m_stopRequested.load(std::memory_order_acquire)) {
     // Absolute deadlines, so sleep jitter never accumulates into drift; the OS

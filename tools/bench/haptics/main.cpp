@@ -1,6 +1,7 @@
 // tako-bench-haptics: the servo loop's timing, the tension-to-force latency and the
 // OSC path at 1 kHz over loopback, each over a real-time run (default 10 s).
-//   tako-bench-haptics [--duration=S] [--benchmark_out=FILE] [--benchmark_out_format=json]
+//   tako-bench-haptics [--duration=S] [--realtime=PRIORITY] [--benchmark_out=FILE] [--benchmark_out_format=json]
+// --realtime=N asks for SCHED_FIFO priority N for the servo threads (default: normal scheduling).
 #include "HapticSim.h"
 
 #include <tako/core/Rng.h>
@@ -116,6 +117,7 @@ void runFeedback(HandExchange& exchange, double startS, double durationS, std::a
 
 int main(int argc, char** argv) {
   double durationS = 10.0;
+  int realtimePriority = 0;
   std::string outPath;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -125,6 +127,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "tako-bench-haptics: --duration needs seconds > 0\n");
         return 2;
       }
+    } else if (arg.rfind("--realtime=", 0) == 0) {
+      realtimePriority = std::atoi(arg.c_str() + 11);
     } else if (arg.rfind("--benchmark_out=", 0) == 0) {
       outPath = arg.substr(16);
     } else if (arg.rfind("--benchmark_out_format=", 0) == 0) {
@@ -133,7 +137,7 @@ int main(int argc, char** argv) {
         return 2;
       }
     } else {
-      std::fprintf(stderr, "usage: tako-bench-haptics [--duration=S] [--benchmark_out=FILE] [--benchmark_out_format=json]\n");
+      std::fprintf(stderr, "usage: tako-bench-haptics [--duration=S] [--realtime=N] [--benchmark_out=FILE] [--benchmark_out_format=json]\n");
       return 2;
     }
   }
@@ -149,6 +153,11 @@ int main(int argc, char** argv) {
   (void)device.open();
   HandExchange exchange;
   ServoDef def;
+  def.realtimePriority = realtimePriority;
+  if (auto valid = validate(def); !valid.ok()) {
+    std::fprintf(stderr, "tako-bench-haptics: %s\n", valid.error().describe().c_str());
+    return 2;
+  }
   ServoLoop servo(device, exchange, def);
   servo.recordTickTimes(ticks);
   std::atomic<bool> stop{false};
@@ -165,6 +174,7 @@ int main(int argc, char** argv) {
   stop.store(true);
   feedback.join();
   const ServoStats stats = servo.stats();
+  const bool realtime = servo.realtimeActive();
 
   std::vector<double> periods, deviations;
   const auto& times = servo.tickTimes();
@@ -293,7 +303,8 @@ int main(int argc, char** argv) {
   out.precision(6);
   out << std::fixed;
   out << "{\n  \"context\": {\"duration_s\": " << durationS << ", \"rate_hz\": " << def.rateHz << ", \"hardware_threads\": "
-      << std::thread::hardware_concurrency() << "},\n"
+      << std::thread::hardware_concurrency() << ", \"realtime_priority_requested\": " << realtimePriority
+      << ", \"realtime_active\": " << (realtime ? "true" : "false") << "},\n"
       << "  \"servo_period_ms\": " << json(period, 1e3) << ",\n"
       << "  \"servo_period_deviation_ms\": " << json(deviation, 1e3) << ",\n"
       << "  \"servo_ticks_deviating_over_0_1_ms\": " << over100us << ",\n"

@@ -24,6 +24,10 @@ struct ServoDef {
   double rateHz = 1000.0;          ///< servo rate (Hz)
   double maxHandSpeedMps = 10.0;   ///< the hand target moves at most this fast, world (m/s)
   double spinS = 0.0002;           ///< thread runner: sleep until this long before each deadline, then spin (s)
+  /// Thread runner: 0 = normal scheduling; 1–99 = ask for SCHED_FIFO at this priority
+  /// (Linux; needs CAP_SYS_NICE or an rtprio limit). Refusal is not an error: the loop
+  /// runs with normal scheduling and realtimeActive() says so.
+  int realtimePriority = 0;
   MappingDef mapping;
   ForceShapingDef shaping;
 };
@@ -70,6 +74,8 @@ class ServoLoop {
   /// Stops the thread (if any), then sends a zero force. Idempotent.
   void stop();
   bool running() const { return m_running.load(std::memory_order_acquire); }
+  /// True when the thread runner got the real-time scheduling it asked for.
+  bool realtimeActive() const { return m_realtime.load(std::memory_order_acquire); }
 
   /// Keeps the servo time of the next `capacity` ticks (preallocated; for the bench).
   /// Call before start(); read with tickTimes() after stop().
@@ -107,6 +113,7 @@ class ServoLoop {
   std::atomic<std::uint64_t> m_ticks{0}, m_speedClamps{0}, m_forceClamps{0}, m_nonFiniteForces{0},
       m_deadlineMisses{0}, m_nonFiniteFeedback{0}, m_watchdogTrips{0};
   std::atomic<bool> m_running{false};
+  std::atomic<bool> m_realtime{false};
   std::atomic<bool> m_stopRequested{false};
   std::thread m_thread;
 };
