@@ -193,6 +193,7 @@ TEST(Safety, DeviceGuardReplacesNonFiniteAndScalesOverLimit) {
   EXPECT_TRUE(clamped);
   EXPECT_LE(big.norm(), 3.3);
   EXPECT_NEAR(big.norm(), 3.3, 1e-9);
+  EXPECT_TRUE(big.normalized().isApprox(Vec3(1, 1, -1).normalized(), 1e-12));  // direction kept
   const Vec3 fine = limitForDevice(Vec3(1, 2, 0.5), 3.3, clamped, nonFinite);
   EXPECT_FALSE(clamped);
   EXPECT_FALSE(nonFinite);
