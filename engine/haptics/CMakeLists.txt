@@ -12,6 +12,7 @@ tako_add_module(haptics
     src/Replay.cpp
     src/ControllerDevice.cpp
     src/MouseKeyboardDevice.cpp
+    src/HapticsConfig.cpp
   MODULES core
   LIBS Threads::Threads
   PRIVATE_LIBS PkgConfig::LIBLO SDL2::SDL2)

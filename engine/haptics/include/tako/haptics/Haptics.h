@@ -10,6 +10,7 @@
 #include "tako/haptics/Device.h"
 #include "tako/haptics/Exchange.h"
 #include "tako/haptics/ForceShaper.h"
+#include "tako/haptics/HapticsConfig.h"
 #include "tako/haptics/Mapping.h"
 #include "tako/haptics/MouseKeyboardDevice.h"
 #include "tako/haptics/OscDevice.h"
