@@ -4,6 +4,8 @@
 #include "tako/haptics/OscProtocol.h"
 #include "tako/haptics/ServoLoop.h"
 
+#include "tako/core/Rng.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -169,6 +171,8 @@ TEST(Osc, BadInputIsDroppedAndCounted) {
   };
   deliver([&] { ASSERT_TRUE(attacker->send(tako, state(10, 0.01f)).ok()); });
   ASSERT_TRUE(rig.device.connected());
+  // The hand starts at the origin and reaches the first state (0.1 m away) within the speed clamp.
+  for (int k = 0; k < 20; ++k, t += kDtS) rig.servo.tick(t);
   const double heldX = rig.command().targetWorldM.x();
   EXPECT_NEAR(heldX, 0.1, kFloatTolM);
 
@@ -243,6 +247,56 @@ TEST(Osc, FloodNeverMovesTheHandFasterThanTheSpeedClamp) {
   EXPECT_GT(s.accepted, 0u);
   // The per-tick budget held: at most 32 decoded per tick.
   EXPECT_LE(s.packets, 100u * 32u);
+}
+
+// Random bytes and randomly mutated valid messages: nothing crashes, every datagram
+// is accounted for, and the hand never moves faster than the clamp.
+TEST(Osc, FuzzedDatagramsAreAllAccountedFor) {
+  OscRig rig;
+  ASSERT_TRUE(rig.opened);
+  auto attacker = OscSocket::bindLoopback(0);
+  ASSERT_TRUE(attacker.ok());
+  OscEndpoint tako;
+  tako.port = rig.device.port();
+  OscMessage valid{osc::kStatePath, osc::kStateTypes, {OscArg::int32(1)}};
+  for (int k = 0; k < 6; ++k) valid.args.push_back(OscArg::float32(0.01f));
+  valid.args.push_back(OscArg::int32(0));
+  valid.args.push_back(OscArg::float32(0.0f));
+  const auto validBytes = encodeOsc(valid);
+  ASSERT_TRUE(validBytes.ok());
+  Rng rng(4242);
+  constexpr int kDatagrams = 3000;
+  std::vector<std::uint8_t> bytes;
+  const double maxStepM = identityServo().maxHandSpeedMps * kDtS;
+  rig.servo.tick(0.0);  // the hand starts at the mapping's origin
+  Vec3 previous = rig.command().targetWorldM;
+  int ticks = 1;
+  for (int k = 0; k < kDatagrams; ++k) {
+    if (rng.uniform01() < 0.5) {
+      bytes.resize(rng.below(80));
+      for (auto& b : bytes) b = static_cast<std::uint8_t>(rng.below(256));
+    } else {
+      bytes = *validBytes;
+      // Flip a few bytes anywhere: path, type tags, sizes or values.
+      for (int flips = 1 + static_cast<int>(rng.below(3)); flips > 0; --flips) {
+        bytes[rng.below(bytes.size())] ^= static_cast<std::uint8_t>(1u + rng.below(255));
+      }
+      if (rng.uniform01() < 0.2) bytes.resize(rng.below(bytes.size()));
+    }
+    if (bytes.empty()) bytes.push_back(0);
+    ASSERT_TRUE(attacker->sendRaw(tako, bytes.data(), bytes.size()).ok());
+    // One tick per datagram, so the per-tick budget never discards any.
+    ASSERT_TRUE(rig.device.waitForInput(kWaitMs));
+    rig.servo.tick(ticks++ * kDtS);
+    const Vec3 hand = rig.command().targetWorldM;
+    ASSERT_TRUE(allFinite(hand));
+    ASSERT_LE((hand - previous).norm(), maxStepM + 1e-12);
+    previous = hand;
+  }
+  const OscStats s = rig.device.stats();
+  EXPECT_EQ(s.packets, static_cast<std::uint64_t>(kDatagrams));
+  EXPECT_EQ(s.accepted + s.malformed + s.wrongTypes + s.unknownAddress + s.outOfRange + s.stale, s.packets);
+  EXPECT_GT(s.malformed, 0u);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include "tako/haptics/ScriptedDevice.h"
 #include "tako/haptics/ServoLoop.h"
 
+#include "tako/core/Rng.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -198,6 +200,47 @@ TEST(Safety, DeviceGuardReplacesNonFiniteAndScalesOverLimit) {
   EXPECT_FALSE(clamped);
   EXPECT_FALSE(nonFinite);
   EXPECT_EQ(fine, Vec3(1, 2, 0.5));
+}
+
+// A device that checks every force it is sent, over a random mix of good and
+// hostile feedback, clutching and unplugging.
+TEST(Safety, NoInputEverGetsANonFiniteOrOverLimitForceToTheDevice) {
+  ScriptDef script;
+  Rng rng(99);
+  for (int k = 0; k < 200; ++k) {
+    const std::uint32_t buttons = rng.uniform01() < 0.03 ? kButtonClutch : 0u;
+    script.waypoints.push_back({0.05 * k, Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)), buttons, 0.0});
+  }
+  script.limits.maxForceN = 2.5;
+  Rig rig(script);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const double hostile[] = {nan, inf, -inf, 1e308, -1e308, -50.0, 0.0, 1e-300, 40.0, 10.0};
+  double worstN = 0.0;
+  int silentTicks = 0;
+  for (int i = 0; i < 10000; ++i) {
+    const double r = rng.uniform01();
+    if (silentTicks > 0) {
+      --silentTicks;  // the simulation has stalled: the watchdog trips after 10 ms
+    } else if (r < 0.004) {
+      const double t = hostile[rng.below(10)];
+      const Vec3 d(hostile[rng.below(10)], rng.uniform(-1, 1), hostile[rng.below(10)]);
+      rig.sim.publish(t, d);
+    } else if (r < 0.006) {
+      silentTicks = 15;
+    } else {
+      rig.sim.publish(rng.uniform(0.0, 60.0), Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)));
+    }
+    rig.tick();
+    const Vec3 sent = rig.device.lastForceN();
+    ASSERT_TRUE(allFinite(sent)) << "tick " << i;
+    ASSERT_LE(sent.norm(), 2.5) << "tick " << i;
+    worstN = std::max(worstN, sent.norm());
+  }
+  EXPECT_GT(rig.servo.stats().watchdogTrips, 0u);
+  EXPECT_GT(rig.servo.stats().nonFiniteFeedback, 0u);
+  EXPECT_GT(worstN, 2.0);  // the run did reach the limit, so the bound was exercised
+  EXPECT_EQ(rig.servo.stats().nonFiniteForces, 0u);  // the shaper already zeroes every bad input itself
 }
 
 }  // namespace

@@ -24,7 +24,8 @@ Status validate(const ServoDef& def) {
 }
 
 ServoLoop::ServoLoop(Device& device, HandExchange& exchange, const ServoDef& def)
-    : m_device(device), m_exchange(exchange), m_def(def), m_mapping(def.mapping), m_shaper(def.shaping) {}
+    : m_device(device), m_exchange(exchange), m_def(def), m_mapping(def.mapping), m_shaper(def.shaping),
+      m_handWorldM(def.mapping.originWorldM) {}
 
 ServoLoop::~ServoLoop() { stop(); }
 
@@ -46,23 +47,18 @@ void ServoLoop::tick(double nowS) {
   Vec3 stepWorldM = Vec3::Zero();
   if (connected) {
     const Vec3 wantedWorldM = m_mapping.update(sample.positionM, clutch);
-    if (!m_hasHand) {
-      m_handWorldM = wantedWorldM;
-      m_hasHand = true;
-    } else {
-      // Speed clamp (DESIGN.md step 1): a jump in the input — a clutch re-centre, a
-      // bad packet, a replugged device — moves the hand at most maxHandSpeed·dt.
-      stepWorldM = wantedWorldM - m_handWorldM;
-      const double maxStepM = m_def.maxHandSpeedMps * dtS;
-      const double stepM = stepWorldM.norm();
-      if (stepM > maxStepM) {
-        stepWorldM *= stepM > 0.0 ? maxStepM / stepM : 0.0;
-        m_speedClamps.fetch_add(1, std::memory_order_relaxed);
-      }
-      m_handWorldM += stepWorldM;
+    // Speed clamp (DESIGN.md step 1): a jump in the input — the first sample, a
+    // re-centre, a bad packet, a replugged device — moves the hand at most
+    // maxHandSpeed·dt. The hand starts at the mapping's origin.
+    stepWorldM = wantedWorldM - m_handWorldM;
+    const double maxStepM = m_def.maxHandSpeedMps * dtS;
+    const double stepM = stepWorldM.norm();
+    if (stepM > maxStepM) {
+      stepWorldM *= stepM > 0.0 ? maxStepM / stepM : 0.0;
+      m_speedClamps.fetch_add(1, std::memory_order_relaxed);
     }
+    m_handWorldM += stepWorldM;
   }
-  if (!m_hasHand) m_handWorldM = m_def.mapping.originWorldM;
 
   // Hand the target to the simulation; the velocity is that of the clamped target.
   HandCommand command;

@@ -102,8 +102,7 @@ class ServoLoop {
   HandFeedback m_feedback;
   std::uint64_t m_lastFeedbackSequence = 0;
   std::uint64_t m_commandSequence = 0;
-  Vec3 m_handWorldM = Vec3::Zero();
-  bool m_hasHand = false;
+  Vec3 m_handWorldM;
   double m_lastTickS = 0.0;
   bool m_hasTick = false;
   Vec3 m_lastForceDeviceN = Vec3::Zero();
