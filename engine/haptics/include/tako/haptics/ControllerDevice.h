@@ -31,6 +31,7 @@ struct ControllerDef {
 
 class ControllerDevice final : public Device {
  public:
+  /// A closed device; open() finds the controller.
   explicit ControllerDevice(const ControllerDef& def = {});
   ~ControllerDevice() override;
   ControllerDevice(const ControllerDevice&) = delete;

@@ -47,6 +47,7 @@ class ForceShaper {
   /// Returns the force on the hand, world frame (N).
   Vec3 update(double nowS, const HandFeedback* feedback, bool fresh, bool enabled, double deviceMaxForceN);
 
+  /// What the last update() did.
   ShaperState state() const { return m_state; }
   /// Times a non-finite feedback was seen.
   std::uint64_t nonFiniteCount() const { return m_nonFinite; }
@@ -54,6 +55,7 @@ class ForceShaper {
   std::uint64_t watchdogTrips() const { return m_watchdogTrips; }
   /// The low-pass delay at low frequency for a given servo period (s): (1 − a)/a · dt with a = 1 − e^(−dt/τ).
   static double lowPassDelayS(double tauS, double periodS);
+  /// The parameters it was built with.
   const ForceShapingDef& def() const { return m_def; }
 
  private:

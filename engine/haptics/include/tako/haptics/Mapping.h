@@ -45,6 +45,7 @@ class WorkspaceMapping {
   bool clutched() const { return m_clutched; }
   /// The accumulated clutch offset, world (m).
   const Vec3& clutchOffsetWorldM() const { return m_offsetWorldM; }
+  /// The definition it was built with.
   const MappingDef& def() const { return m_def; }
 
  private:

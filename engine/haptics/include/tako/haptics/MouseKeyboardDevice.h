@@ -20,6 +20,7 @@ struct MouseKeyboardDef {
 
 class MouseKeyboardDevice final : public Device {
  public:
+  /// A closed device at the workspace centre.
   explicit MouseKeyboardDevice(const MouseKeyboardDef& def = {});
 
   // ---- the game's event loop (one thread) ----
@@ -33,6 +34,7 @@ class MouseKeyboardDevice final : public Device {
   void reelKeys(bool payOut, bool reelIn);
   /// The clutch key (hold to re-centre) and the primary action key.
   void clutchKey(bool down);
+  /// The primary action key (Button kButtonPrimary).
   void primaryKey(bool down);
   /// The force to show, device frame (N); returns true when it changed since the last call.
   bool shownForce(Vec3& forceDeviceN) { return m_shown.read(forceDeviceN); }

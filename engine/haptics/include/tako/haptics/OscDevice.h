@@ -43,6 +43,7 @@ struct OscStats {
 
 class OscDevice final : public Device {
  public:
+  /// A closed device; open() binds the socket.
   explicit OscDevice(const OscDeviceDef& def = {});
   /// Binds the socket (127.0.0.1:def.port).
   Status open() override;
@@ -55,6 +56,7 @@ class OscDevice final : public Device {
 
   /// The bound port (after open()).
   std::uint16_t port() const { return m_port.load(std::memory_order_relaxed); }
+  /// The counters so far (any thread).
   OscStats stats() const;
   /// Blocks until a datagram is pending or timeoutMs passes (tools and tests only;
   /// never from the servo thread).

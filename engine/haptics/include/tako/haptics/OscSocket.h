@@ -59,6 +59,7 @@ class OscSocket {
   /// Binds 127.0.0.1:port; port 0 lets the system choose a free one (tests use it
   /// so parallel runs never collide).
   static Result<OscSocket> bindLoopback(std::uint16_t port = 0);
+  /// Moves the socket; `other` is left closed.
   OscSocket(OscSocket&& other) noexcept;
   OscSocket& operator=(OscSocket&& other) noexcept;
   OscSocket(const OscSocket&) = delete;

@@ -57,6 +57,7 @@ class RecordingDevice final : public Device {
 /// After the last record it reports unplugged.
 class ReplayDevice final : public Device {
  public:
+  /// A closed device over `stream`; open() rewinds it.
   explicit ReplayDevice(DeviceStream stream);
   Status open() override;
   void close() override { m_open = false; }

@@ -46,6 +46,7 @@ class ScriptedMotion {
   DeviceSample sample(double tS) const;
   /// Time of the last waypoint (s).
   double durationS() const { return m_def.waypoints.back().timeS; }
+  /// The script.
   const ScriptDef& def() const { return m_def; }
 
  private:
@@ -56,6 +57,7 @@ class ScriptedMotion {
 /// time of the first read. It reports unplugged after the script ends (unless it loops).
 class ScriptedDevice final : public Device {
  public:
+  /// `def` must pass validate().
   explicit ScriptedDevice(ScriptDef def);
   Status open() override;
   void close() override;

@@ -73,6 +73,7 @@ class ServoLoop {
   Status start();
   /// Stops the thread (if any), then sends a zero force. Idempotent.
   void stop();
+  /// True while the thread runner runs.
   bool running() const { return m_running.load(std::memory_order_acquire); }
   /// True when the thread runner got the real-time scheduling it asked for.
   bool realtimeActive() const { return m_realtime.load(std::memory_order_acquire); }
@@ -80,10 +81,12 @@ class ServoLoop {
   /// Keeps the servo time of the next `capacity` ticks (preallocated; for the bench).
   /// Call before start(); read with tickTimes() after stop().
   void recordTickTimes(std::size_t capacity);
+  /// The recorded tick times (servo clock, s).
   const std::vector<double>& tickTimes() const { return m_tickTimes; }
 
   /// The latest tick (consumer: one thread other than the servo thread).
   bool latestReport(ServoReport& out) { return m_report.read(out); }
+  /// The counters so far (any thread).
   ServoStats stats() const;
   /// Re-centres the mapping (servo thread or while stopped).
   void recentre() { m_mapping.recentre(); }
