@@ -36,11 +36,14 @@ OscDecode decodeOsc(const std::uint8_t* data, std::size_t size, OscMessage& out)
   for (int k = 0; k < argc; ++k) {
     OscArg& a = out.args[static_cast<std::size_t>(k)];
     a.type = out.types[static_cast<std::size_t>(k)];
+    // liblo's argument pointers point into the packet, 4-byte aligned at best: copy
+    // the bytes out rather than read through the 8-byte-aligned lo_arg union.
+    const void* raw = argv[k];
     switch (a.type) {
-      case 'i': a.i = argv[k]->i; break;
-      case 'f': a.f = argv[k]->f; break;
-      case 'd': a.d = argv[k]->d; break;
-      case 's': a.s = &argv[k]->s; break;
+      case 'i': std::memcpy(&a.i, raw, sizeof a.i); break;
+      case 'f': std::memcpy(&a.f, raw, sizeof a.f); break;
+      case 'd': std::memcpy(&a.d, raw, sizeof a.d); break;
+      case 's': a.s = static_cast<const char*>(raw); break;
       default: break;
     }
   }
