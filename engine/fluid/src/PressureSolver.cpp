@@ -7,6 +7,19 @@
 namespace tako::fluid {
 
 namespace {
+// Σ a[t]·b[t] for t in [from, to), with four partial sums so the adds do not wait on each other.
+double dotRange(const double* a, const double* b, int from, int to) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  int t = from;
+  for (; t + 4 <= to; t += 4) {
+    s0 += a[t] * b[t];
+    s1 += a[t + 1] * b[t + 1];
+    s2 += a[t + 2] * b[t + 2];
+    s3 += a[t + 3] * b[t + 3];
+  }
+  for (; t < to; ++t) s0 += a[t] * b[t];
+  return (s0 + s1) + (s2 + s3);
+}
 // MIC(0) parameters from Bridson (2015), §5.4: tuning τ and the safety fallback σ.
 constexpr double kMicTau = 0.97;
 constexpr double kMicSigma = 0.25;
@@ -280,24 +293,46 @@ void PressureSolver::applyPreconditioner(const std::vector<double>& r, std::vect
     }
   // Coarse correction: z += P Ac⁻¹ Pᵀ r.
   const int nc = m_cx * m_cy * m_cz;
+  // Why: aggregates are runs of m_bx cells along x, so each run is summed in a
+  // register (a scatter-add per cell would serialise on the shared coarse slot).
   std::fill(m_coarseR.begin(), m_coarseR.end(), 0.0);
-  const int* agg = m_aggregate.data();
   double* cr = m_coarseR.data();
-  for (std::size_t c = 0; c < r.size(); ++c) cr[agg[c]] += r[c];
+  for (int k = 0; k < m_nz; ++k)
+    for (int j = 0; j < m_ny; ++j) {
+      const double* rr = r.data() + padded(0, j, k);
+      const int rowBase = m_cx * (j / m_by + m_cy * (k / m_bz));
+      for (int i0 = 0, a = rowBase; i0 < m_nx; i0 += m_bx, ++a) {
+        const int i1 = std::min(i0 + m_bx, m_nx);
+        double sum = 0.0;
+        for (int i = i0; i < i1; ++i) sum += rr[i];
+        cr[a] += sum;
+      }
+    }
   for (int a = 0; a < nc; ++a) {
     double sum = m_coarseR[static_cast<std::size_t>(a)];
     const double* row = m_coarseL.data() + static_cast<std::size_t>(a) * static_cast<std::size_t>(nc);
-    for (int t = 0; t < a; ++t) sum -= row[t] * m_coarseX[static_cast<std::size_t>(t)];
+    sum -= dotRange(row, m_coarseX.data(), 0, a);
     m_coarseX[static_cast<std::size_t>(a)] = sum / row[a];
   }
   for (int a = nc - 1; a >= 0; --a) {
     double sum = m_coarseX[static_cast<std::size_t>(a)];
     const double* row = m_coarseLt.data() + static_cast<std::size_t>(a) * static_cast<std::size_t>(nc);
-    for (int t = a + 1; t < nc; ++t) sum -= row[t] * m_coarseX[static_cast<std::size_t>(t)];
+    sum -= dotRange(row, m_coarseX.data(), a + 1, nc);
     m_coarseX[static_cast<std::size_t>(a)] = sum / m_coarseL[static_cast<std::size_t>(a * nc + a)];
   }
   const double* cx = m_coarseX.data();
-  for (std::size_t c = 0; c < r.size(); ++c) zp[c] += cx[agg[c]];
+  for (int k = 0; k < m_nz; ++k)
+    for (int j = 0; j < m_ny; ++j) {
+      const std::size_t c0 = padded(0, j, k);
+      double* zr = zp + c0;
+      const double* fl = m_fluid.data() + c0;
+      const int rowBase = m_cx * (j / m_by + m_cy * (k / m_bz));
+      for (int i0 = 0, a = rowBase; i0 < m_nx; i0 += m_bx, ++a) {
+        const int i1 = std::min(i0 + m_bx, m_nx);
+        const double x = cx[a];
+        for (int i = i0; i < i1; ++i) zr[i] += x * fl[i];
+      }
+    }
 }
 
 double PressureSolver::dot(const std::vector<double>& a, const std::vector<double>& b) const {
