@@ -200,6 +200,13 @@ void WindField::classifySides() {
       for (const InflowFace& face : m_inflow[s][c]) prescribed[c][face.index] = 1;
   }
   for (const InnerFace& f : m_innerFaces) prescribed[f.axis][f.inner] = 1;
+  // Faces that the boundary conditions overwrite after advection need no advection.
+  const std::array<const std::vector<double>*, 3> keeps{&m_uKeep, &m_vKeep, &m_wKeep};
+  for (std::size_t c = 0; c < 3; ++c) {
+    m_advected[c].assign(prescribed[c].size(), 1);
+    for (std::size_t q = 0; q < prescribed[c].size(); ++q)
+      if (prescribed[c][q] != 0 || (*keeps[c])[q] == 0.0) m_advected[c][q] = 0;
+  }
   m_pressure->configure(m_vel, m_solid, m_outflow, prescribed);
   // The inflow basis: the face values a unit inflow component puts on the domain.
   std::array<MacVelocity, 3> basis{m_vel, m_vel, m_vel};
@@ -343,7 +350,9 @@ void WindField::advectNear(double dtS) {
       const double* w0 = w + wsx * (j + ny * k);
       const double* w1 = w0 + wsx * ny;
       double* out = un + usx * (j + ny * k);
+      const std::uint8_t* todo = m_advected[0].data() + usx * (j + ny * k);
       for (int i = 0; i <= nx; ++i) {
+        if (todo[i] == 0) continue;
         const int a = std::max(i - 1, 0), b = std::min(i, nx - 1);
         const double vv = 0.25 * (v0[a] + v0[b] + v1[a] + v1[b]);
         const double ww = 0.25 * (w0[a] + w0[b] + w1[a] + w1[b]);
@@ -362,7 +371,9 @@ void WindField::advectNear(double dtS) {
       const double* wa1 = wa0 + wsx * ny;
       const double* wb1 = wb0 + wsx * ny;
       double* out = vn + vsx * (j + (ny + 1) * k);
+      const std::uint8_t* todo = m_advected[1].data() + vsx * (j + (ny + 1) * k);
       for (int i = 0; i < nx; ++i) {
+        if (todo[i] == 0) continue;
         const double uu = 0.25 * (ua[i] + ua[i + 1] + ub[i] + ub[i + 1]);
         const double ww = 0.25 * (wa0[i] + wb0[i] + wa1[i] + wb1[i]);
         out[i] = sampleNear(v, nx, ny + 1, nz, i, j, k, -tx * uu, -ty * vr[i], -tz * ww);
@@ -378,7 +389,9 @@ void WindField::advectNear(double dtS) {
       const double* vb0 = v + vsx * (j + (ny + 1) * b);
       const double* wr = w + wsx * (j + ny * k);
       double* out = wn + wsx * (j + ny * k);
+      const std::uint8_t* todo = m_advected[2].data() + wsx * (j + ny * k);
       for (int i = 0; i < nx; ++i) {
+        if (todo[i] == 0) continue;
         const double uu = 0.25 * (ua[i] + ua[i + 1] + ub[i] + ub[i + 1]);
         const double vv = 0.25 * (va0[i] + va0[i + vsx] + vb0[i] + vb0[i + vsx]);
         out[i] = sampleNear(w, nx, ny, nz + 1, i, j, k, -tx * uu, -ty * vv, -tz * wr[i]);

@@ -123,6 +123,7 @@ class WindField {
   // Faces forced to the inflow, per side (−X, +X, −Z, +Z order as Side) and component.
   std::array<std::array<std::vector<InflowFace>, 3>, 6> m_inflow;
   std::vector<InnerFace> m_innerFaces;
+  std::array<std::vector<std::uint8_t>, 3> m_advected;  // 0 where the boundary overwrites the face anyway
   std::array<bool, 6> m_outflow{};
   std::unique_ptr<PressureSolver> m_pressure;
   GustModel m_gusts;
