@@ -137,6 +137,13 @@ void WindField::buildGeometry() {
       for (int i = 0; i < nx; ++i)
         if (solidAt(i, j, k - 1) || solidAt(i, j, k)) m_wKeep[m_vel.wIndex(i, j, k)] = 0.0;
 
+  const std::array<const std::vector<double>*, 3> keeps{&m_uKeep, &m_vKeep, &m_wKeep};
+  for (std::size_t c = 0; c < 3; ++c) {
+    m_closedFaces[c].clear();
+    for (std::size_t q = 0; q < keeps[c]->size(); ++q)
+      if ((*keeps[c])[q] == 0.0) m_closedFaces[c].push_back(static_cast<std::uint32_t>(q));
+  }
+
   // The inflow "plane" of each side (the paper forces the wind on a plane of grid
   // points): its normal faces, plus the tangential faces of the first cell layer so
   // the incoming air carries the full inflow vector.
@@ -456,10 +463,11 @@ void WindField::imposeInflow(MacVelocity& field, const Vec3& inflowMps) const {
       for (const InflowFace& face : m_inflow[s][axis]) f[face.index] = face.factor * value;
     }
   }
-  // Terrain faces and the ground/lid carry no normal flow (multiplying keeps it branch-free).
-  for (std::size_t n = 0; n < field.u.size(); ++n) field.u[n] *= m_uKeep[n];
-  for (std::size_t n = 0; n < field.v.size(); ++n) field.v[n] *= m_vKeep[n];
-  for (std::size_t n = 0; n < field.w.size(); ++n) field.w[n] *= m_wKeep[n];
+  // Terrain faces and the ground/lid carry no normal flow.
+  for (std::size_t c = 0; c < 3; ++c) {
+    double* f = comps[c]->data();
+    for (std::uint32_t n : m_closedFaces[c]) f[n] = 0.0;
+  }
   // Why: each cell of the inflow plane gets the inner normal face that makes it
   // divergence-free, so the plane is a complete, consistent boundary: the pressure
   // problem starts behind it and no step leaves divergence in it for CG to chase.

@@ -120,6 +120,7 @@ class WindField {
   MacVelocity m_vel, m_next;
   std::vector<std::uint8_t> m_solid;
   std::vector<double> m_uKeep, m_vKeep, m_wKeep;
+  std::array<std::vector<std::uint32_t>, 3> m_closedFaces;  // faces with keep 0: terrain, ground, lid
   // Faces forced to the inflow, per side (−X, +X, −Z, +Z order as Side) and component.
   std::array<std::array<std::vector<InflowFace>, 3>, 6> m_inflow;
   std::vector<InnerFace> m_innerFaces;
