@@ -204,7 +204,7 @@ TEST(WindField, SamplingIsExactAtFacesAndContinuous) {
 }
 
 TEST(WindField, SameSeedSameWindBitForBit) {
-  const auto def = shippedDef("coast").terrain.kind == TerrainKind::Heightmap ? shippedDef("hill") : shippedDef("coast");
+  const auto def = shippedDef("hill");  // terrain, gusts and turbulence: every source of state
   WindField a = makeField(def, 11), b = makeField(def, 11), c = makeField(def, 12);
   for (int i = 0; i < 50; ++i) {
     a.step(kDtS);

@@ -8,9 +8,8 @@ namespace tako::fluid {
 namespace {
 
 void parseDomain(json::Object o, DomainDef& d) {
-  if (o.optVec3("size_m", d.sizeM, json::Range::above(0.0))) {
-    // Why: the size is all-or-nothing; a box with one derived side would be ambiguous.
-  }
+  // Why: the size is all-or-nothing (every side > 0); a box with one derived side would be ambiguous.
+  o.optVec3("size_m", d.sizeM, json::Range::above(0.0));
   o.optNumber("line_margin_m", d.lineMarginM, json::Range::atLeast(0.0));
   o.optNumber("default_line_length_m", d.defaultLineLengthM, json::Range::above(0.0));
 }

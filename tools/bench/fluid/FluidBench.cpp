@@ -82,14 +82,16 @@ void BM_StamReference(benchmark::State& state) {
     benchmark::DoNotOptimize(stam);
   }
   // Residuals over 50 further steps (outside the timed loop): the worst relative one.
-  double worst = 0.0;
+  double worst = 0.0, worstPoisson = 0.0;
   for (int i = 0; i < 50; ++i) {
     bench::StamReference::Residual r;
     drive();
     stam.step(kDtS, &r);
     if (r.beforeRms > 0.0) worst = std::max(worst, r.afterRms / r.beforeRms);
+    worstPoisson = std::max(worstPoisson, r.poissonRelative);
   }
   state.counters["worst_rel_residual"] = worst;
+  state.counters["worst_poisson_rel_residual"] = worstPoisson;
   // What the same step needs to reach our 1e-3: the residual after many more sweeps,
   // from copies of the same state (not timed).
   for (int sweeps : {200, 2000}) {
@@ -99,6 +101,7 @@ void BM_StamReference(benchmark::State& state) {
     drive();
     copy.step(kDtS, &r);
     state.counters["rel_residual_" + std::to_string(sweeps) + "_sweeps"] = r.beforeRms > 0.0 ? r.afterRms / r.beforeRms : 0.0;
+    state.counters["poisson_rel_residual_" + std::to_string(sweeps) + "_sweeps"] = r.poissonRelative;
   }
 }
 

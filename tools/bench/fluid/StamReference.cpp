@@ -87,7 +87,7 @@ void StamReference::advect(int b, std::vector<double>& d, const std::vector<doub
   setBoundary(b, d);
 }
 
-void StamReference::project(std::vector<double>& p, std::vector<double>& div) {
+void StamReference::project(std::vector<double>& p, std::vector<double>& div, double* poissonRelative) {
   const int n = m_n;
   const double h = m_hM;
   const std::size_t sy = static_cast<std::size_t>(n + 2), sz = sy * sy;
@@ -101,6 +101,19 @@ void StamReference::project(std::vector<double>& p, std::vector<double>& div) {
   setBoundary(0, div);
   setBoundary(0, p);
   linSolve(0, p, div, 1.0, 6.0, m_projectionSweeps);
+  if (poissonRelative != nullptr) {
+    // The residual of the system his Gauss–Seidel sweeps solve: 6 p − Σ p_nb = div.
+    double r2 = 0.0, b2 = 0.0;
+    for (int k = 1; k <= n; ++k)
+      for (int j = 1; j <= n; ++j)
+        for (int i = 1; i <= n; ++i) {
+          const std::size_t q = at(i, j, k);
+          const double r = div[q] - (6.0 * p[q] - p[q - 1] - p[q + 1] - p[q - sy] - p[q + sy] - p[q - sz] - p[q + sz]);
+          r2 += r * r;
+          b2 += div[q] * div[q];
+        }
+    *poissonRelative = b2 > 0.0 ? std::sqrt(r2 / b2) : 0.0;
+  }
   for (int k = 1; k <= n; ++k)
     for (int j = 1; j <= n; ++j)
       for (int i = 1; i <= n; ++i) {
@@ -144,7 +157,7 @@ void StamReference::step(double dtS, Residual* residual) {
   advect(2, m_v, m_v0, m_u0, m_v0, m_w0, dtS);
   advect(3, m_w, m_w0, m_u0, m_v0, m_w0, dtS);
   if (residual != nullptr) residual->beforeRms = divergenceRms();
-  project(m_u0, m_v0);
+  project(m_u0, m_v0, residual != nullptr ? &residual->poissonRelative : nullptr);
   if (residual != nullptr) residual->afterRms = divergenceRms();
 }
 

@@ -23,6 +23,7 @@ class StamReference {
   struct Residual {
     double beforeRms = 0.0;  ///< RMS central-difference divergence (1/s) before the final projection
     double afterRms = 0.0;   ///< … and after it
+    double poissonRelative = 0.0;  ///< ‖div − A p‖ / ‖div‖ of his Poisson system after the final projection's sweeps
   };
   /// One velocity step (Stam's vel_step); fills `residual` when given (not timed).
   void step(double dtS, Residual* residual = nullptr);
@@ -38,7 +39,7 @@ class StamReference {
   void diffuse(int b, std::vector<double>& x, const std::vector<double>& x0, double dtS) const;
   void advect(int b, std::vector<double>& d, const std::vector<double>& d0, const std::vector<double>& u,
               const std::vector<double>& v, const std::vector<double>& w, double dtS) const;
-  void project(std::vector<double>& p, std::vector<double>& div);
+  void project(std::vector<double>& p, std::vector<double>& div, double* poissonRelative = nullptr);
   double divergenceRms() const;
 
   int m_n;

@@ -121,7 +121,7 @@ class WindField {
   std::vector<std::uint8_t> m_solid;
   std::vector<double> m_uKeep, m_vKeep, m_wKeep;
   std::array<std::vector<std::uint32_t>, 3> m_closedFaces;  // faces with keep 0: terrain, ground, lid
-  // Faces forced to the inflow, per side (−X, +X, −Z, +Z order as Side) and component.
+  // Faces forced to the inflow, indexed by Side (the ±Y lists stay empty) and component.
   std::array<std::array<std::vector<InflowFace>, 3>, 6> m_inflow;
   std::vector<InnerFace> m_innerFaces;
   std::array<std::vector<std::uint8_t>, 3> m_advected;  // 0 where the boundary overwrites the face anyway
