@@ -33,8 +33,8 @@ TEST(Gusts, StatisticsMatchTheEnvironment) {
   const double nEff = durationS / (2.0 * tau);  // 2500
   // Mean: standard error σ/√nEff = 0.002.
   EXPECT_NEAR(mean, 0.0, 4.0 * sigma / std::sqrt(nEff));
-  // Standard deviation: relative standard error ≈ 1/√(2·nEff) ≈ 1.4 %.
-  EXPECT_NEAR(std::sqrt(var), sigma, 4.0 * sigma / std::sqrt(2.0 * nEff));
+  // Standard deviation: the relative standard error of s² is 1/√nEff, of s half that (1 %).
+  EXPECT_NEAR(std::sqrt(var), sigma, 4.0 * sigma / (2.0 * std::sqrt(nEff)));
   // Time scale: the autocorrelation at lag τ is e^(−1) ≈ 0.368; its standard error ≈ 1/√nEff = 0.02.
   const std::size_t lag = static_cast<std::size_t>(tau / dt);
   double cov = 0.0;
@@ -55,7 +55,7 @@ TEST(Gusts, TurbulenceIntensityMatches) {
     gusts.step(dt);
     sum2 += gusts.crossFraction() * gusts.crossFraction();
   }
-  EXPECT_NEAR(std::sqrt(sum2 / n), 0.08, 4.0 * 0.08 / std::sqrt(2.0 * 5000.0));
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.08, 4.0 * 0.08 / (2.0 * std::sqrt(5000.0)));  // 4 standard errors, as above
   EXPECT_DOUBLE_EQ(gusts.speedFactor(), 1.0);  // no along-wind gusts asked for
 }
 
