@@ -66,7 +66,8 @@ class WindField {
   /// velocityAt for many points (string and tail nodes); out.size() == points.size().
   void sample(std::span<const Vec3> pointsWorldM, std::span<Vec3> outMps) const { m_vel.sample(pointsWorldM, outMps); }
   /// Changes the mean speed (m/s, at the reference height) and direction (deg toward,
-  /// 0 = +X, 90 = +Z) while running; the air inside follows through the inflow.
+  /// 0 = +X, 90 = +Z) while running; the air inside follows through the inflow. Speeds
+  /// below 0 are taken as 0. Crossing a multiple of 90° rebuilds the operator (see docs/wind.md).
   void setWind(double speedMps, double directionDeg);
   double speedMps() const { return m_speedMps; }
   double directionDeg() const { return m_directionDeg; }
