@@ -137,6 +137,13 @@ void WindField::buildGeometry() {
       for (int i = 0; i < nx; ++i)
         if (solidAt(i, j, k - 1) || solidAt(i, j, k)) m_wKeep[m_vel.wIndex(i, j, k)] = 0.0;
 
+  const std::array<const std::vector<double>*, 3> keeps{&m_uKeep, &m_vKeep, &m_wKeep};
+  for (std::size_t c = 0; c < 3; ++c) {
+    m_closedFaces[c].clear();
+    for (std::size_t q = 0; q < keeps[c]->size(); ++q)
+      if ((*keeps[c])[q] == 0.0) m_closedFaces[c].push_back(static_cast<std::uint32_t>(q));
+  }
+
   // The inflow "plane" of each side (the paper forces the wind on a plane of grid
   // points): its normal faces, plus the tangential faces of the first cell layer so
   // the incoming air carries the full inflow vector.
@@ -200,6 +207,13 @@ void WindField::classifySides() {
       for (const InflowFace& face : m_inflow[s][c]) prescribed[c][face.index] = 1;
   }
   for (const InnerFace& f : m_innerFaces) prescribed[f.axis][f.inner] = 1;
+  // Faces that the boundary conditions overwrite after advection need no advection.
+  const std::array<const std::vector<double>*, 3> keeps{&m_uKeep, &m_vKeep, &m_wKeep};
+  for (std::size_t c = 0; c < 3; ++c) {
+    m_advected[c].assign(prescribed[c].size(), 1);
+    for (std::size_t q = 0; q < prescribed[c].size(); ++q)
+      if (prescribed[c][q] != 0 || (*keeps[c])[q] == 0.0) m_advected[c][q] = 0;
+  }
   m_pressure->configure(m_vel, m_solid, m_outflow, prescribed);
   // The inflow basis: the face values a unit inflow component puts on the domain.
   std::array<MacVelocity, 3> basis{m_vel, m_vel, m_vel};
@@ -343,7 +357,9 @@ void WindField::advectNear(double dtS) {
       const double* w0 = w + wsx * (j + ny * k);
       const double* w1 = w0 + wsx * ny;
       double* out = un + usx * (j + ny * k);
+      const std::uint8_t* todo = m_advected[0].data() + usx * (j + ny * k);
       for (int i = 0; i <= nx; ++i) {
+        if (todo[i] == 0) continue;
         const int a = std::max(i - 1, 0), b = std::min(i, nx - 1);
         const double vv = 0.25 * (v0[a] + v0[b] + v1[a] + v1[b]);
         const double ww = 0.25 * (w0[a] + w0[b] + w1[a] + w1[b]);
@@ -362,7 +378,9 @@ void WindField::advectNear(double dtS) {
       const double* wa1 = wa0 + wsx * ny;
       const double* wb1 = wb0 + wsx * ny;
       double* out = vn + vsx * (j + (ny + 1) * k);
+      const std::uint8_t* todo = m_advected[1].data() + vsx * (j + (ny + 1) * k);
       for (int i = 0; i < nx; ++i) {
+        if (todo[i] == 0) continue;
         const double uu = 0.25 * (ua[i] + ua[i + 1] + ub[i] + ub[i + 1]);
         const double ww = 0.25 * (wa0[i] + wb0[i] + wa1[i] + wb1[i]);
         out[i] = sampleNear(v, nx, ny + 1, nz, i, j, k, -tx * uu, -ty * vr[i], -tz * ww);
@@ -378,7 +396,9 @@ void WindField::advectNear(double dtS) {
       const double* vb0 = v + vsx * (j + (ny + 1) * b);
       const double* wr = w + wsx * (j + ny * k);
       double* out = wn + wsx * (j + ny * k);
+      const std::uint8_t* todo = m_advected[2].data() + wsx * (j + ny * k);
       for (int i = 0; i < nx; ++i) {
+        if (todo[i] == 0) continue;
         const double uu = 0.25 * (ua[i] + ua[i + 1] + ub[i] + ub[i + 1]);
         const double vv = 0.25 * (va0[i] + va0[i + vsx] + vb0[i] + vb0[i + vsx]);
         out[i] = sampleNear(w, nx, ny, nz + 1, i, j, k, -tx * uu, -ty * vv, -tz * wr[i]);
@@ -443,10 +463,11 @@ void WindField::imposeInflow(MacVelocity& field, const Vec3& inflowMps) const {
       for (const InflowFace& face : m_inflow[s][axis]) f[face.index] = face.factor * value;
     }
   }
-  // Terrain faces and the ground/lid carry no normal flow (multiplying keeps it branch-free).
-  for (std::size_t n = 0; n < field.u.size(); ++n) field.u[n] *= m_uKeep[n];
-  for (std::size_t n = 0; n < field.v.size(); ++n) field.v[n] *= m_vKeep[n];
-  for (std::size_t n = 0; n < field.w.size(); ++n) field.w[n] *= m_wKeep[n];
+  // Terrain faces and the ground/lid carry no normal flow.
+  for (std::size_t c = 0; c < 3; ++c) {
+    double* f = comps[c]->data();
+    for (std::uint32_t n : m_closedFaces[c]) f[n] = 0.0;
+  }
   // Why: each cell of the inflow plane gets the inner normal face that makes it
   // divergence-free, so the plane is a complete, consistent boundary: the pressure
   // problem starts behind it and no step leaves divergence in it for CG to chase.

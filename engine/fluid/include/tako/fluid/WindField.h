@@ -66,7 +66,8 @@ class WindField {
   /// velocityAt for many points (string and tail nodes); out.size() == points.size().
   void sample(std::span<const Vec3> pointsWorldM, std::span<Vec3> outMps) const { m_vel.sample(pointsWorldM, outMps); }
   /// Changes the mean speed (m/s, at the reference height) and direction (deg toward,
-  /// 0 = +X, 90 = +Z) while running; the air inside follows through the inflow.
+  /// 0 = +X, 90 = +Z) while running; the air inside follows through the inflow. Speeds
+  /// below 0 are taken as 0. Crossing a multiple of 90° rebuilds the operator (see docs/wind.md).
   void setWind(double speedMps, double directionDeg);
   double speedMps() const { return m_speedMps; }
   double directionDeg() const { return m_directionDeg; }
@@ -120,9 +121,11 @@ class WindField {
   MacVelocity m_vel, m_next;
   std::vector<std::uint8_t> m_solid;
   std::vector<double> m_uKeep, m_vKeep, m_wKeep;
-  // Faces forced to the inflow, per side (−X, +X, −Z, +Z order as Side) and component.
+  std::array<std::vector<std::uint32_t>, 3> m_closedFaces;  // faces with keep 0: terrain, ground, lid
+  // Faces forced to the inflow, indexed by Side (the ±Y lists stay empty) and component.
   std::array<std::array<std::vector<InflowFace>, 3>, 6> m_inflow;
   std::vector<InnerFace> m_innerFaces;
+  std::array<std::vector<std::uint8_t>, 3> m_advected;  // 0 where the boundary overwrites the face anyway
   std::array<bool, 6> m_outflow{};
   std::unique_ptr<PressureSolver> m_pressure;
   GustModel m_gusts;
