@@ -323,6 +323,7 @@ void World::refreshSamples() {
     s.handPositionM = line.handPositionWorldM;
     s.tensionAtHandN = line.tensionAtHandFilteredN;
     s.tensionAtKiteN = line.tensionAtKiteFilteredN;
+    if (line.handForceFilteredWorldN.norm() > 1e-9) s.lineDirectionAtHand = line.handForceFilteredWorldN.normalized();
     s.maxStrain = impl.physics->strain().thisStep;
     s.lineOutM = line.lengthM;
     const double heightAboveGroundM =

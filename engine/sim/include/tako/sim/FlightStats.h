@@ -52,6 +52,9 @@ struct KiteSample {
   double angleOfAttackDeg = 0.0;       ///< the kite's mean angle of attack (deg)
   double lineOutM = 0.0;               ///< string length paid out (m)
   Vec3 windAtKiteMps = Vec3::Zero();   ///< the wind at the kite's CG (world, m/s)
+  /// Unit vector from the hand toward the kite along the string's first segment (world);
+  /// the direction a haptic device renders the tension in.
+  Vec3 lineDirectionAtHand = Vec3::UnitY();
   KiteState state = KiteState::Flying;
 };
 
