@@ -1,4 +1,6 @@
 #pragma once
+
+#include <unistd.h>
 // Shared helpers for the aero tests: the shipped tables and kites, loaded once.
 
 #include "tako/aero/Coefficients.h"
@@ -44,7 +46,8 @@ inline KiteAero kite(const std::string& name, std::optional<CoefficientModel> mo
 
 // Writes `text` to a fresh file in the test temp folder and returns its path.
 inline std::filesystem::path writeTemp(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "tako_aero_tests";
+  // One folder per process: CTest runs each test as its own process, in parallel.
+  const auto dir = std::filesystem::temp_directory_path() / ("tako_aero_tests-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto path = dir / name;
   std::ofstream(path) << text;

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -18,7 +20,8 @@ const fs::path kShipped = fs::path(TAKO_SOURCE_DIR) / "content" / "environments"
 class EnvironmentLoaderFiles : public ::testing::Test {
  protected:
   void SetUp() override {
-    m_dir = fs::temp_directory_path() / ("tako-assets-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    m_dir = fs::temp_directory_path() / ("tako-assets-" + std::to_string(::getpid()) + "-" +
+                                         std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(m_dir);
     fs::create_directories(m_dir);
   }

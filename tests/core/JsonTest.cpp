@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <unistd.h>
+
 namespace tako::json {
 namespace {
 
@@ -162,7 +164,7 @@ TEST(Json, MissingFileIsNamed) {
 }
 
 TEST(Json, ReadsAFileFromDisk) {
-  const auto path = std::filesystem::temp_directory_path() / "tako_json_test.json";
+  const auto path = std::filesystem::temp_directory_path() / ("tako_json_test-" + std::to_string(::getpid()) + ".json");
   {
     std::ofstream out(path);
     out << R"({"name": "disk", "duration_s": 3})";

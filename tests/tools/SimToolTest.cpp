@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace {
 
@@ -33,7 +34,7 @@ Output runSim(const std::string& args, bool mergeStderr) {
 }
 
 std::filesystem::path writeTemp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / name;
+  const auto path = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "-" + name);
   std::ofstream(path) << text;
   return path;
 }
@@ -61,7 +62,7 @@ TEST(SimTool, SameScenarioTwiceGivesTheSameHash) {
 
 TEST(SimTool, WritesATrace) {
   const std::string scenario = std::string(TAKO_SOURCE_DIR) + "/content/scenarios/calm-field.json";
-  const auto trace = std::filesystem::temp_directory_path() / "tako_sim_tool_trace.csv";
+  const auto trace = std::filesystem::temp_directory_path() / ("tako_sim_tool_trace-" + std::to_string(::getpid()) + ".csv");
   std::filesystem::remove(trace);
   Output out = runSim(scenario + " --out " + trace.string(), false);
   ASSERT_EQ(out.exitCode, 0);
