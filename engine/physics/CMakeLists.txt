@@ -7,5 +7,6 @@ tako_add_module(physics
     src/RopeDrag.cpp
     src/PhysicsDefs.cpp
     src/PhysicsWorld.cpp
+    src/RopeSoftBodySolver.cpp
   MODULES core
   PRIVATE_LIBS PkgConfig::BULLET)

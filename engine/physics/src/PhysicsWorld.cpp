@@ -4,6 +4,8 @@
 #include "tako/physics/ExtensionLimit.h"
 #include "tako/physics/RopeDrag.h"
 
+#include "RopeSoftBodySolver.h"
+
 #include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
 #include <BulletSoftBody/btSoftBody.h>
 #include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
@@ -111,6 +113,7 @@ struct PhysicsWorld::Impl {
   btCollisionDispatcher* dispatcher = nullptr;
   btDbvtBroadphase* broadphase = nullptr;
   btSequentialImpulseConstraintSolver* solver = nullptr;
+  RopeSoftBodySolver* softSolver = nullptr;
   btSoftRigidDynamicsWorld* world = nullptr;
   btHeightfieldTerrainShape* terrainShape = nullptr;
   btRigidBody* terrainBody = nullptr;
@@ -171,6 +174,7 @@ PhysicsWorld::Impl::~Impl() {
   delete terrainShape;
   delete sensorShape;
   delete world;
+  delete softSolver;
   delete solver;
   delete broadphase;
   delete dispatcher;
@@ -186,7 +190,11 @@ Result<std::unique_ptr<PhysicsWorld>> PhysicsWorld::create(const PhysicsWorldDef
   impl->dispatcher = new btCollisionDispatcher(impl->collisionConfig);
   impl->broadphase = new btDbvtBroadphase();
   impl->solver = new btSequentialImpulseConstraintSolver();
-  impl->world = new btSoftRigidDynamicsWorld(impl->dispatcher, impl->broadphase, impl->solver, impl->collisionConfig);
+  // The ropes' own soft-body solver: Bullet's integration and constraint solve without the
+  // collision-tree and face work that ropes with collisions off never use (RopeSoftBodySolver.h).
+  impl->softSolver = new RopeSoftBodySolver();
+  impl->world = new btSoftRigidDynamicsWorld(impl->dispatcher, impl->broadphase, impl->solver, impl->collisionConfig,
+                                             impl->softSolver);
   // Soft bodies take gravity from the world info, not from setGravity: set both (STACK.md).
   impl->world->setGravity(toBt(def.gravityWorldMps2));
   btSoftBodyWorldInfo& info = impl->world->getWorldInfo();
@@ -303,6 +311,7 @@ Rope* PhysicsWorld::Impl::makeRope(const std::vector<Vec3>& nodePositions, const
   sb->m_cfg.collisions = 0;
   sb->m_materials[0]->m_kLST = 1;
   sb->setActivationState(DISABLE_DEACTIVATION);
+  assert(RopeSoftBodySolver::supports(*sb));
   world->addSoftBody(sb, kGroupRope, 0);
   ropes.push_back(std::move(rope));
   return ropes.back().get();
