@@ -3,6 +3,7 @@
 #include <BulletSoftBody/btSoftBody.h>
 #include <BulletSoftBody/btSoftBodyInternals.h>
 
+#include <algorithm>
 #include <cassert>
 
 namespace tako::physics {
@@ -75,10 +76,15 @@ void RopeSoftBodySolver::solveConstraints(btScalar /*solverdt: Bullet's body sol
       a.m_c2 = s.sdt * a.m_node->m_im;
       a.m_body->activate();
     }
-    // Positions: Bullet's solvers in the body's sequence, piterations times.
-    for (int iteration = 0; iteration < sb.m_cfg.piterations; ++iteration) {
-      const btScalar ti = static_cast<btScalar>(iteration) / static_cast<btScalar>(sb.m_cfg.piterations);
-      for (int k = 0; k < sb.m_cfg.m_psequence.size(); ++k) btSoftBody::getSolver(sb.m_cfg.m_psequence[k])(&sb, 1, ti);
+    // Positions: Bullet's solvers in the body's sequence, piterations times; for a chain,
+    // the same operations as a wavefront (RopeSoftBodySolver.h).
+    if (fillChain(sb)) {
+      solvePositionsWavefront(sb);
+    } else {
+      for (int iteration = 0; iteration < sb.m_cfg.piterations; ++iteration) {
+        const btScalar ti = static_cast<btScalar>(iteration) / static_cast<btScalar>(sb.m_cfg.piterations);
+        for (int k = 0; k < sb.m_cfg.m_psequence.size(); ++k) btSoftBody::getSolver(sb.m_cfg.m_psequence[k])(&sb, 1, ti);
+      }
     }
     // Velocities from the position change, damped by kDP; forces cleared.
     if (sb.m_cfg.piterations > 0) {
@@ -88,6 +94,102 @@ void RopeSoftBodySolver::solveConstraints(btScalar /*solverdt: Bullet's body sol
         node.m_v = (node.m_x - node.m_q) * vc;
         node.m_f = btVector3(0, 0, 0);
       }
+    }
+  }
+}
+
+bool RopeSoftBodySolver::fillChain(btSoftBody& sb) {
+  const int links = sb.m_links.size();
+  if (links == 0 || sb.m_cfg.piterations < 2 || sb.m_rcontacts.size() > 0 || sb.m_scontacts.size() > 0) return false;
+  // The sequence must be anchors (at most once) before links (exactly once); contact
+  // solvers are allowed anywhere, as their contact lists are empty.
+  bool anchorsSeen = false, linksSeen = false;
+  for (int k = 0; k < sb.m_cfg.m_psequence.size(); ++k) {
+    switch (sb.m_cfg.m_psequence[k]) {
+      case btSoftBody::ePSolver::Anchors:
+        if (anchorsSeen || linksSeen) return false;
+        anchorsSeen = true;
+        break;
+      case btSoftBody::ePSolver::Linear:
+        if (linksSeen) return false;
+        linksSeen = true;
+        break;
+      case btSoftBody::ePSolver::RContacts:
+      case btSoftBody::ePSolver::SContacts:
+        break;
+      default:
+        return false;
+    }
+  }
+  if (!linksSeen) return false;
+  // One chain: link j ends where link j+1 starts.
+  m_chain.resize(static_cast<std::size_t>(links) + 1);
+  m_chain[0] = sb.m_links[0].m_n[0];
+  for (int j = 0; j < links; ++j) {
+    const btSoftBody::Link& l = sb.m_links[j];
+    if (l.m_n[0] != m_chain[static_cast<std::size_t>(j)]) return false;
+    m_chain[static_cast<std::size_t>(j) + 1] = l.m_n[1];
+  }
+  // Anchors: each on a chain node, each on its own rigid body (so that their impulses on
+  // bodies keep Bullet's order), run just before link max(m − 1, 0) of their iteration.
+  const int anchors = anchorsSeen ? sb.m_anchors.size() : 0;
+  m_anchorSlot.resize(static_cast<std::size_t>(anchors));
+  for (int i = 0; i < anchors; ++i) {
+    const btSoftBody::Anchor& a = sb.m_anchors[i];
+    for (int k = 0; k < i; ++k)
+      if (sb.m_anchors[k].m_body == a.m_body) return false;
+    int position = -1;
+    for (int m = 0; m <= links; ++m)
+      if (m_chain[static_cast<std::size_t>(m)] == a.m_node) {
+        if (position >= 0) return false;  // a node twice: not a simple chain
+        position = m;
+      }
+    if (position < 0) return false;
+    m_anchorSlot[static_cast<std::size_t>(i)] = position > 0 ? position - 1 : 0;
+  }
+  return true;
+}
+
+void RopeSoftBodySolver::solvePositionsWavefront(btSoftBody& sb) {
+  const int links = sb.m_links.size();
+  const int iterations = sb.m_cfg.piterations;
+  const int anchors = static_cast<int>(m_anchorSlot.size());
+  // Bullet's anchor and link solves with kst = 1 (btSoftBody::PSolve_Anchors, PSolve_Links).
+  const btScalar kAHR = sb.m_cfg.kAHR * 1;
+  const btScalar dt = sb.m_sst.sdt;
+  auto solveAnchor = [&](btSoftBody::Anchor& a) {
+    btSoftBody::Node& n = *a.m_node;
+    const btVector3 wa = a.m_body->getWorldTransform() * a.m_local;
+    const btVector3 va = a.m_body->getVelocityInLocalPoint(a.m_c1) * dt;
+    const btVector3 vb = n.m_x - n.m_q;
+    const btVector3 vr = (va - vb) + (wa - n.m_x) * kAHR;
+    const btVector3 impulse = a.m_c0 * vr * a.m_influence;
+    n.m_x += impulse * a.m_c2;
+    a.m_body->applyImpulse(-impulse, a.m_c1);
+  };
+  auto solveLink = [](btSoftBody::Link& l) {
+    if (!(l.m_c0 > 0)) return;
+    btSoftBody::Node& a = *l.m_n[0];
+    btSoftBody::Node& b = *l.m_n[1];
+    const btVector3 del = b.m_x - a.m_x;
+    const btScalar len = del.length2();
+    if (!(l.m_c1 + len > SIMD_EPSILON)) return;
+    const btScalar k = ((l.m_c1 - len) / (l.m_c0 * (l.m_c1 + len))) * 1;
+    a.m_x -= del * (k * a.m_im);
+    b.m_x += del * (k * b.m_im);
+  };
+  // Time t runs link t − 2k of every iteration k in range; items at one time touch
+  // disjoint nodes (links two apart; an anchor's node is not on a link of another
+  // iteration at that time), so their order within t does not matter.
+  const int lastTime = (links - 1) + 2 * (iterations - 1);
+  for (int t = 0; t <= lastTime; ++t) {
+    const int kFirst = t >= links ? (t - links) / 2 + 1 : 0;
+    const int kLast = std::min(iterations - 1, t / 2);
+    for (int k = kFirst; k <= kLast; ++k) {
+      const int j = t - 2 * k;
+      for (int i = 0; i < anchors; ++i)
+        if (m_anchorSlot[static_cast<std::size_t>(i)] == j) solveAnchor(sb.m_anchors[i]);
+      solveLink(sb.m_links[j]);
     }
   }
 }

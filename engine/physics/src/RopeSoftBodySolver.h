@@ -10,8 +10,21 @@
 // and its constraint solve (link and anchor preparation, then Bullet's own position
 // solvers in the body's sequence, then v = (x − q)/dt·(1 − kDP)), and drops the rest, so
 // a rope moves bit for bit as with btDefaultSoftBodySolver.
+//
+// The position solve is Gauss–Seidel over the links, piterations times, after the anchors
+// of each iteration. Link j of iteration k reads only nodes j and j+1, last written by
+// link j−1 of iteration k and link j+1 of iteration k−1; so with a lag of two links per
+// iteration, link j of iteration k and link j−2 of iteration k+1 touch disjoint nodes and
+// may run in any order. Walking a chain's iterations as such a wavefront does exactly the
+// same floating-point operations on exactly the same values as Bullet's sweep, in a
+// different order of independent work: the results are the same bits, but the CPU
+// overlaps up to piterations link updates instead of waiting on one dependency chain
+// (each update is a division and a dot product deep). Anchors go in the same wavefront,
+// at the slot just before the first link of their iteration that touches their node.
+#include <vector>
 
 #include <BulletSoftBody/btDefaultSoftBodySolver.h>
+#include <BulletSoftBody/btSoftBody.h>
 
 namespace tako::physics {
 
@@ -29,6 +42,16 @@ class RopeSoftBodySolver final : public btDefaultSoftBodySolver {
   /// anchors only, no faces, tetras, clusters, pose matching, aerodynamics, pressure,
   /// volume or soft collisions.
   static bool supports(const btSoftBody& body);
+
+ private:
+  // A body whose links form one chain in order, with anchors on distinct rigid bodies and
+  // a position sequence of anchors before links: the wavefront applies (see above).
+  bool fillChain(btSoftBody& body);
+  void solvePositionsWavefront(btSoftBody& body);
+
+  // Scratch for the wavefront, reused from step to step.
+  std::vector<btSoftBody::Node*> m_chain;       // chain nodes in order
+  std::vector<int> m_anchorSlot;                 // per anchor: the link before which it runs
 };
 
 }  // namespace tako::physics
