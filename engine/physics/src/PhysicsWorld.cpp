@@ -679,10 +679,34 @@ void PhysicsWorld::Impl::groundRope(Rope& rope) {
 
 void PhysicsWorld::Impl::limitExtension(Rope& rope, double dtS) {
   const std::size_t n = rope.chain.size();
+  btSoftBody* sb = rope.body;
+  Kite& kite = *kites[rope.kite];
+  // Most steps Bullet's iterations already hold every segment within the limit: measure
+  // the largest strain straight from the nodes (the same operations as maxChainStrain on
+  // the same values) and, when there is nothing to project, stop there with zero limit
+  // forces, exactly what the projection would have reported.
+  {
+    double maxStrainBefore = 0.0;
+    Vec3 previous = toVec(sb->m_nodes[rope.chain[0]].m_x);
+    for (std::size_t j = 0; j + 1 < n; ++j) {
+      const Vec3 next = toVec(sb->m_nodes[rope.chain[j + 1]].m_x);
+      maxStrainBefore = std::max(maxStrainBefore, (next - previous).norm() / rope.restLengthsM[j] - 1.0);
+      previous = next;
+    }
+    if (maxStrainBefore <= rope.maxStrain || n < 2) {
+      strain.beforeLimitThisStep = std::max(strain.beforeLimitThisStep, maxStrainBefore);
+      strain.thisStep = std::max(strain.thisStep, maxStrainBefore);
+      if (rope.isString) {
+        kite.reading.handLimitForceWorldN = Vec3::Zero();
+        kite.reading.kiteLimitForceWorldN = Vec3::Zero();
+        filterTotals(kite, dtS);
+      }
+      return;
+    }
+  }
   rope.positions.resize(n);
   rope.before.resize(n);
   rope.inverseMasses.resize(n);
-  btSoftBody* sb = rope.body;
   for (std::size_t i = 0; i < n; ++i) {
     const btSoftBody::Node& node = sb->m_nodes[rope.chain[i]];
     rope.positions[i] = toVec(node.m_x);
@@ -692,7 +716,6 @@ void PhysicsWorld::Impl::limitExtension(Rope& rope, double dtS) {
   // The ends: the hand is driven (fixed for the projection); a tail's top hangs on the
   // kite (≥ 40 × heavier than a tail); the string's kite end moves with the kite's
   // effective inverse mass at the bridle along the line, 1/m + (r×n)·I⁻¹·(r×n).
-  Kite& kite = *kites[rope.kite];
   rope.inverseMasses[0] = 0.0;
   Vec3 leverWorldM = Vec3::Zero();
   Mat3 inverseInertiaWorld = Mat3::Zero();
@@ -828,10 +851,16 @@ StepStatus PhysicsWorld::Impl::check() const {
       return fail(StepStatus::Kind::runaway, kiteName(i), "line tension " + std::to_string(tensionN) + " N");
   }
   const double maxSpeed2 = def.runawaySpeedMps * def.runawaySpeedMps;
+  // A cheap screen in Bullet's precision passes the common case: a sum of finite
+  // components is finite (a non-finite one makes it inf or NaN), and a speed clearly
+  // under the limit needs no exact test. Anything else takes the exact tests below.
+  const btScalar screenSpeed2 = static_cast<btScalar>(0.99 * maxSpeed2);
   for (std::size_t i = 0; i < ropes.size(); ++i) {
     const Rope& r = *ropes[i];
     for (std::size_t j = 0; j < r.chain.size(); ++j) {
       const btSoftBody::Node& node = r.body->m_nodes[r.chain[j]];
+      const btScalar sum = node.m_x.x() + node.m_x.y() + node.m_x.z() + node.m_v.x() + node.m_v.y() + node.m_v.z();
+      if (std::isfinite(sum) && node.m_v.length2() < screenSpeed2) continue;
       const Vec3 x = toVec(node.m_x), v = toVec(node.m_v);
       if (!x.allFinite() || !v.allFinite())
         return fail(StepStatus::Kind::nonFinite, nodeName(i, j), "position or velocity is not finite");

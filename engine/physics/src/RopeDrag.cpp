@@ -15,6 +15,8 @@ Vec3 linkDragN(const Vec3& linkWorldM, const Vec3& relativeWindWorldMps, const R
   const Vec3 across = relativeWindWorldMps - along;
   // Eq. 2, D = ½·CD·ρ·S·|U|·U, with S = w·L the link's projected (and wetted) area.
   const double halfRhoArea = 0.5 * params.airDensityKgM3 * params.widthM * lengthM;
+  // A line has no tangential friction (Cf = 0): its along-flow term is zero and is skipped.
+  if (params.tangentialCf == 0.0) return halfRhoArea * (params.crossFlowCd * across.norm() * across);
   return halfRhoArea * (params.crossFlowCd * across.norm() * across + params.tangentialCf * along.norm() * along);
 }
 

@@ -80,6 +80,7 @@ void RopeSoftBodySolver::solveConstraints(btScalar /*solverdt: Bullet's body sol
     // the same operations as a wavefront (RopeSoftBodySolver.h).
     if (fillChain(sb)) {
       solvePositionsWavefront(sb);
+      ++m_wavefrontSolves;
     } else {
       for (int iteration = 0; iteration < sb.m_cfg.piterations; ++iteration) {
         const btScalar ti = static_cast<btScalar>(iteration) / static_cast<btScalar>(sb.m_cfg.piterations);

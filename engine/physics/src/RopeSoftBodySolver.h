@@ -43,6 +43,9 @@ class RopeSoftBodySolver final : public btDefaultSoftBodySolver {
   /// volume or soft collisions.
   static bool supports(const btSoftBody& body);
 
+  /// Body solves so far that took the wavefront (the rest took Bullet's own sweep).
+  long long wavefrontSolves() const { return m_wavefrontSolves; }
+
  private:
   // A body whose links form one chain in order, with anchors on distinct rigid bodies and
   // a position sequence of anchors before links: the wavefront applies (see above).
@@ -52,6 +55,7 @@ class RopeSoftBodySolver final : public btDefaultSoftBodySolver {
   // Scratch for the wavefront, reused from step to step.
   std::vector<btSoftBody::Node*> m_chain;       // chain nodes in order
   std::vector<int> m_anchorSlot;                 // per anchor: the link before which it runs
+  long long m_wavefrontSolves = 0;
 };
 
 }  // namespace tako::physics

@@ -4,6 +4,7 @@
 //   ./tako bench sim    → out/bench/sim.json
 
 #include "tako/assets/ScenarioLoader.h"
+#include "tako/core/Profile.h"
 #include "tako/sim/World.h"
 
 #include <benchmark/benchmark.h>
@@ -34,6 +35,12 @@ void reportCosts(benchmark::State& state, const tako::sim::World& world, const t
   state.counters["aero_us"] = us(c.aeroS, before.aeroS);
   state.counters["rope_drag_us"] = us(c.ropeDragS, before.ropeDragS);
   state.counters["physics_us"] = us(c.physicsS, before.physicsS);
+  // The physics split, from the profiling scopes inside PhysicsWorld::step (wall time,
+  // like the stage totals): Bullet's step, and the rope–ground pass with the extension limit.
+  for (const tako::profile::Entry& e : tako::profile::snapshot()) {
+    if (e.name == "physics.bullet") state.counters["bullet_us"] = e.totalS / steps * 1e6;
+    if (e.name == "physics.extension_limit") state.counters["extension_limit_us"] = e.totalS / steps * 1e6;
+  }
   state.counters["other_us"] = us(c.otherS, before.otherS);
   state.counters["real_time_factor"] =
       benchmark::Counter(world.scenario().dtS, benchmark::Counter::kIsIterationInvariantRate);
@@ -49,6 +56,7 @@ void BM_SteadyFlightStep(benchmark::State& state) {
   }
   flyIn(**world);
   const tako::sim::StepCosts before = (*world)->costs();
+  tako::profile::reset();
   for (auto _ : state) {
     if ((*world)->step() != tako::sim::RunStatus::Ok) {
       state.SkipWithError((*world)->statusMessage().c_str());
