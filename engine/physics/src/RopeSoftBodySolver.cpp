@@ -179,19 +179,19 @@ void RopeSoftBodySolver::solvePositionsWavefront(btSoftBody& sb) {
     a.m_x -= del * (k * a.m_im);
     b.m_x += del * (k * b.m_im);
   };
-  // Time t runs link t − 2k of every iteration k in range; items at one time touch
-  // disjoint nodes (links two apart; an anchor's node is not on a link of another
-  // iteration at that time), so their order within t does not matter.
+  // Time t runs link t − 2k of every iteration k in range, each anchor of iteration k
+  // at time slot + 2k before those links. Items at one time touch disjoint nodes (links
+  // two apart; an anchor's node is on no link of another iteration at that time), so
+  // their order within t does not matter, as long as an anchor precedes its own link.
   const int lastTime = (links - 1) + 2 * (iterations - 1);
   for (int t = 0; t <= lastTime; ++t) {
+    for (int i = 0; i < anchors; ++i) {
+      const int lag = t - m_anchorSlot[static_cast<std::size_t>(i)];
+      if (lag >= 0 && lag % 2 == 0 && lag / 2 < iterations) solveAnchor(sb.m_anchors[i]);
+    }
     const int kFirst = t >= links ? (t - links) / 2 + 1 : 0;
     const int kLast = std::min(iterations - 1, t / 2);
-    for (int k = kFirst; k <= kLast; ++k) {
-      const int j = t - 2 * k;
-      for (int i = 0; i < anchors; ++i)
-        if (m_anchorSlot[static_cast<std::size_t>(i)] == j) solveAnchor(sb.m_anchors[i]);
-      solveLink(sb.m_links[j]);
-    }
+    for (int k = kFirst; k <= kLast; ++k) solveLink(sb.m_links[t - 2 * k]);
   }
 }
 
