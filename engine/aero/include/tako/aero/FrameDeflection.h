@@ -47,7 +47,7 @@ class FrameDeflection {
   /// Offsets of the bent sail from the flat grid (m, body frame), row-major
   /// [iy·n + ix]: the spar's centre stays put, the tips move to −z (leeward) and in
   /// toward the centre so that the spar keeps its length.
-  std::span<const Vec3> bowOffsetsBodyM() const { return m_offsets; }
+  std::span<const Vec3> bowOffsetsBodyM() const;
 
  private:
   bool m_hasSpar = false;
@@ -59,7 +59,10 @@ class FrameDeflection {
   int m_n = 13;
   Vec2 m_minBodyM = Vec2::Zero();
   Vec2 m_maxBodyM = Vec2::Zero();
-  std::vector<Vec3> m_offsets;
+  mutable std::vector<Vec3> m_offsets;  // rebuilt lazily by bowOffsetsBodyM()
+  mutable bool m_offsetsStale = false;
+  std::vector<double> m_chordDeflectionPerN;  // Δg per chord of the arc (m/N), g = d/P
+  double m_chordDxSquaredM2 = 0.0;            // Δx² of each chord (m²)
 };
 
 }  // namespace tako::aero
