@@ -1,5 +1,7 @@
 #include "tako/physics/RopeDrag.h"
 
+#include "tako/core/Rng.h"
+
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -60,6 +62,26 @@ TEST(RopeDrag, ChainDragUsesWindRelativeToTheLinkAndSplitsItHalfAndHalf) {
   EXPECT_NEAR((f[0] - 0.5 * link).norm(), 0.0, kRel * link.norm());
   EXPECT_NEAR((f[1] - link).norm(), 0.0, kRel * link.norm());
   EXPECT_NEAR((f[2] - 0.5 * link).norm(), 0.0, kRel * link.norm());
+}
+
+TEST(RopeDrag, ChainLoopMatchesLinkDragOnRandomLinks) {
+  // The chain's scalar loop is linkDragN written out; they agree to round-off (1e-12
+  // relative) for lines and for ribbons, on links in every direction.
+  Rng rng(7);
+  for (const RopeDragParams p : {RopeDragParams{1.21, 0.001, 1.2, 0.0}, RopeDragParams{1.225, 0.05, 1.2, 0.1}}) {
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<Vec3> x(2), v(2), wind(2), f(2);
+      for (int k = 0; k < 2; ++k) {
+        x[k] = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        v[k] = Vec3(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-5, 5));
+        wind[k] = Vec3(rng.uniform(-15, 15), rng.uniform(-15, 15), rng.uniform(-15, 15));
+      }
+      ropeDragForces(x, v, wind, p, f);
+      const Vec3 expected = 0.5 * linkDragN(x[1] - x[0], 0.5 * (wind[0] + wind[1]) - 0.5 * (v[0] + v[1]), p);
+      EXPECT_NEAR((f[0] - expected).norm(), 0.0, 1e-12 * (1.0 + expected.norm()));
+      EXPECT_NEAR((f[1] - expected).norm(), 0.0, 1e-12 * (1.0 + expected.norm()));
+    }
+  }
 }
 
 }  // namespace

@@ -540,12 +540,14 @@ void PhysicsWorld::applyRopeDrag(RopeHandle rope, std::span<const Vec3> windWorl
   }
   ropeDragForces(r->positions, r->velocities, windWorldMps, r->drag, r->forces);
   // Node forces are cleared inside every Bullet substep; with one substep per step
-  // (stepSimulation(dt, 0, dt)) they act for exactly this step (STACK.md).
-  for (std::size_t i = 0; i < n; ++i)
-    if (!r->forces[i].allFinite()) {
-      m_impl->reject("applyRopeDrag: rope[" + std::to_string(rope.index) + "]: wind or drag is not finite");
-      return;
-    }
+  // (stepSimulation(dt, 0, dt)) they act for exactly this step (STACK.md). A non-finite
+  // sum means a non-finite input somewhere: refuse the whole rope's drag then.
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += r->forces[i].x() + r->forces[i].y() + r->forces[i].z();
+  if (!std::isfinite(sum)) {
+    m_impl->reject("applyRopeDrag: rope[" + std::to_string(rope.index) + "]: wind or drag is not finite");
+    return;
+  }
   for (std::size_t i = 0; i < n; ++i) r->body->addForce(toBt(r->forces[i]), r->chain[i]);
 }
 

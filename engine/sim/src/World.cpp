@@ -19,6 +19,19 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
+// Stage timing reads the clock twice per stage; it is off unless asked for, so a
+// plain run does not pay for its own accounting.
+struct StageTimer {
+  bool on;
+  Clock::time_point start;
+  void restart() {
+    if (on) start = Clock::now();
+  }
+  void addTo(double& totalS) const {
+    if (on) totalS += secondsSince(start);
+  }
+};
+
 // Segments for a string: about 0.5 m each (60 for the 30 m reference line), but at
 // least 10 so short lines still sag, and at most 120 so a 300 m line stays affordable.
 int stringSegments(double lengthM) { return std::clamp(static_cast<int>(std::lround(lengthM / 0.5)), 10, 120); }
@@ -210,7 +223,8 @@ RunStatus World::step() {
   const ScenarioDef& scenario = m_def.scenario;
   const double dt = scenario.dtS;
   const double rho = m_def.airDensityKgM3;
-  auto stageStart = Clock::now();
+  StageTimer stage{m_measureCosts, {}};
+  stage.restart();
 
   // 1. Each flyer's hand from its input; the physics clamps the hand's speed.
   for (KiteRuntime& k : impl.kites) {
@@ -223,24 +237,22 @@ RunStatus World::step() {
       k.appliedReelRateMps = reelRate;
     }
   }
-  m_costs.otherS += secondsSince(stageStart);
+  stage.addTo(m_costs.otherS);
 
   // 2. The wind grid advances every wind_substeps steps (10 ms by default).
-  stageStart = Clock::now();
+  stage.restart();
   if (m_steps % static_cast<std::uint64_t>(scenario.windSubsteps) == 0) {
-    TAKO_PROFILE_SCOPE("sim.wind");
     const double windDt = dt * scenario.windSubsteps;
     if (impl.grid) impl.grid->step(windDt);
     else impl.profile->step(windDt);
     ++m_costs.windSteps;
   }
   const bool windStepped = m_steps % static_cast<std::uint64_t>(scenario.windSubsteps) == 0;
-  m_costs.windS += secondsSince(stageStart);
+  stage.addTo(m_costs.windS);
 
   // 3. Per kite: wind at every element, lift and drag, onto the rigid body.
-  stageStart = Clock::now();
+  stage.restart();
   for (KiteRuntime& k : impl.kites) {
-    TAKO_PROFILE_SCOPE("sim.aero");
     const physics::KiteState body = impl.physics->kiteState(k.handle);
     const auto points = k.aero->elementPointsBody();
     for (std::size_t e = 0; e < points.size(); ++e)
@@ -261,12 +273,11 @@ RunStatus World::step() {
     }
     impl.physics->applyKiteLoads(k.handle, loads.forceWorldN, loads.momentAboutCgWorldNm);
   }
-  m_costs.aeroS += secondsSince(stageStart);
+  stage.addTo(m_costs.aeroS);
 
   // Drag (Eq. 2) on every string and tail link, from the wind at its own nodes.
-  stageStart = Clock::now();
+  stage.restart();
   for (KiteRuntime& k : impl.kites) {
-    TAKO_PROFILE_SCOPE("sim.ropeDrag");
     k.ropeWindMps.resize(k.ropes.size());
     for (std::size_t r = 0; r < k.ropes.size(); ++r) {
       const physics::RopeHandle rope = k.ropes[r];
@@ -281,16 +292,15 @@ RunStatus World::step() {
       impl.physics->applyRopeDrag(rope, wind);
     }
   }
-  m_costs.ropeDragS += secondsSince(stageStart);
+  stage.addTo(m_costs.ropeDragS);
 
   // 4–6. Bullet's step; tensions read before the extension limit; the limit.
-  stageStart = Clock::now();
+  stage.restart();
   physics::StepStatus physicsStatus;
   {
-    TAKO_PROFILE_SCOPE("sim.physics");
     physicsStatus = impl.physics->step(dt);
   }
-  m_costs.physicsS += secondsSince(stageStart);
+  stage.addTo(m_costs.physicsS);
 
   ++m_steps;
   // Time is steps × dt, not a running sum, so it never drifts over long runs.
@@ -304,19 +314,19 @@ RunStatus World::step() {
   }
 
   // 8. The frame bows under the line's pull at the kite (Eq. 6); the smaller area feeds the next step.
-  stageStart = Clock::now();
-  for (KiteRuntime& k : impl.kites) k.deflection->update(impl.physics->lineReading(k.handle).tensionAtKiteFilteredN);
-  refreshSamples();
-  m_costs.otherS += secondsSince(stageStart);
+  stage.restart();
+  refreshSamples(/*updateDeflection=*/true);
+  stage.addTo(m_costs.otherS);
   return m_status;
 }
 
-void World::refreshSamples() {
+void World::refreshSamples(bool updateDeflection) {
   Impl& impl = *m_impl;
   for (std::size_t i = 0; i < impl.kites.size(); ++i) {
     KiteRuntime& k = impl.kites[i];
     const physics::KiteState body = impl.physics->kiteState(k.handle);
     const physics::LineReading line = impl.physics->lineReading(k.handle);
+    if (updateDeflection) k.deflection->update(line.tensionAtKiteFilteredN);
     KiteSample& s = m_kiteSamples[i];
     s.timeS = m_timeS;
     s.kitePositionM = body.pose.positionWorldM;

@@ -55,14 +55,19 @@ void BM_SteadyFlightStep(benchmark::State& state) {
     return;
   }
   flyIn(**world);
-  const tako::sim::StepCosts before = (*world)->costs();
-  tako::profile::reset();
+  // The timed loop runs as a plain run does, without stage timing.
   for (auto _ : state) {
     if ((*world)->step() != tako::sim::RunStatus::Ok) {
       state.SkipWithError((*world)->statusMessage().c_str());
       break;
     }
   }
+  // The split by stage comes from 5 s more of flight with the stage clocks on (they
+  // add their own reads of the clock, so their sum is a little above the plain step).
+  (*world)->setMeasureCosts(true);
+  const tako::sim::StepCosts before = (*world)->costs();
+  tako::profile::reset();
+  for (int i = 0; i < 5000; ++i) (*world)->step();
   reportCosts(state, **world, before);
 }
 BENCHMARK(BM_SteadyFlightStep)->Arg(60)->Arg(15)->Arg(30)->Arg(120)->Unit(benchmark::kMicrosecond)->MinTime(3.0);

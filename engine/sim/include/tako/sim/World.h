@@ -90,7 +90,10 @@ class World {
   /// The wind (m/s, world) at a point (m, world).
   Vec3 windAt(const Vec3& pointWorldM) const;
 
+  /// Per-stage wall time, summed while measuring is on (off by default: it reads the
+  /// clock ten times a step). Steps are counted either way.
   const StepCosts& costs() const { return m_costs; }
+  void setMeasureCosts(bool on) { m_measureCosts = on; }
   /// Hash of the full simulation state (wind, bodies, ropes, time).
   std::uint64_t stateHash() const;
 
@@ -98,7 +101,8 @@ class World {
 
  private:
   explicit World(const WorldDef& def);
-  void refreshSamples();
+  /// Fills this step's samples; after a step also bends the frames under the line's pull (Eq. 6).
+  void refreshSamples(bool updateDeflection = false);
 
   WorldDef m_def;
   std::unique_ptr<Impl> m_impl;
@@ -110,6 +114,7 @@ class World {
   Vec3 m_flyerM = Vec3::Zero();
   std::vector<KiteSample> m_kiteSamples;
   StepCosts m_costs;
+  bool m_measureCosts = false;
 };
 
 }  // namespace tako::sim
