@@ -1,3 +1,5 @@
+#include "TestServo.h"
+
 #include "tako/haptics/ControllerDevice.h"
 #include "tako/haptics/ServoLoop.h"
 
@@ -69,14 +71,7 @@ class VirtualPad {
   SDL_Joystick* joystick = nullptr;
 };
 
-ServoDef identityServo() {
-  ServoDef def;
-  def.mapping.scale = 10.0;
-  def.mapping.originWorldM = Vec3(0, 1, 0);
-  def.mapping.axes = {0, 1, 2};
-  def.mapping.signs = {1, 1, 1};
-  return def;
-}
+using test::identityServo;
 
 TEST(Controller, SticksMoveTheHandTriggersReelAndRumbleGrowsWithTension) {
   RumbleLog log;

@@ -1,3 +1,5 @@
+#include "TestServo.h"
+
 #include "tako/haptics/MouseKeyboardDevice.h"
 #include "tako/haptics/ServoLoop.h"
 
@@ -8,14 +10,7 @@ namespace {
 
 constexpr double kDtS = 0.001;
 
-ServoDef identityServo() {
-  ServoDef def;
-  def.mapping.scale = 10.0;
-  def.mapping.originWorldM = Vec3(0, 1, 0);
-  def.mapping.axes = {0, 1, 2};
-  def.mapping.signs = {1, 1, 1};
-  return def;
-}
+using test::identityServo;
 
 TEST(MouseKeyboard, DragMovesTheHandAndTheTensionIsShown) {
   MouseKeyboardDevice device;

@@ -1,3 +1,5 @@
+#include "TestServo.h"
+
 #include "HapticSim.h"
 
 #include "tako/haptics/OscDevice.h"
@@ -21,14 +23,7 @@ constexpr int kWaitMs = 2000;
 // OSC carries float32: 1e-6 relative (2^-23 ≈ 1.2e-7 per value, times the mapping's scale 10).
 constexpr double kFloatTolM = 1e-5;
 
-ServoDef identityServo() {
-  ServoDef def;
-  def.mapping.scale = 10.0;
-  def.mapping.originWorldM = Vec3(0, 1, 0);
-  def.mapping.axes = {0, 1, 2};
-  def.mapping.signs = {1, 1, 1};
-  return def;
-}
+using test::identityServo;
 
 struct OscRig {
   OscRig() : servo(device, exchange, identityServo()) {}

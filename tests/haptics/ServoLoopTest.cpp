@@ -1,3 +1,5 @@
+#include "TestServo.h"
+
 #include "tako/haptics/ScriptedDevice.h"
 #include "tako/haptics/ServoLoop.h"
 
@@ -12,14 +14,7 @@ namespace {
 constexpr double kDtS = 0.001;
 constexpr double kTolM = 1e-9;  // sums of a few thousand exact-ish doubles
 
-ServoDef identityServo() {
-  ServoDef def;
-  def.mapping.scale = 10.0;
-  def.mapping.originWorldM = Vec3(0, 1, 0);
-  def.mapping.axes = {0, 1, 2};
-  def.mapping.signs = {1, 1, 1};
-  return def;
-}
+using test::identityServo;
 
 TEST(ServoLoop, HandTargetFollowsTheDeviceAndIsPublished) {
   ScriptDef script;
