@@ -18,6 +18,21 @@ inline double pseudoAngle(double a, double b) { return a + b > 0.0 ? a / (a + b)
 
 }  // namespace
 
+// Both evaluation paths end here: yaw damping about the normal (§3.3; STACK.md), since a
+// flat plate has no aerodynamic yaw moment and without it the kite swings endlessly,
+// k = C·½ρ|U|·S·c²; then the body-frame sums turned into the world frame.
+AeroLoads KiteAero::assembleLoads(const Mat3& worldFromBody, const Vec3& forceBody, const Vec3& momentBody,
+                                  double meanAirspeedMps, double yawRateBodyRadps, double rho, double areaFactor) const {
+  AeroLoads out;
+  out.meanAirspeedMps = meanAirspeedMps;
+  const double kYaw = m_yawDamping * 0.5 * rho * meanAirspeedMps * m_areaM2 * areaFactor * m_chordM * m_chordM;
+  const Vec3 yawBody(0.0, 0.0, -kYaw * yawRateBodyRadps);
+  out.forceWorldN = worldFromBody * forceBody;
+  out.momentAboutCgWorldNm = worldFromBody * (momentBody + yawBody);
+  out.yawDampingWorldNm = worldFromBody * yawBody;
+  return out;
+}
+
 Result<KiteAero> KiteAero::create(const KiteDef& def, const CoefficientTables& tables,
                                   std::optional<CoefficientModel> modelOverride) {
   if (def.pitchSet.empty()) return makeError(def.name, "pitch_set", "a kite needs at least one rectangle");
@@ -235,16 +250,8 @@ AeroLoads KiteAero::evaluateImpl(const KiteAeroState& s, WindAt windBodyAt, doub
     }
   }
 
-  // Yaw damping about the normal (§3.3; STACK.md): a flat plate has no aerodynamic yaw
-  // moment, so without it the kite swings endlessly. k = C·½ρ|U|·S·c².
-  AeroLoads out;
-  out.meanAirspeedMps = weightSum > 0.0 ? speedSum / weightSum : 0.0;
-  const double kYaw = m_yawDamping * 0.5 * rho * out.meanAirspeedMps * m_areaM2 * s.areaFactor * m_chordM * m_chordM;
-  const Vec3 yawBody(0.0, 0.0, -kYaw * wBody.z());
-  out.forceWorldN = worldFromBody * forceBody;
-  out.momentAboutCgWorldNm = worldFromBody * (momentBody + yawBody);
-  out.yawDampingWorldNm = worldFromBody * yawBody;
-  return out;
+  const double meanAirspeedMps = weightSum > 0.0 ? speedSum / weightSum : 0.0;
+  return assembleLoads(worldFromBody, forceBody, momentBody, meanAirspeedMps, wBody.z(), rho, s.areaFactor);
 }
 
 AeroLoads KiteAero::evaluateBatches(const KiteAeroState& s, const Vec3* windWorld, const Vec3* uniformWindBody,
@@ -323,14 +330,8 @@ AeroLoads KiteAero::evaluateBatches(const KiteAeroState& s, const Vec3* windWorl
     speedSum += (e.forceWeight * e.area * speed).sum();
   }
 
-  AeroLoads out;
-  out.meanAirspeedMps = m_weightedAreaM2 > 0.0 ? speedSum / m_weightedAreaM2 : 0.0;
-  const double kYaw = m_yawDamping * 0.5 * rho * out.meanAirspeedMps * m_areaM2 * s.areaFactor * m_chordM * m_chordM;
-  const Vec3 yawBody(0.0, 0.0, -kYaw * w.z());
-  out.forceWorldN = worldFromBody * forceBody;
-  out.momentAboutCgWorldNm = worldFromBody * (momentBody + yawBody);
-  out.yawDampingWorldNm = worldFromBody * yawBody;
-  return out;
+  const double meanAirspeedMps = m_weightedAreaM2 > 0.0 ? speedSum / m_weightedAreaM2 : 0.0;
+  return assembleLoads(worldFromBody, forceBody, momentBody, meanAirspeedMps, w.z(), rho, s.areaFactor);
 }
 
 AeroLoads KiteAero::evaluate(const KiteAeroState& state, std::span<const Vec3> windWorldAtElements,

@@ -139,6 +139,9 @@ class KiteAero {
   AeroLoads evaluateImpl(const KiteAeroState& state, WindAt windAt, double rho,
                          std::vector<ElementDiagnostics>* diag) const;
   double lookup(const std::vector<double>& curve, double pseudoAngle) const;
+  // The yaw damping and the world-frame loads from the body-frame sums (both paths end here).
+  AeroLoads assembleLoads(const Mat3& worldFromBody, const Vec3& forceBody, const Vec3& momentBody,
+                          double meanAirspeedMps, double yawRateBodyRadps, double rho, double areaFactor) const;
   Coefficients lookupLiftDrag(double pseudoAngle) const;
 
   std::vector<Element> m_elements;
