@@ -202,5 +202,46 @@ TEST(Flight, SameScenarioSameStateHash) {
   EXPECT_NE(c.summary.stateHash, d.summary.stateHash);
 }
 
+// The snapshot is what the renderer and overlays see: it must describe the same kite
+// the simulation flies, and taking one must not disturb the simulation.
+TEST(Snapshot, DescribesTheFlyingKiteWithoutChangingTheState) {
+  WorldDef def = load("steady-flight");
+  auto world = build(def);
+  ASSERT_TRUE(world);
+  for (int i = 0; i < 500; ++i) ASSERT_EQ(world->step(), RunStatus::Ok);
+  const std::uint64_t before = world->stateHash();
+  WorldSnapshot snap;
+  SnapshotOptions options;
+  options.elements = true;
+  options.wind = true;
+  world->snapshot(snap, options);
+  EXPECT_EQ(world->stateHash(), before);
+  ASSERT_EQ(snap.kites.size(), 1u);
+  const KiteView& k = snap.kites[0];
+  EXPECT_EQ(snap.steps, 500u);
+  EXPECT_EQ(k.positionWorldM, world->kiteSample(0).kitePositionM);
+  // The string runs from the hand to the bridle. Its end nodes hang on Bullet anchors,
+  // which are soft (a few cm at 25 N, measured), so the bound is half a segment (0.25 m):
+  // the string's own resolution, and well under what a viewer could see.
+  ASSERT_GE(k.string.nodesWorldM.size(), 2u);
+  const double halfSegmentM = 0.5 * k.sample.lineOutM / static_cast<double>(k.string.nodesWorldM.size() - 1);
+  EXPECT_LT((k.string.nodesWorldM.front() - world->kiteSample(0).handPositionM).norm(), halfSegmentM);
+  const Vec3 bridleWorld = k.positionWorldM + k.orientationWorld * k.bridleBodyM;
+  EXPECT_LT((k.string.nodesWorldM.back() - bridleWorld).norm(), halfSegmentM);
+  // The sail grid is n × n (the paper draws at least 12 × 12) and spans the outline.
+  EXPECT_GE(k.sailGridPoints, 12);
+  EXPECT_EQ(k.sailGridBodyM.size(), static_cast<std::size_t>(k.sailGridPoints * k.sailGridPoints));
+  // Loads: gravity is m·g down; the aero force holds the kite up against it and the line.
+  EXPECT_LT(k.gravityForceWorldN.y(), 0.0);
+  EXPECT_GT(k.aeroForceWorldN.y(), -k.gravityForceWorldN.y());
+  EXPECT_GT(k.stringForceAtKiteWorldN.norm(), 1.0);
+  EXPECT_FALSE(k.elements.empty());
+  ASSERT_TRUE(snap.wind);
+  // A second snapshot into the same storage gives the same content.
+  WorldSnapshot again = snap;
+  world->snapshot(again, options);
+  EXPECT_EQ(again.kites[0].string.nodesWorldM, snap.kites[0].string.nodesWorldM);
+}
+
 }  // namespace
 }  // namespace tako::sim

@@ -86,6 +86,9 @@ struct KiteRuntime {
   // Grounded is latched: a kite lying on the ground rocks and is nudged by its slack
   // line, and must not flicker back to "flying"; it flies again once it is clearly up.
   bool grounded = false;
+  // The last step's loads, kept for snapshots (force overlays).
+  aero::AeroLoads lastLoads;
+  aero::KiteAeroState lastAeroState;
 };
 
 struct World::Impl {
@@ -272,6 +275,8 @@ RunStatus World::step() {
       return m_status;
     }
     impl.physics->applyKiteLoads(k.handle, loads.forceWorldN, loads.momentAboutCgWorldNm);
+    k.lastLoads = loads;
+    k.lastAeroState = state;
   }
   stage.addTo(m_costs.aeroS);
 
@@ -359,6 +364,64 @@ std::uint64_t World::stateHash() const {
   m_impl->physics->hashInto(h);
   for (const KiteRuntime& k : m_impl->kites) h.add(k.deflection->tensionN());
   return h.value();
+}
+
+void World::snapshot(WorldSnapshot& out, const SnapshotOptions& options) const {
+  const Impl& impl = *m_impl;
+  out.timeS = m_timeS;
+  out.steps = m_steps;
+  out.stateHash = 0;
+  out.flyerPositionM = m_flyerM;
+  out.meanWindDirection = m_meanWindDir;
+  out.kites.resize(impl.kites.size());
+  const auto copyRope = [&](physics::RopeHandle rope, RopeView& view) {
+    view.nodesWorldM.resize(impl.physics->ropeNodeCount(rope));
+    impl.physics->ropeNodePositions(rope, view.nodesWorldM);
+  };
+  for (std::size_t i = 0; i < impl.kites.size(); ++i) {
+    const KiteRuntime& k = impl.kites[i];
+    KiteView& v = out.kites[i];
+    const physics::KiteState body = impl.physics->kiteState(k.handle);
+    const physics::LineReading line = impl.physics->lineReading(k.handle);
+    const aero::KiteDef& def = m_def.kites[i];
+    v.name = m_def.kiteNames[i];
+    v.positionWorldM = body.pose.positionWorldM;
+    v.orientationWorld = body.pose.orientationWorld;
+    v.velocityWorldMps = body.velocityWorldMps;
+    v.angularVelocityWorldRadps = body.angularVelocityWorldRadps;
+    v.sample = m_kiteSamples[i];
+    copyRope(k.string, v.string);
+    v.string.widthM = def.line.diameterM;
+    v.tails.resize(k.ropes.size() - 1);
+    for (std::size_t t = 0; t + 1 < k.ropes.size(); ++t) {
+      copyRope(k.ropes[t + 1], v.tails[t]);
+      v.tails[t].widthM = def.tails[t].widthM;
+    }
+    // The sail: the deflection's flat grid plus its bow, both in the body frame.
+    const int n = k.deflection->gridPoints();
+    const auto bow = k.deflection->bowOffsetsBodyM();
+    v.sailGridPoints = n;
+    v.sailGridBodyM.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
+    for (int iy = 0; iy < n; ++iy)
+      for (int ix = 0; ix < n; ++ix) {
+        const std::size_t index = static_cast<std::size_t>(ix + n * iy);
+        v.sailGridBodyM[index] = k.deflection->gridPointFlatBodyM(ix, iy) + bow[index];
+      }
+    v.bridleBodyM = k.aero->bridleBodyM();
+    v.areaFactor = k.deflection->areaFactor();
+    v.bowCentreM = k.deflection->centreDeflectionM();
+    v.aeroForceWorldN = k.lastLoads.forceWorldN;
+    v.aeroMomentWorldNm = k.lastLoads.momentAboutCgWorldNm;
+    v.gravityForceWorldN = Vec3(0.0, -m_def.gravityMps2 * k.aero->massProperties().massKg, 0.0);
+    v.stringForceAtKiteWorldN = line.kiteForceFilteredWorldN;
+    v.elements.clear();
+    if (options.elements && m_steps > 0) {
+      v.elements.resize(k.aero->elementCount());
+      k.aero->evaluateWithDiagnostics(k.lastAeroState, k.elementWindMps, m_def.airDensityKgM3, v.elements);
+    }
+  }
+  out.wind.reset();
+  if (options.wind && impl.grid) out.wind = impl.grid->snapshot();
 }
 
 }  // namespace tako::sim

@@ -15,6 +15,7 @@
 #include "tako/fluid/EnvironmentDef.h"
 #include "tako/sim/FlightStats.h"
 #include "tako/sim/Scenario.h"
+#include "tako/sim/Snapshot.h"
 
 #include <cstdint>
 #include <memory>
@@ -96,6 +97,10 @@ class World {
   void setMeasureCosts(bool on) { m_measureCosts = on; }
   /// Hash of the full simulation state (wind, bodies, ropes, time).
   std::uint64_t stateHash() const;
+
+  /// Copies this step's viewable state into `out`, reusing its storage. Does not change
+  /// the simulation (the state hash is the same before and after).
+  void snapshot(WorldSnapshot& out, const SnapshotOptions& options = {}) const;
 
   struct Impl;
 
