@@ -149,6 +149,13 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
     m_chainBackward[c] = m_mx[c] * m_prec[c];
   }
   for (auto* v : {&m_rhs, &m_r, &m_z, &m_s, &m_t, &m_q}) v->assign(n, 0.0);
+  // The rows of each anti-diagonal j + k = d, for the preconditioner's wavefront sweeps.
+  m_wavefrontRows.clear();
+  m_wavefrontStart.assign(1, 0);
+  for (int d = 0; d <= m_ny + m_nz - 2; ++d) {
+    for (int k = std::max(0, d - (m_ny - 1)); k <= std::min(d, m_nz - 1); ++k) m_wavefrontRows.push_back(padded(0, d - k, k));
+    m_wavefrontStart.push_back(m_wavefrontRows.size());
+  }
   buildCoarse();
   // Why: keep the warm start across re-configuration only when the grid is unchanged.
   if (m_phi.size() != n) m_phi.assign(n, 0.0);
@@ -269,28 +276,48 @@ void PressureSolver::applyPreconditioner(const std::vector<double>& r, std::vect
   const double* bx = m_chainBackward.data();
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
   const int nx = m_nx;
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j) {
-      const std::size_t c0 = padded(0, j, k);
+  // Why: the x-recurrence of one row is a chain of dependent multiply-adds (its latency,
+  // not the arithmetic, set the cost). Rows on one anti-diagonal j + k = d depend only on
+  // rows of diagonal d − 1, so their chains are interleaved to run side by side. Every
+  // element gets the same operations in the same order as a row-by-row sweep.
+  const std::size_t* rows = m_wavefrontRows.data();
+  const std::size_t diagonals = m_wavefrontStart.size() - 1;
+  for (std::size_t d = 0; d < diagonals; ++d) {
+    const std::size_t first = m_wavefrontStart[d], last = m_wavefrontStart[d + 1];
+    for (std::size_t row = first; row < last; ++row) {
+      const std::size_t c0 = rows[row];
       double* qr = q + c0;
       const double* rr = r.data() + c0;
-      for (int i = 0; i < nx; ++i) {
-        const std::size_t c = c0 + static_cast<std::size_t>(i);
-        qr[i] = (rr[i] + my[c - m_sy] * q[c - m_sy] + mz[c - m_sz] * q[c - m_sz]) * prec[c];
-      }
-      for (int i = 0; i < nx; ++i) qr[i] += fx[c0 + static_cast<std::size_t>(i)] * qr[i - 1];
+      const double* pr = prec + c0;
+      const double* myb = my + c0 - m_sy;
+      const double* mzb = mz + c0 - m_sz;
+      const double* qyb = q + c0 - m_sy;
+      const double* qzb = q + c0 - m_sz;
+      for (int i = 0; i < nx; ++i) qr[i] = (rr[i] + myb[i] * qyb[i] + mzb[i] * qzb[i]) * pr[i];
     }
-  for (int k = m_nz - 1; k >= 0; --k)
-    for (int j = m_ny - 1; j >= 0; --j) {
-      const std::size_t c0 = padded(0, j, k);
+    for (int i = 0; i < nx; ++i)
+      for (std::size_t row = first; row < last; ++row) {
+        const std::size_t c = rows[row] + static_cast<std::size_t>(i);
+        q[c] += fx[c] * q[c - 1];
+      }
+  }
+  for (std::size_t d = diagonals; d-- > 0;) {
+    const std::size_t first = m_wavefrontStart[d], last = m_wavefrontStart[d + 1];
+    for (std::size_t row = first; row < last; ++row) {
+      const std::size_t c0 = rows[row];
       double* zr = zp + c0;
       const double* qr = q + c0;
       const double* pr = prec + c0;
       const double* myr = my + c0;
       const double* mzr = mz + c0;
       for (int i = 0; i < nx; ++i) zr[i] = (qr[i] + myr[i] * zr[i + sy] + mzr[i] * zr[i + sz]) * pr[i];
-      for (int i = nx - 1; i >= 0; --i) zr[i] += bx[c0 + static_cast<std::size_t>(i)] * zr[i + 1];
     }
+    for (int i = nx - 1; i >= 0; --i)
+      for (std::size_t row = first; row < last; ++row) {
+        const std::size_t c = rows[row] + static_cast<std::size_t>(i);
+        zp[c] += bx[c] * zp[c + 1];
+      }
+  }
   // Coarse correction: z += P Ac⁻¹ Pᵀ r.
   const int nc = m_cx * m_cy * m_cz;
   // Why: aggregates are runs of m_bx cells along x, so each run is summed in a

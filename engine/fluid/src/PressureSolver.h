@@ -63,6 +63,9 @@ class PressureSolver {
   // The operator on the padded cell grid: diagonal and the +X/+Y/+Z couplings (≥ 0).
   std::vector<double> m_diag, m_offX, m_offY, m_offZ, m_fluid;
   std::vector<double> m_prec, m_mx, m_my, m_mz, m_chainForward, m_chainBackward;
+  // Row starts (padded index of i = 0) grouped by anti-diagonal j + k: m_wavefrontRows
+  // [m_wavefrontStart[d], m_wavefrontStart[d + 1]) are the rows of diagonal d.
+  std::vector<std::size_t> m_wavefrontRows, m_wavefrontStart;
   void buildCoarse();
   // Two-level preconditioner: cells grouped into 4³ to 10³ aggregates; the
   // coarse operator Pᵀ A P (P piecewise constant on fluid cells) is factored densely.

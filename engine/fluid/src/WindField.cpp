@@ -4,6 +4,7 @@
 #include "tako/core/Profile.h"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 
@@ -339,72 +340,145 @@ void WindField::advect(double dtS) {
   std::swap(m_vel.w, m_next.w);
 }
 
-void WindField::advectNear(double dtS) {
-  // The same semi-Lagrangian step as advect(), for Courant numbers ≤ 1 (see sampleNear),
-  // with row pointers so the inner loops do no index arithmetic beyond i.
-  const int nx = m_vel.nx, ny = m_vel.ny, nz = m_vel.nz;
-  const std::ptrdiff_t usx = nx + 1, vsx = nx, wsx = nx;
-  const double* u = m_vel.u.data();
-  const double* v = m_vel.v.data();
-  const double* w = m_vel.w.data();
-  const double tx = dtS / m_vel.cellM.x(), ty = dtS / m_vel.cellM.y(), tz = dtS / m_vel.cellM.z();
-  double* un = m_next.u.data();
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const double* ur = u + usx * (j + ny * k);
-      const double* v0 = v + vsx * (j + (ny + 1) * k);
-      const double* v1 = v0 + vsx;
-      const double* w0 = w + wsx * (j + ny * k);
-      const double* w1 = w0 + wsx * ny;
-      double* out = un + usx * (j + ny * k);
-      const std::uint8_t* todo = m_advected[0].data() + usx * (j + ny * k);
-      for (int i = 0; i <= nx; ++i) {
-        if (todo[i] == 0) continue;
-        const int a = std::max(i - 1, 0), b = std::min(i, nx - 1);
-        const double vv = 0.25 * (v0[a] + v0[b] + v1[a] + v1[b]);
-        const double ww = 0.25 * (w0[a] + w0[b] + w1[a] + w1[b]);
-        out[i] = sampleNear(u, nx + 1, ny, nz, i, j, k, -tx * ur[i], -ty * vv, -tz * ww);
-      }
-    }
-  double* vn = m_next.v.data();
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j <= ny; ++j) {
-      const int a = std::max(j - 1, 0), b = std::min(j, ny - 1);
-      const double* ua = u + usx * (a + ny * k);
-      const double* ub = u + usx * (b + ny * k);
-      const double* vr = v + vsx * (j + (ny + 1) * k);
-      const double* wa0 = w + wsx * (a + ny * k);
-      const double* wb0 = w + wsx * (b + ny * k);
-      const double* wa1 = wa0 + wsx * ny;
-      const double* wb1 = wb0 + wsx * ny;
-      double* out = vn + vsx * (j + (ny + 1) * k);
-      const std::uint8_t* todo = m_advected[1].data() + vsx * (j + (ny + 1) * k);
-      for (int i = 0; i < nx; ++i) {
-        if (todo[i] == 0) continue;
-        const double uu = 0.25 * (ua[i] + ua[i + 1] + ub[i] + ub[i + 1]);
-        const double ww = 0.25 * (wa0[i] + wb0[i] + wa1[i] + wb1[i]);
-        out[i] = sampleNear(v, nx, ny + 1, nz, i, j, k, -tx * uu, -ty * vr[i], -tz * ww);
-      }
-    }
-  double* wn = m_next.w.data();
-  for (int k = 0; k <= nz; ++k) {
-    const int a = std::max(k - 1, 0), b = std::min(k, nz - 1);
-    for (int j = 0; j < ny; ++j) {
-      const double* ua = u + usx * (j + ny * a);
-      const double* ub = u + usx * (j + ny * b);
-      const double* va0 = v + vsx * (j + (ny + 1) * a);
-      const double* vb0 = v + vsx * (j + (ny + 1) * b);
-      const double* wr = w + wsx * (j + ny * k);
-      double* out = wn + wsx * (j + ny * k);
-      const std::uint8_t* todo = m_advected[2].data() + wsx * (j + ny * k);
-      for (int i = 0; i < nx; ++i) {
-        if (todo[i] == 0) continue;
-        const double uu = 0.25 * (ua[i] + ua[i + 1] + ub[i] + ub[i + 1]);
-        const double vv = 0.25 * (va0[i] + va0[i + vsx] + vb0[i] + vb0[i + vsx]);
-        out[i] = sampleNear(w, nx, ny, nz + 1, i, j, k, -tx * uu, -ty * vv, -tz * wr[i]);
-      }
+namespace {
+
+// A component's lattice with one ghost layer on every side holding the nearest edge
+// value: reading a ghost is the same as clamping the index, so the advection loops
+// need no clamps and no branches.
+void padReplicate(const std::vector<double>& f, int sx, int sy, int sz, std::vector<double>& out) {
+  const int px = sx + 2, py = sy + 2, pz = sz + 2;
+  out.resize(static_cast<std::size_t>(px) * static_cast<std::size_t>(py) * static_cast<std::size_t>(pz));
+  for (int k = 0; k < pz; ++k) {
+    const int kk = std::clamp(k - 1, 0, sz - 1);
+    for (int j = 0; j < py; ++j) {
+      const int jj = std::clamp(j - 1, 0, sy - 1);
+      const double* src = f.data() + static_cast<std::size_t>(sx) * static_cast<std::size_t>(jj + sy * kk);
+      double* dst = out.data() + static_cast<std::size_t>(px) * static_cast<std::size_t>(j + py * k);
+      dst[0] = src[0];
+      std::copy(src, src + sx, dst + 1);
+      dst[px - 1] = src[sx - 1];
     }
   }
+}
+
+// Why: one row of the Courant ≤ 1 semi-Lagrangian lookup (see sampleNear), written so
+// that the compiler vectorises it across the row: every candidate neighbour is loaded
+// and the upwind one chosen by a select instead of a branch or an index. The
+// interpolation does the same operations in the same order as sampleNear, so the
+// result is bit for bit the same. `p` points at the row's first face in a padded
+// lattice (strides sy, sz); d* are the displacements in lattice units, |d| ≤ 1.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void sampleRowNear(const double* __restrict p, std::ptrdiff_t sy, std::ptrdiff_t sz, const double* __restrict dxs,
+                   const double* __restrict dys, const double* __restrict dzs, double* __restrict out, int n) {
+  // The choice is a bit mask (all ones when the displacement is negative), so the loop
+  // has no control flow and the chosen value is exactly one of the two, bit for bit.
+  const auto pick = [](std::uint64_t negative, double lo, double hi) {
+    return std::bit_cast<double>((std::bit_cast<std::uint64_t>(lo) & negative) | (std::bit_cast<std::uint64_t>(hi) & ~negative));
+  };
+  for (int i = 0; i < n; ++i) {
+    const double dx = dxs[i], dy = dys[i], dz = dzs[i];
+    const double wx = std::abs(dx), wy = std::abs(dy), wz = std::abs(dz);
+    const std::uint64_t xm = std::uint64_t{0} - static_cast<std::uint64_t>(dx < 0.0);
+    const std::uint64_t ym = std::uint64_t{0} - static_cast<std::uint64_t>(dy < 0.0);
+    const std::uint64_t zm = std::uint64_t{0} - static_cast<std::uint64_t>(dz < 0.0);
+    // Along x within a row r: the face's value and its upwind neighbour's.
+    const auto along = [&](const double* r) {
+      const double c = r[i];
+      return c + wx * (pick(xm, r[i - 1], r[i + 1]) - c);
+    };
+    const double e00 = along(p);
+    const double eM0 = along(p - sy), eP0 = along(p + sy);
+    const double e0M = along(p - sz), e0P = along(p + sz);
+    const double eMM = along(p - sy - sz), eMP = along(p - sy + sz);
+    const double ePM = along(p + sy - sz), ePP = along(p + sy + sz);
+    const double c10 = pick(ym, eM0, eP0);
+    const double c01 = pick(zm, e0M, e0P);
+    const double c11 = pick(zm, pick(ym, eMM, ePM), pick(ym, eMP, ePP));
+    const double c0 = e00 + wy * (c10 - e00);
+    const double c1 = c01 + wy * (c11 - c01);
+    out[i] = c0 + wz * (c1 - c0);
+  }
+}
+
+}  // namespace
+
+void WindField::advectNear(double dtS) {
+  // The same semi-Lagrangian step as advect(), for Courant numbers ≤ 1 (see sampleNear).
+  // Each row first gathers the face velocity (own component, and the average of the four
+  // nearest faces of each other component) as a displacement, then looks up the old
+  // field there (sampleRowNear). Faces the boundary conditions overwrite are computed
+  // too: skipping them would cost a branch per face and save nothing.
+  const int nx = m_vel.nx, ny = m_vel.ny, nz = m_vel.nz;
+  padReplicate(m_vel.u, nx + 1, ny, nz, m_padU);
+  padReplicate(m_vel.v, nx, ny + 1, nz, m_padV);
+  padReplicate(m_vel.w, nx, ny, nz + 1, m_padW);
+  // Padded strides: row (y) and plane (z) steps of each component's padded lattice.
+  const std::ptrdiff_t uy = nx + 3, uz = uy * (ny + 2);
+  const std::ptrdiff_t vy = nx + 2, vz = vy * (ny + 3);
+  const std::ptrdiff_t wy = nx + 2, wz = wy * (ny + 2);
+  // Pointer to padded (i = 0, j, k), the interior coordinates shifted by the ghost layer.
+  const auto rowU = [&](int j, int k) { return m_padU.data() + 1 + uy * (j + 1) + uz * (k + 1); };
+  const auto rowV = [&](int j, int k) { return m_padV.data() + 1 + vy * (j + 1) + vz * (k + 1); };
+  const auto rowW = [&](int j, int k) { return m_padW.data() + 1 + wy * (j + 1) + wz * (k + 1); };
+  const double tx = dtS / m_vel.cellM.x(), ty = dtS / m_vel.cellM.y(), tz = dtS / m_vel.cellM.z();
+  m_rowDx.resize(static_cast<std::size_t>(nx) + 1);
+  m_rowDy.resize(static_cast<std::size_t>(nx) + 1);
+  m_rowDz.resize(static_cast<std::size_t>(nx) + 1);
+  double* dx = m_rowDx.data();
+  double* dy = m_rowDy.data();
+  double* dz = m_rowDz.data();
+
+  // u on x-faces: the other components at the faces' ends i − 1 and i (ghosts clamp).
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const double* ur = rowU(j, k);
+      const double* v0 = rowV(j, k);
+      const double* v1 = rowV(j + 1, k);
+      const double* w0 = rowW(j, k);
+      const double* w1 = rowW(j, k + 1);
+      for (int i = 0; i <= nx; ++i) {
+        dx[i] = -tx * ur[i];
+        dy[i] = -ty * (0.25 * (v0[i - 1] + v0[i] + v1[i - 1] + v1[i]));
+        dz[i] = -tz * (0.25 * (w0[i - 1] + w0[i] + w1[i - 1] + w1[i]));
+      }
+      sampleRowNear(ur, uy, uz, dx, dy, dz, m_next.u.data() + m_vel.uIndex(0, j, k), nx + 1);
+    }
+  // v on y-faces: rows j − 1 and j of the others.
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j <= ny; ++j) {
+      const double* vr = rowV(j, k);
+      const double* ua = rowU(j - 1, k);
+      const double* ub = rowU(j, k);
+      const double* wa0 = rowW(j - 1, k);
+      const double* wb0 = rowW(j, k);
+      const double* wa1 = rowW(j - 1, k + 1);
+      const double* wb1 = rowW(j, k + 1);
+      for (int i = 0; i < nx; ++i) {
+        dx[i] = -tx * (0.25 * (ua[i] + ua[i + 1] + ub[i] + ub[i + 1]));
+        dy[i] = -ty * vr[i];
+        dz[i] = -tz * (0.25 * (wa0[i] + wb0[i] + wa1[i] + wb1[i]));
+      }
+      sampleRowNear(vr, vy, vz, dx, dy, dz, m_next.v.data() + m_vel.vIndex(0, j, k), nx);
+    }
+  // w on z-faces: planes k − 1 and k of the others.
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const double* wr = rowW(j, k);
+      const double* ua = rowU(j, k - 1);
+      const double* ub = rowU(j, k);
+      const double* va0 = rowV(j, k - 1);
+      const double* vb0 = rowV(j, k);
+      const double* va1 = rowV(j + 1, k - 1);
+      const double* vb1 = rowV(j + 1, k);
+      for (int i = 0; i < nx; ++i) {
+        dx[i] = -tx * (0.25 * (ua[i] + ua[i + 1] + ub[i] + ub[i + 1]));
+        dy[i] = -ty * (0.25 * (va0[i] + va1[i] + vb0[i] + vb1[i]));
+        dz[i] = -tz * wr[i];
+      }
+      sampleRowNear(wr, wy, wz, dx, dy, dz, m_next.w.data() + m_vel.wIndex(0, j, k), nx);
+    }
   std::swap(m_vel.u, m_next.u);
   std::swap(m_vel.v, m_next.v);
   std::swap(m_vel.w, m_next.w);

@@ -126,6 +126,8 @@ class WindField {
   std::array<std::array<std::vector<InflowFace>, 3>, 6> m_inflow;
   std::vector<InnerFace> m_innerFaces;
   std::array<std::vector<std::uint8_t>, 3> m_advected;  // 0 where the boundary overwrites the face anyway
+  std::vector<double> m_padU, m_padV, m_padW;           // advection's ghost-padded copies (scratch)
+  std::vector<double> m_rowDx, m_rowDy, m_rowDz;        // one row's displacements (scratch)
   std::array<bool, 6> m_outflow{};
   std::unique_ptr<PressureSolver> m_pressure;
   GustModel m_gusts;
