@@ -20,8 +20,12 @@ double dotRange(const double* a, const double* b, int from, int to) {
   for (; t < to; ++t) s0 += a[t] * b[t];
   return (s0 + s1) + (s2 + s3);
 }
-// MIC(0) parameters from Bridson (2015), §5.4: tuning τ and the safety fallback σ.
-constexpr double kMicTau = 0.97;
+// MIC(0) parameters (Bridson 2015, §5.4): the tuning τ and the safety fallback σ.
+// Bridson suggests τ = 0.97; on our warm-started, anisotropic (h_y = h_x / 2) systems
+// τ = 0.93 needs fewer iterations: 3.1 instead of 4.5 per step at 16³ flat-field, 3.2
+// instead of 3.4 over the hill, 5.0 instead of 5.2 at 32³, the same at 64³
+// (tako-bench-fluid, τ swept over 0–1; τ = 1, plain MIC, needs 12).
+constexpr double kMicTau = 0.93;
 constexpr double kMicSigma = 0.25;
 }  // namespace
 
