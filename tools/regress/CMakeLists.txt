@@ -1,0 +1,23 @@
+# tako-regress (./tako regress) and the support library it shares with tako-design
+# and the bench report: parallel child runs, traces, goldens, PNG plots.
+add_library(tako_regress_text STATIC src/EasyFont.c)
+# stb's single-file libraries are third-party C: built without our C++ warning set.
+target_include_directories(tako_regress_text SYSTEM PRIVATE /usr/include)
+
+add_library(tako_regress_support STATIC src/Support.cpp src/Golden.cpp)
+target_include_directories(tako_regress_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(tako_regress_support PUBLIC tako::core PRIVATE tako_regress_text)
+target_compile_definitions(tako_regress_support PRIVATE TAKO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+tako_set_flags(tako_regress_support)
+
+tako_add_tool(tako-regress SOURCES main.cpp LIBS tako_regress_support tako::assets tako::sim)
+# Matches run through tako-sim, so it is built with the regress tool.
+add_dependencies(tako-regress tako-sim)
+
+tako_add_tool(tako-bench-report SOURCES BenchReport.cpp LIBS tako_regress_support)
+
+# tests/ only descends into engine modules and a fixed list of folders, so the tests of
+# these tools are added from here.
+if(EXISTS ${PROJECT_SOURCE_DIR}/tests/regress/CMakeLists.txt)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/regress ${CMAKE_BINARY_DIR}/tests/regress)
+endif()
