@@ -19,37 +19,43 @@ Oscillation analyseOscillation(const std::vector<double>& timesS, const std::vec
   for (std::size_t i = tail; i < n; ++i) settled += values[i];
   settled /= static_cast<double>(n - tail);
 
-  // One maximum per positive lobe (between two downward crossings of the settled value),
-  // so a wobble on a lobe cannot count as a cycle of its own.
+  // One extreme per half-cycle (a lobe between two crossings of the settled value), so
+  // a wobble on a lobe cannot count as a cycle of its own. The lobe under way at `fromS`
+  // is skipped: it is cut short and its extreme would be wherever the cut fell.
   std::vector<double> peakT, peakA;
-  bool inLobe = false;
+  int sign = 0;            // the current lobe's side: +1, −1, 0 before the first crossing
+  bool counting = false;   // after the first crossing past fromS
   double lobeMax = 0.0, lobeT = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (timesS[i] < fromS) continue;
     const double d = values[i] - settled;
-    if (d > 0.0) {
-      if (!inLobe || d > lobeMax) { lobeMax = d; lobeT = timesS[i]; }
-      inLobe = true;
-    } else if (inLobe) {
-      inLobe = false;
-      if (lobeMax < noiseFloor) {
-        if (!peakA.empty()) break;  // the oscillation has died into the noise
-        continue;                   // not started yet (e.g. the release transient is below it)
+    const int s = d > 0.0 ? 1 : -1;
+    if (sign != 0 && s != sign) {
+      if (counting) {
+        if (lobeMax < noiseFloor) {
+          if (!peakA.empty()) break;  // the oscillation has died into the noise
+        } else {
+          peakT.push_back(lobeT);
+          peakA.push_back(lobeMax);
+        }
       }
-      peakT.push_back(lobeT);
-      peakA.push_back(lobeMax);
+      counting = true;
+      lobeMax = 0.0;
     }
+    sign = s;
+    if (std::abs(d) > lobeMax) { lobeMax = std::abs(d); lobeT = timesS[i]; }
   }
   out.peaks = static_cast<int>(peakA.size());
   if (peakA.empty()) return out;
   out.firstAmplitude = peakA.front();
   if (peakA.size() < 3) return out;
-  // Frequency from the mean period; damping from the logarithmic decrement over all the
-  // cycles fitted, δ = ln(A₁/Aₙ)/(n−1), ζ = δ/√(4π² + δ²) (the exact relation for a
-  // linear second-order system, not the small-damping approximation δ/2π).
-  const double cycles = static_cast<double>(peakA.size() - 1);
-  out.frequencyHz = cycles / (peakT.back() - peakT.front());
-  const double delta = std::log(peakA.front() / peakA.back()) / cycles;
+  // Frequency from the mean half-period; damping from the logarithmic decrement per full
+  // cycle over all the half-cycles fitted, δ = 2 ln(A₁/Aₙ)/(n−1), and
+  // ζ = δ/√(4π² + δ²) (the exact relation for a linear second-order system, not the
+  // small-damping approximation δ/2π).
+  const double halfCycles = static_cast<double>(peakA.size() - 1);
+  out.frequencyHz = halfCycles / (2.0 * (peakT.back() - peakT.front()));
+  const double delta = 2.0 * std::log(peakA.front() / peakA.back()) / halfCycles;
   out.dampingRatio = delta / std::sqrt(4.0 * std::numbers::pi * std::numbers::pi + delta * delta);
   return out;
 }

@@ -13,19 +13,19 @@
 
 namespace tako::design {
 
-/// A decaying (or growing) oscillation fitted to a series' successive maxima.
+/// A decaying (or growing) oscillation fitted to a series' successive extremes.
 struct Oscillation {
-  int peaks = 0;                  ///< maxima above the noise floor that entered the fit
+  int peaks = 0;                  ///< half-cycle extremes above the noise floor that entered the fit
   std::optional<double> frequencyHz;   ///< mean frequency (Hz); none with fewer than 3 peaks
-  /// Damping ratio ζ from the logarithmic decrement δ of successive maxima,
+  /// Damping ratio ζ from the logarithmic decrement δ of successive extremes,
   /// ζ = δ / √(4π² + δ²); negative when the oscillation grows. None with fewer than 3 peaks.
   std::optional<double> dampingRatio;
-  double firstAmplitude = 0.0;    ///< the first maximum's height above the settled value (series unit)
+  double firstAmplitude = 0.0;    ///< the first extreme's distance from the settled value (series unit)
 };
 
 /// Fits the oscillation of `values` (sampled at `timesS`, s) after `fromS` about its
-/// settled value (the mean of the last quarter). Maxima lower than `noiseFloor` (series
-/// unit) above it are ignored, and the fit stops at the first one.
+/// settled value (the mean of the last quarter). Extremes closer than `noiseFloor`
+/// (series unit) to it end the fit (or are skipped before the first one that is not).
 Oscillation analyseOscillation(const std::vector<double>& timesS, const std::vector<double>& values, double fromS,
                                double noiseFloor);
 
