@@ -14,7 +14,9 @@ tako_add_tool(tako-regress SOURCES main.cpp LIBS tako_regress_support tako::asse
 # Matches run through tako-sim, so it is built with the regress tool.
 add_dependencies(tako-regress tako-sim)
 
-tako_add_tool(tako-bench-report SOURCES BenchReport.cpp LIBS tako_regress_support)
+# Merges ./tako bench results and checks them against docs/bench/budget.json (not named
+# tako-bench-*: ./tako bench runs every program with that prefix).
+tako_add_tool(tako-budget SOURCES Budget.cpp LIBS tako_regress_support)
 
 # tests/ only descends into engine modules and a fixed list of folders, so the tests of
 # these tools are added from here.
