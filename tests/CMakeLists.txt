@@ -5,3 +5,9 @@ foreach(module IN LISTS TAKO_MODULE_ORDER ITEMS tools game scenarios integration
     add_subdirectory(${module})
   endif()
 endforeach()
+# Robustness (issue 11): the stress slice and long run; the fuzz targets' replay tests.
+foreach(extra robust fuzz)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${extra}/CMakeLists.txt)
+    add_subdirectory(${extra})
+  endif()
+endforeach()

@@ -24,6 +24,15 @@ Result<Heightfield> decodeHeightmap(const fluid::EnvironmentDef& def, const std:
   if (!std::filesystem::is_regular_file(image, ec))
     return makeError(file.string(), kImageField, "heightmap image " + image.string() + " does not exist");
   int width = 0, height = 0, channels = 0;
+  // Why: the header's size is checked against the declared one before decoding, so a
+  // small file claiming a huge image (found by fuzzing: 79 KB → 800 MB) is refused
+  // without allocating it.
+  const auto& hm = def.terrain.heightmap;
+  if (stbi_info(image.string().c_str(), &width, &height, &channels) != 0 && (width != hm.widthPx || height != hm.heightPx))
+    return makeError(file.string(), "terrain.heightmap.width_px",
+                     "the image " + hm.image + " is " + std::to_string(width) + " x " + std::to_string(height) +
+                         " pixels, but width_px x height_px declare " + std::to_string(hm.widthPx) + " x " +
+                         std::to_string(hm.heightPx));
   std::unique_ptr<stbi_us, void (*)(void*)> pixels(stbi_load_16(image.string().c_str(), &width, &height, &channels, 1),
                                                    stbi_image_free);
   if (!pixels) {

@@ -1,0 +1,112 @@
+// A fast slice of the stress matrix (tools/stress): the same cases, checks and bounds
+// as `./tako stress`, on few enough seeds to run with every `./tako test`.
+
+#include "StressCase.h"
+
+#include "tako/sim/Scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+namespace tako::stress {
+namespace {
+
+Catalog catalog() {
+  auto c = listCatalog();
+  EXPECT_TRUE(c.ok()) << (c.ok() ? "" : c.error().describe());
+  return c.ok() ? *c : Catalog{};
+}
+
+// The generator draws inside the ranges and reaches their ends: wind 0–25 m/s,
+// line 5–300 m, dt 0.5–4 ms, yanks up to 20 m/s; every kite and environment within K·E seeds.
+TEST(StressCases, CoverTheRangesAndEveryKiteAndEnvironment) {
+  const Catalog cat = catalog();
+  ASSERT_FALSE(cat.kites.empty());
+  std::set<std::pair<std::string, std::string>> pairs;
+  double windLo = 1e9, windHi = -1e9, lineLo = 1e9, lineHi = -1e9, dtLo = 1e9, dtHi = -1e9, yankHi = 0.0;
+  int reels = 0;
+  const std::uint64_t n = 2000;
+  for (std::uint64_t seed = 0; seed < n; ++seed) {
+    const StressCase c = makeCase(seed, cat);
+    if (seed < cat.kites.size() * cat.environments.size()) pairs.insert({c.kite, c.environment});
+    windLo = std::min(windLo, c.windSpeedMps);
+    windHi = std::max(windHi, c.windSpeedMps);
+    lineLo = std::min(lineLo, c.lineLengthM);
+    lineHi = std::max(lineHi, c.lineLengthM);
+    dtLo = std::min(dtLo, c.dtS);
+    dtHi = std::max(dtHi, c.dtS);
+    for (const Yank& y : c.yanks) yankHi = std::max(yankHi, std::hypot(y.velocity[0], y.velocity[1], y.velocity[2]));
+    if (c.reelRateMps > 0.0) ++reels;
+    // The same seed gives the same case.
+    const StressCase again = makeCase(seed, cat);
+    EXPECT_EQ(toScenarioJson(c).dump(), toScenarioJson(again).dump());
+  }
+  EXPECT_EQ(pairs.size(), cat.kites.size() * cat.environments.size());
+  EXPECT_DOUBLE_EQ(windLo, 0.0);
+  EXPECT_DOUBLE_EQ(windHi, 25.0);
+  EXPECT_NEAR(lineLo, 5.0, 1e-9);
+  EXPECT_NEAR(lineHi, 300.0, 1e-9);
+  EXPECT_DOUBLE_EQ(dtLo, 0.0005);
+  EXPECT_DOUBLE_EQ(dtHi, 0.004);
+  EXPECT_NEAR(yankHi, 20.0, 1e-9);
+  // Half the cases reel (the default probability); 2000 draws put it within ±5 % at 4.5 σ.
+  EXPECT_NEAR(reels / static_cast<double>(n), 0.5, 0.05);
+}
+
+// A case is an ordinary scenario: its file parses with the scenario reader.
+TEST(StressCases, AreValidScenarioFiles) {
+  const Catalog cat = catalog();
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const StressCase c = makeCase(seed, cat);
+    auto parsed = sim::parseScenario(json::Json::parse(toScenarioJson(c).dump()), "<case>");
+    ASSERT_TRUE(parsed.ok()) << describe(c) << ": " << parsed.error().describe();
+    EXPECT_EQ(parsed->seed, seed);
+    EXPECT_EQ(parsed->kites.size(), 1u);
+  }
+}
+
+// A case that cannot be built is a failure with a reason, not a pass.
+TEST(StressCases, AnUnknownKiteFailsWithItsReason) {
+  StressCase c = makeCase(0, catalog());
+  c.kite = "no-such-kite";
+  const CaseResult r = runCase(c);
+  EXPECT_FALSE(r.passed());
+  ASSERT_FALSE(r.failures.empty());
+  EXPECT_NE(r.failures.front().find("no-such-kite"), std::string::npos) << r.failures.front();
+}
+
+// Nine seeds: every kite over every environment once, with shortened holds; the
+// checks and bounds are those of runCase (finite, 1 % strain, airspeed, tension, reel limits).
+TEST(StressSlice, NineSeedsFlyEveryKiteOverEveryEnvironment) {
+  const Catalog cat = catalog();
+  CaseOptions options;
+  options.holdDurationS = 5.0;
+  options.reelProbability = 0.35;
+  const std::uint64_t count = cat.kites.size() * cat.environments.size();
+  for (std::uint64_t seed = 0; seed < count; ++seed) {
+    const StressCase c = makeCase(seed, cat, options);
+    const CaseResult r = runCase(c);
+    std::string why;
+    for (const auto& f : r.failures) why += "\n  " + f;
+    EXPECT_TRUE(r.passed()) << describe(c) << why << "\n  replay: " << replayCommand(c) << " --duration 5 --reel-probability 0.35";
+    EXPECT_GT(r.simTimeS, 0.999 * c.durationS) << describe(c);
+    EXPECT_LE(r.maxStrain, kStrainLimit) << describe(c);
+  }
+}
+
+// Found by the stress matrix (seed 106): reeling a slack 125 m line in at 8.4 m/s with a
+// 0.5 ms step, no wind, makes the string's second node run away (> 1000 m/s) after 1.4 s
+// of reeling; the same case at 1 ms flies. engine/physics' reel, not a loader, so it is
+// left to its owner; enable this test when it is fixed.
+TEST(StressSlice, DISABLED_Seed106ReelInAtHalfAMillisecondStaysFinite) {
+  const StressCase c = makeCase(106, catalog());
+  const CaseResult r = runCase(c);
+  std::string why;
+  for (const auto& f : r.failures) why += "\n  " + f;
+  EXPECT_TRUE(r.passed()) << describe(c) << why;
+}
+
+}  // namespace
+}  // namespace tako::stress
