@@ -4,7 +4,7 @@
 //               [--out DIR] [--save] [--json FILE] [--quiet]
 //   tako-stress --long-run HOURS [--json FILE]
 // Run k flies seed FIRST + k. A failing seed is printed with the command that replays
-// it, and its scenario is written to DIR/stress-SEED.json for `./tako sim` (--save
+// it, and its scenario is written to DIR/stress-SEED.json (default out/stress/) for `./tako sim` (--save
 // writes every case's).
 // Exit codes: 0 every run passed; 1 a run failed; 2 bad arguments or no content.
 
@@ -92,7 +92,7 @@ int longRun(double hours, const std::filesystem::path& jsonPath) {
 int main(int argc, char** argv) {
   double runs = 100, firstSeed = 1;
   tako::stress::CaseOptions options;
-  std::filesystem::path outDir = "out/stress", jsonPath;
+  std::filesystem::path outDir = std::filesystem::path(TAKO_SOURCE_DIR) / "out" / "stress", jsonPath;
   bool quiet = false, saveAll = false;
   double longRunHours = 0.0;
   for (int i = 1; i < argc; ++i) {
@@ -166,7 +166,12 @@ int main(int argc, char** argv) {
     ++failed;
     std::printf("FAIL  %s\n", tako::stress::describe(c).c_str());
     for (const std::string& f : r.failures) std::printf("      %s\n", f.c_str());
-    std::printf("      replay: %s   (or ./tako sim %s)\n", tako::stress::replayCommand(c).c_str(), file.string().c_str());
+    // The options that shape a case belong to its replay.
+    std::string replay = tako::stress::replayCommand(c);
+    const tako::stress::CaseOptions defaults;
+    if (options.holdDurationS != defaults.holdDurationS) replay += " --duration " + std::to_string(options.holdDurationS);
+    if (options.reelProbability != defaults.reelProbability) replay += " --reel-probability " + std::to_string(options.reelProbability);
+    std::printf("      replay: %s   (or ./tako sim %s)\n", replay.c_str(), file.string().c_str());
     std::fflush(stdout);
     failures.push_back({{"seed", c.seed}, {"case", tako::stress::describe(c)}, {"failures", r.failures}, {"scenario", file.string()}});
   }
