@@ -46,9 +46,9 @@ std::string fmtVec(const Vec3& v) {
   return s.str();
 }
 
-// Rounds file coordinates to a micrometre: clean numbers in kite.json, far below any
-// tolerance (the rasters are millimetres).
-double tidy(double x) { return std::round(x * 1e6) / 1e6 + 0.0; }
+// Rounds file coordinates to a nanometre: it only trims the binary noise of sums
+// (0.30000000000000004) from kite.json; the rectangles are on a micrometre grid.
+double tidy(double x) { return std::round(x * 1e9) / 1e9 + 0.0; }
 json::OrderedJson vec2(const Vec2& v) { return json::OrderedJson::array({tidy(v.x()), tidy(v.y())}); }
 
 json::OrderedJson rectJson(const aero::RectangleDef& r) {
@@ -327,6 +327,17 @@ Result<ImportedKite> buildImportedKite(const fs::path& meshFile, const ImportOpt
   const std::string name = opt.name.empty() ? meshFile.stem().string() : opt.name;
   j["name"] = name;
   j["coefficient_model"] = "bounded";
+  // Why: the coefficients' AR = b/c is the outline's; the bands' box is shorter than a
+  // pointed outline (a diamond's tips are not in any band), so say it when they differ.
+  {
+    double bx0 = 1e300, bx1 = -1e300, by0 = 1e300, by1 = -1e300;
+    for (const auto& r : d.pitchSet) {
+      bx0 = std::min(bx0, r.centerM.x() - 0.5 * r.sizeM.x()), bx1 = std::max(bx1, r.centerM.x() + 0.5 * r.sizeM.x());
+      by0 = std::min(by0, r.centerM.y() - 0.5 * r.sizeM.y()), by1 = std::max(by1, r.centerM.y() + 0.5 * r.sizeM.y());
+    }
+    const double outlineAr = (raster.maxM.x() - raster.minM.x()) / chord, bandsAr = (bx1 - bx0) / (by1 - by0);
+    if (std::abs(outlineAr - bandsAr) > 1e-6 * outlineAr) j["aspect_ratio"] = std::round(outlineAr * 1e6) / 1e6;
+  }
   j["areal_density_kg_m2"] = opt.arealDensityKgM2;
   j["pitch_set"] = json::OrderedJson::array();
   for (const auto& r : d.pitchSet) j["pitch_set"].push_back(rectJson(r));

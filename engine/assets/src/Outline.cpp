@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 namespace tako::assets {
@@ -50,50 +51,111 @@ struct Segmentation {
   double errorM2 = 0.0;
 };
 
-// Why: the fewest bands within the tolerance is an optimal segmentation of a 1D profile;
-// dynamic programming over (bands, strips) finds the least-error split for each band
-// count, and the first count under the tolerance wins (O(n³) for the cost table, n ≤ 512).
-Result<Segmentation> segment(const std::vector<Strip>& s, double stripWidthM, double areaM2, const BandOptions& opt,
-                             const char* setName) {
+// The band costs of every strip range [a, b) (m²), one O(n³) table shared by both searches.
+class CostTable {
+ public:
+  CostTable(const std::vector<Strip>& s, double stripWidthM) : m_n(s.size()), m_cost(m_n * (m_n + 1), 0.0) {
+    for (std::size_t a = 0; a < m_n; ++a)
+      for (std::size_t b = a + 1; b <= m_n; ++b) m_cost[a * (m_n + 1) + b] = bandError(s, fitBand(s, a, b)) * stripWidthM;
+  }
+  double operator()(std::size_t a, std::size_t b) const { return m_cost[a * (m_n + 1) + b]; }
+
+ private:
+  std::size_t m_n;
+  std::vector<double> m_cost;
+};
+
+Segmentation fromCuts(const std::vector<Strip>& s, const CostTable& cost, std::vector<std::size_t> cuts) {
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+  Segmentation out;
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    out.bands.push_back(fitBand(s, cuts[i], cuts[i + 1]));
+    out.errorM2 += cost(cuts[i], cuts[i + 1]);
+  }
+  return out;
+}
+
+// Why: the fewest bands within the tolerance is an optimal segmentation of a 1D
+// profile; dynamic programming over (bands, strips) finds the least-error split for
+// each band count, and the first count under the tolerance wins.
+std::optional<Segmentation> segmentFree(const std::vector<Strip>& s, const CostTable& cost, double limitM2, std::size_t maxBands) {
   const std::size_t n = s.size();
-  std::vector<double> cost(n * (n + 1), 0.0);
-  auto at = [&](std::size_t a, std::size_t b) -> double& { return cost[a * (n + 1) + b]; };
-  for (std::size_t a = 0; a < n; ++a)
-    for (std::size_t b = a + 1; b <= n; ++b) at(a, b) = bandError(s, fitBand(s, a, b)) * stripWidthM;
   const double inf = std::numeric_limits<double>::infinity();
-  const auto maxBands = static_cast<std::size_t>(std::max(1, opt.maxBands));
-  std::vector<double> prev(n + 1, inf), cur(n + 1, inf);
-  std::vector<std::vector<std::size_t>> cut(maxBands + 1, std::vector<std::size_t>(n + 1, 0));
-  prev[0] = 0.0;
-  double best = inf;
+  std::vector<std::vector<double>> best(maxBands + 1, std::vector<double>(n + 1, inf));
+  std::vector<std::vector<std::size_t>> from(maxBands + 1, std::vector<std::size_t>(n + 1, 0));
+  best[0][0] = 0.0;
   for (std::size_t k = 1; k <= std::min(maxBands, n); ++k) {
-    std::fill(cur.begin(), cur.end(), inf);
     for (std::size_t b = 1; b <= n; ++b)
       for (std::size_t a = k - 1; a < b; ++a) {
-        // Ties go to the later cut; with strict "<" below a mirror-symmetric profile keeps
-        // its symmetric split, which the DP meets first from the left on the best path.
-        const double e = prev[a] + at(a, b);
-        if (e < cur[b] - 1e-15 * areaM2) cur[b] = e, cut[k][b] = a;
+        const double e = best[k - 1][a] + cost(a, b);
+        if (e < best[k][b]) best[k][b] = e, from[k][b] = a;
       }
-    best = cur[n];
-    if (best <= opt.shapeTolerance * areaM2) {
-      Segmentation out;
-      out.errorM2 = best;
-      std::size_t b = n;
-      for (std::size_t kk = k; kk >= 1; --kk) {
-        const std::size_t a = cut[kk][b];
-        out.bands.push_back(fitBand(s, a, b));
-        b = a;
-      }
-      std::reverse(out.bands.begin(), out.bands.end());
-      return out;
+    if (best[k][n] <= limitM2) {
+      std::vector<std::size_t> cuts{n};
+      for (std::size_t kk = k, b = n; kk >= 1; --kk) b = from[kk][b], cuts.push_back(b);
+      return fromCuts(s, cost, cuts);
     }
-    std::swap(prev, cur);
   }
+  return std::nullopt;
+}
+
+// Strips i and n−1−i alike to a cell: the outline is mirror-symmetric across the strips.
+bool mirrored(const std::vector<Strip>& s, double cellM) {
+  for (std::size_t i = 0; i < s.size() / 2; ++i) {
+    const Strip& a = s[i];
+    const Strip& b = s[s.size() - 1 - i];
+    if (std::abs(a.lowM - b.lowM) > 1.01 * cellM || std::abs(a.highM - b.highM) > 1.01 * cellM ||
+        std::abs(a.coveredM - b.coveredM) > 2.01 * cellM)
+      return false;
+  }
+  return true;
+}
+
+// Why: a symmetric kite must get symmetric bands, or its rectangles would roll it on
+// their own; the unconstrained optimum of a symmetric profile is often a tie broken
+// to one side. This search builds the right half and mirrors it: a middle band
+// [n−b, b) (or none, for an even strip count) and right bands each counted twice.
+std::optional<Segmentation> segmentMirrored(const std::vector<Strip>& s, const CostTable& cost, double limitM2, std::size_t maxBands) {
+  const std::size_t n = s.size();
+  const double inf = std::numeric_limits<double>::infinity();
+  // g[c][b]: least error of a symmetric split with c bands whose right part ends at b.
+  std::vector<std::vector<double>> g(maxBands + 1, std::vector<double>(n + 1, inf));
+  std::vector<std::vector<std::size_t>> from(maxBands + 1, std::vector<std::size_t>(n + 1, 0));
+  if (n % 2 == 0) g[0][n / 2] = 0.0;
+  for (std::size_t b = n / 2 + 1; b <= n; ++b) g[1][b] = cost(n - b, b);
+  for (std::size_t c = 0; c + 2 <= maxBands; ++c)
+    for (std::size_t a = n / 2; a < n; ++a) {
+      if (g[c][a] == inf) continue;
+      for (std::size_t b = a + 1; b <= n; ++b) {
+        const double e = g[c][a] + 2.0 * cost(a, b);
+        if (e < g[c + 2][b]) g[c + 2][b] = e, from[c + 2][b] = a;
+      }
+    }
+  for (std::size_t c = 1; c <= maxBands; ++c) {
+    if (g[c][n] == inf) continue;
+    std::vector<std::size_t> cuts{0, n};
+    std::size_t b = n;
+    for (std::size_t cc = c; cc >= 2; cc -= 2) b = from[cc][b], cuts.push_back(b), cuts.push_back(n - b);
+    Segmentation seg = fromCuts(s, cost, cuts);
+    // The mirror is exact only to a cell: judge the split by its true error.
+    if (seg.errorM2 <= limitM2) return seg;
+  }
+  return std::nullopt;
+}
+
+Result<Segmentation> segment(const std::vector<Strip>& s, double stripWidthM, double cellAlongM, double areaM2,
+                             const BandOptions& opt, const char* setName) {
+  const CostTable cost(s, stripWidthM);
+  const auto maxBands = static_cast<std::size_t>(std::max(1, opt.maxBands));
+  const double limit = opt.shapeTolerance * areaM2;
+  if (mirrored(s, cellAlongM))
+    if (auto seg = segmentMirrored(s, cost, limit, maxBands)) return *seg;
+  if (auto seg = segmentFree(s, cost, limit, maxBands)) return *seg;
   std::ostringstream msg;
   msg << "the outline cannot be followed by " << maxBands << " " << setName << " bands within "
-      << 100.0 * opt.shapeTolerance << " % (best: " << 100.0 * best / areaM2
-      << " %); it may have holes or a ring shape: write the rectangles by hand (--rectangles FILE.json)";
+      << 100.0 * opt.shapeTolerance << " % of its area; it may have holes or a ring shape: write the rectangles by "
+      << "hand (--rectangles FILE.json)";
   return makeError("", setName, msg.str());
 }
 
@@ -101,6 +163,16 @@ std::int64_t cellsAlong(double lengthM, std::int64_t atLeast) {
   // One evaluation cell per ~0.4 m (the shipped rectangle's 2 × 3 over 0.8 × 1.2 m).
   const auto n = static_cast<std::int64_t>(std::ceil(lengthM / 0.4 - 1e-9));
   return std::clamp<std::int64_t>(std::max(n, atLeast), 1, 16);
+}
+
+// Why: edges on a micrometre grid, so that neighbouring bands share an edge exactly
+// once written to kite.json (the loader refuses overlaps beyond round-off).
+aero::RectangleDef snapped(double x0, double x1, double y0, double y1) {
+  auto um = [](double v) { return std::round(v * 1e6); };
+  aero::RectangleDef rect;
+  rect.centerM = Vec2(0.5 * (um(x0) + um(x1)), 0.5 * (um(y0) + um(y1))) * 1e-6;
+  rect.sizeM = Vec2(um(x1) - um(x0), um(y1) - um(y0)) * 1e-6;
+  return rect;
 }
 
 }  // namespace
@@ -167,15 +239,14 @@ Result<BandDecomposition> decomposeOutline(const OutlineRaster& r, const BandOpt
     if (count > 0) rows[static_cast<std::size_t>(iy)] = {r.minM.x() + first * cw, r.minM.x() + (last + 1) * cw, count * cw};
   }
 
-  auto pitch = segment(cols, cw, out.outlineAreaM2, opt, "pitch_set");
+  auto pitch = segment(cols, cw, ch, out.outlineAreaM2, opt, "pitch_set");
   if (!pitch.ok()) return pitch.error();
-  auto roll = segment(rows, ch, out.outlineAreaM2, opt, "roll_set");
+  auto roll = segment(rows, ch, cw, out.outlineAreaM2, opt, "roll_set");
   if (!roll.ok()) return roll.error();
   for (const Band& b : pitch->bands) {
     if (!(b.lengthM > 0.0)) continue;  // a gap between separate parts
-    aero::RectangleDef rect;
-    rect.sizeM = Vec2(static_cast<double>(b.last - b.first) * cw, b.lengthM);
-    rect.centerM = Vec2(r.minM.x() + 0.5 * static_cast<double>(b.first + b.last) * cw, b.centreM);
+    aero::RectangleDef rect = snapped(r.minM.x() + static_cast<double>(b.first) * cw, r.minM.x() + static_cast<double>(b.last) * cw,
+                                      b.centreM - 0.5 * b.lengthM, b.centreM + 0.5 * b.lengthM);
     rect.cellsX = cellsAlong(rect.sizeM.x(), 1);
     rect.cellsY = cellsAlong(rect.sizeM.y(), 2);  // ≥ 2 along y: pitch damping (docs/kite-format.md)
     out.pitchAreaM2 += rect.sizeM.prod();
@@ -183,9 +254,8 @@ Result<BandDecomposition> decomposeOutline(const OutlineRaster& r, const BandOpt
   }
   for (const Band& b : roll->bands) {
     if (!(b.lengthM > 0.0)) continue;
-    aero::RectangleDef rect;
-    rect.sizeM = Vec2(b.lengthM, static_cast<double>(b.last - b.first) * ch);
-    rect.centerM = Vec2(b.centreM, r.minM.y() + 0.5 * static_cast<double>(b.first + b.last) * ch);
+    aero::RectangleDef rect = snapped(b.centreM - 0.5 * b.lengthM, b.centreM + 0.5 * b.lengthM,
+                                      r.minM.y() + static_cast<double>(b.first) * ch, r.minM.y() + static_cast<double>(b.last) * ch);
     rect.cellsX = cellsAlong(rect.sizeM.x(), 2);  // ≥ 2 along x: roll damping
     rect.cellsY = cellsAlong(rect.sizeM.y(), 1);
     out.rollAreaM2 += rect.sizeM.prod();
