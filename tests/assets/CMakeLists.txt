@@ -2,4 +2,4 @@ tako_add_test(assets
   SOURCES EnvironmentLoaderTest.cpp
   LIBS tako::assets)
 # Mesh import, outline rectangles and imported flight (issue 8).
-target_sources(tako_assets_tests PRIVATE MeshFiles.cpp KiteImportTest.cpp OutlineTest.cpp ImportedFlightTest.cpp)
+target_sources(tako_assets_tests PRIVATE MeshFiles.cpp KiteImportTest.cpp OutlineTest.cpp ImportedFlightTest.cpp KiteMeshTest.cpp)

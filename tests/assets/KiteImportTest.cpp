@@ -326,3 +326,37 @@ TEST_F(KiteImport, AnExistingKiteIsReplacedOnlyWhenAsked) {
 
 }  // namespace
 }  // namespace tako::assets
+
+namespace tako::assets {
+namespace {
+
+TEST_F(KiteImport, TheShippedYakkoMeshImportsAsItsBodyAndSleeves) {
+  // kitegen's yakko.glb, through the whole importer: the auto rectangles must be the
+  // shipped yakko's hand-made ones (docs/kite-format.md) to a raster cell (1/256 m).
+  auto rep = importKite(std::filesystem::path(TAKO_SOURCE_DIR) / "content" / "kites" / "yakko.glb", options("yakko2"));
+  ASSERT_TRUE(rep.ok()) << rep.error().describe();
+  auto shipped = aero::loadKiteFile(std::filesystem::path(TAKO_SOURCE_DIR) / "content" / "kites" / "yakko.json");
+  ASSERT_TRUE(shipped.ok());
+  ASSERT_EQ(rep->def.pitchSet.size(), shipped->pitchSet.size());
+  ASSERT_EQ(rep->def.rollSet.size(), shipped->rollSet.size());
+  const double cell = 1.0 / 256;
+  for (std::size_t i = 0; i < shipped->pitchSet.size(); ++i) {
+    EXPECT_NEAR((rep->def.pitchSet[i].centerM - shipped->pitchSet[i].centerM).norm(), 0.0, cell) << i;
+    EXPECT_NEAR((rep->def.pitchSet[i].sizeM - shipped->pitchSet[i].sizeM).norm(), 0.0, 2 * cell) << i;
+  }
+  // The shipped roll set lists the sleeve band first; the importer goes bottom to top.
+  EXPECT_NEAR((rep->def.rollSet[1].sizeM - shipped->rollSet[0].sizeM).norm(), 0.0, 2 * cell);
+  EXPECT_NEAR((rep->def.rollSet[0].sizeM - shipped->rollSet[1].sizeM).norm(), 0.0, 2 * cell);
+  // Its painting survives: the texture is re-baked but the same colour sits at the face.
+  auto original = readKiteGlb(std::filesystem::path(TAKO_SOURCE_DIR) / "content" / "kites" / "yakko.glb");
+  ASSERT_TRUE(original.ok());
+  for (const Vec2& p : {Vec2(0.0, 0.24), Vec2(0.0, -0.17), Vec2(-0.35, 0.25), Vec2(0.0, 0.0)}) {
+    const Vec2 uv = (p - Vec2(-0.5, -0.4)).cwiseQuotient(Vec2(1.0, 0.8));
+    const Vec4 a = original->texture.sample(uv.x(), uv.y()), b = rep->mesh.texture.sample(uv.x(), uv.y());
+    // Re-sampling a 640 px painting onto 640 px: a few 8-bit steps at most away from edges.
+    EXPECT_NEAR((a - b).head<3>().norm(), 0.0, 0.05) << p.transpose();
+  }
+}
+
+}  // namespace
+}  // namespace tako::assets
