@@ -1,0 +1,1 @@
+tako_add_benchmark(tako-bench-assets SOURCES AssetsBench.cpp LIBS tako::assets)
