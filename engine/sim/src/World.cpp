@@ -407,6 +407,8 @@ void World::snapshot(WorldSnapshot& out, const SnapshotOptions& options) const {
         const std::size_t index = static_cast<std::size_t>(ix + n * iy);
         v.sailGridBodyM[index] = k.deflection->gridPointFlatBodyM(ix, iy) + bow[index];
       }
+    v.sailFlatMinBodyM = k.deflection->gridPointFlatBodyM(0, 0).head<2>();
+    v.sailFlatMaxBodyM = k.deflection->gridPointFlatBodyM(n - 1, n - 1).head<2>();
     v.bridleBodyM = k.aero->bridleBodyM();
     v.areaFactor = k.deflection->areaFactor();
     v.bowCentreM = k.deflection->centreDeflectionM();

@@ -38,6 +38,10 @@ struct KiteView {
   /// (Eq. 6): index ix + n·iy, ix across the span, iy along the chord.
   int sailGridPoints = 0;
   std::vector<Vec3> sailGridBodyM;
+  /// The flat (unbowed) grid's corners: grid point (ix, iy) lies flat at
+  /// min + (max − min)·(ix, iy)/(n − 1) (m, body x–y); the bow is the difference.
+  Vec2 sailFlatMinBodyM = Vec2::Zero();
+  Vec2 sailFlatMaxBodyM = Vec2::Zero();
   Vec3 bridleBodyM = Vec3::Zero();              ///< where the string attaches (m, body)
   double areaFactor = 1.0;                      ///< S / S_init from the bow (–)
   double bowCentreM = 0.0;                      ///< the frame's centre deflection (m)

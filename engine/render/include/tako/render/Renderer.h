@@ -1,0 +1,114 @@
+#pragma once
+/// render/Renderer: draws one frame of a flight with OpenGL 3.3 core — sky with a sun,
+/// the lit terrain, one flyer figure per kite holding its string, each kite as a
+/// textured mesh bent by its sail grid's bow, strings and tails as camera-facing
+/// ribbons, sun shadows on the ground (a shadow map), the debug-draw lines, all into a
+/// multisampled framebuffer that is resolved, then shown or read back.
+/// It reads the simulation only through sim::WorldSnapshot and never owns the window.
+
+#include "tako/core/DebugDraw.h"
+#include "tako/core/Heightfield.h"
+#include "tako/core/Result.h"
+#include "tako/render/Camera.h"
+#include "tako/render/Image.h"
+#include "tako/render/MeshData.h"
+#include "tako/sim/Snapshot.h"
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tako::render {
+
+struct RendererDef {
+  int widthPx = 1280;         ///< framebuffer size (px)
+  int heightPx = 720;
+  int samples = 4;            ///< MSAA samples (clamped to what the driver allows; 1 = off)
+  int shadowMapPx = 2048;     ///< shadow map size (px); 0 = no shadows
+  double shadowRadiusM = 45.0;///< half-size of the square the shadow map covers (m)
+};
+
+/// How the terrain is coloured.
+struct TerrainStyle {
+  /// Ground below this height is drawn as water (m, world); nullopt: no water.
+  std::optional<double> waterLevelM;
+};
+
+/// What one frame cost and drew.
+struct FrameInfo {
+  int drawCalls = 0;
+  std::size_t triangles = 0;
+};
+
+class Renderer {
+ public:
+  /// Builds the GPU resources; a GL 3.3 core context must be current. The error names
+  /// the shader or framebuffer that failed.
+  static Result<std::unique_ptr<Renderer>> create(const RendererDef& def = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Changes the framebuffer size (px).
+  void resize(int widthPx, int heightPx);
+  int widthPx() const { return m_def.widthPx; }
+  int heightPx() const { return m_def.heightPx; }
+
+  /// The ground to draw (m, world); call again when the environment changes.
+  void setTerrain(const Heightfield& terrain, const TerrainStyle& style = {});
+  /// Kite `kite` (snapshot index) is drawn from this mesh, bent by the snapshot's bow.
+  /// An invalid mesh is refused with the reason, and the kite keeps its previous look
+  /// (or the plain fallback: its sail grid in a flat fallback colour).
+  Status setKiteMesh(std::size_t kite, MeshData mesh, const std::string& name = "kite mesh");
+  /// Drops every kite mesh (a new flight).
+  void clearKiteMeshes();
+
+  /// Draws a frame of `snapshot` seen by `camera`, with `debug`'s lines and arrows on
+  /// top when given. The result stays in the renderer's framebuffer.
+  FrameInfo render(const sim::WorldSnapshot& snapshot, const Camera& camera, const DebugFrame* debug = nullptr);
+  /// Binds the resolved frame as the draw target (full viewport), so UI drawn next
+  /// (Dear ImGui) lands in it and in readPixels().
+  void bindOutput();
+  /// Copies the last frame to the current default framebuffer of size (w, h) px.
+  void present(int windowWidthPx, int windowHeightPx);
+  /// Reads the last frame back (row 0 at the top).
+  Image readPixels() const;
+
+  /// Where a world point (m) lands in the last frame, in pixels (x right, y down from
+  /// the top-left); nullopt when it is behind the camera.
+  std::optional<Vec2> project(const Vec3& worldM) const;
+
+  /// GL errors seen since creation: from the debug-output callback (KHR_debug) and from
+  /// glGetError after each pass.
+  std::uint64_t glErrorCount() const { return m_glErrors; }
+  /// The last GL error message (empty if none).
+  const std::string& lastGlError() const { return m_lastGlError; }
+  /// True when the debug-output callback is installed.
+  bool debugOutput() const { return m_debugOutput; }
+  /// The sun's direction (unit, world, toward the sun).
+  Vec3 sunDirection() const { return m_sunDir; }
+
+  /// For the debug callback (not for callers).
+  void reportGlError(const std::string& message);
+
+  struct Gpu;
+
+ private:
+  explicit Renderer(const RendererDef& def);
+  Status init();
+  void createTargets();
+  void destroyTargets();
+  void checkGl(const char* pass);
+
+  RendererDef m_def;
+  std::unique_ptr<Gpu> m_gpu;
+  Vec3 m_sunDir;
+  Mat4 m_viewProj = Mat4::Identity();
+  std::uint64_t m_glErrors = 0;
+  std::string m_lastGlError;
+  bool m_debugOutput = false;
+};
+
+}  // namespace tako::render

@@ -1,0 +1,804 @@
+#include "tako/render/Renderer.h"
+
+#include "Gl.h"
+#include "Shaders.h"
+
+#include "tako/render/KitePaint.h"
+
+#include "tako/core/Log.h"
+#include "tako/core/Profile.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <initializer_list>
+
+namespace tako::render {
+namespace {
+
+using Mat4f = Eigen::Matrix4f;
+
+// Interleaved vertex layouts (positions as float: the scene spans a few hundred metres).
+struct LitVertex {
+  float pos[3];
+  float normal[3];
+  std::uint8_t colour[4];
+};
+struct KiteVertex {
+  float pos[3];
+  float normal[3];
+  float uv[2];
+  std::uint8_t colour[4];
+};
+struct ColourVertex {
+  float pos[3];
+  std::uint8_t colour[4];
+};
+
+const Rgba8 kStringColour{52, 44, 38, 255};
+const Rgba8 kFallbackKiteColour{230, 120, 60, 255};
+const Vec3 kHazeColour(0.74, 0.83, 0.93);
+
+std::uint8_t toByte(double v) { return static_cast<std::uint8_t>(std::clamp(v * 255.0 + 0.5, 0.0, 255.0)); }
+
+void put(float (&dst)[3], const Vec3& v) {
+  dst[0] = static_cast<float>(v.x());
+  dst[1] = static_cast<float>(v.y());
+  dst[2] = static_cast<float>(v.z());
+}
+void put(std::uint8_t (&dst)[4], const Rgba8& c) { std::memcpy(dst, c.data(), 4); }
+
+Rgba8 rgb(double r, double g, double b) { return {toByte(r), toByte(g), toByte(b), 255}; }
+
+// A smooth value noise on the ground plane (for grass colour variation), from a hash of
+// the lattice corner so the field looks the same every run.
+double latticeHash(int x, int z) {
+  std::uint32_t h = static_cast<std::uint32_t>(x) * 374761393u + static_cast<std::uint32_t>(z) * 668265263u;
+  h = (h ^ (h >> 13)) * 1274126177u;
+  return static_cast<double>((h ^ (h >> 16)) & 0xffffu) / 65535.0;
+}
+double valueNoise(double x, double z) {
+  const double fx = std::floor(x), fz = std::floor(z);
+  const int ix = static_cast<int>(fx), iz = static_cast<int>(fz);
+  const double tx = (x - fx) * (x - fx) * (3 - 2 * (x - fx)), tz = (z - fz) * (z - fz) * (3 - 2 * (z - fz));
+  const double a = latticeHash(ix, iz), b = latticeHash(ix + 1, iz), c = latticeHash(ix, iz + 1), d = latticeHash(ix + 1, iz + 1);
+  return (a + (b - a) * tx) * (1 - tz) + (c + (d - c) * tx) * tz;
+}
+
+Mat4f lookAt(const Vec3& eye, const Vec3& target, const Vec3& up) {
+  Camera c;
+  c.eyeM = eye;
+  c.targetM = target;
+  c.up = up;
+  return viewMatrix(c).cast<float>();
+}
+
+Mat4f ortho(double halfW, double halfH, double nearM, double farM) {
+  Mat4f m = Mat4f::Identity();
+  m(0, 0) = static_cast<float>(1.0 / halfW);
+  m(1, 1) = static_cast<float>(1.0 / halfH);
+  m(2, 2) = static_cast<float>(-2.0 / (farM - nearM));
+  m(2, 3) = static_cast<float>(-(farM + nearM) / (farM - nearM));
+  return m;
+}
+
+// A box around the segment a → b, `w` wide and `d` deep (m), with flat normals.
+void addBox(std::vector<LitVertex>& out, const Vec3& a, const Vec3& b, double w, double d, const Rgba8& colour,
+            const Vec3& facing) {
+  Vec3 axis = b - a;
+  const double len = axis.norm();
+  if (len < 1e-6) return;
+  axis /= len;
+  Vec3 side = axis.cross(facing);
+  if (side.norm() < 1e-6) side = axis.cross(Vec3::UnitX());
+  if (side.norm() < 1e-6) side = axis.cross(Vec3::UnitZ());
+  side.normalize();
+  const Vec3 front = side.cross(axis).normalized();
+  const Vec3 hs = 0.5 * w * side, hf = 0.5 * d * front;
+  const std::array<Vec3, 8> p = {a - hs - hf, a + hs - hf, a + hs + hf, a - hs + hf, b - hs - hf, b + hs - hf, b + hs + hf, b - hs + hf};
+  struct Face {
+    int i[4];
+    Vec3 n;
+  };
+  const std::array<Face, 6> faces = {{{{0, 1, 2, 3}, -axis}, {{4, 7, 6, 5}, axis}, {{0, 4, 5, 1}, -front},
+                                      {{1, 5, 6, 2}, side}, {{2, 6, 7, 3}, front}, {{3, 7, 4, 0}, -side}}};
+  for (const Face& f : faces) {
+    const int order[6] = {0, 1, 2, 0, 2, 3};
+    for (int k : order) {
+      LitVertex v{};
+      put(v.pos, p[static_cast<std::size_t>(f.i[k])]);
+      put(v.normal, f.n);
+      put(v.colour, colour);
+      out.push_back(v);
+    }
+  }
+}
+
+}  // namespace
+
+// Every GPU object the renderer owns.
+struct Renderer::Gpu {
+  GLuint skyProgram = 0, litProgram = 0, kiteProgram = 0, colourProgram = 0, depthProgram = 0;
+  GLuint emptyVao = 0;
+  // Terrain: static.
+  GLuint terrainVao = 0, terrainVbo = 0, terrainIbo = 0;
+  GLsizei terrainIndexCount = 0;
+  // Dynamic streams, refilled each frame.
+  GLuint litVao = 0, litVbo = 0;
+  GLuint kiteVao = 0, kiteVbo = 0, kiteIbo = 0;
+  GLuint colourVao = 0, colourVbo = 0;
+  GLuint whiteTexture = 0;
+  // Targets.
+  GLuint msaaFbo = 0, msaaColour = 0, msaaDepth = 0;
+  GLuint resolveFbo = 0, resolveColour = 0;
+  GLuint shadowFbo = 0, shadowDepth = 0;
+  int samples = 1;
+  Heightfield terrain;
+  struct KiteLook {
+    bool hasMesh = false;
+    MeshData mesh;
+    GLuint texture = 0;
+  };
+  std::vector<KiteLook> kites;
+  // Per-frame scratch, kept to avoid allocating every frame.
+  std::vector<LitVertex> lit;
+  std::vector<KiteVertex> kiteVerts;
+  std::vector<std::uint32_t> kiteIndices;
+  std::vector<ColourVertex> ribbons, lines;
+  std::vector<Vec3f> bowedPositions, bowedNormals;
+  MeshData fallbackMesh;
+};
+
+namespace {
+
+void APIENTRY debugCallback(GLenum /*source*/, GLenum type, GLuint /*id*/, GLenum severity, GLsizei /*length*/,
+                              const GLchar* message, const void* user) {
+  if (type != GL_DEBUG_TYPE_ERROR && severity != GL_DEBUG_SEVERITY_HIGH) return;
+  auto* self = const_cast<Renderer*>(static_cast<const Renderer*>(user));
+  self->reportGlError(message ? message : "GL error");
+}
+
+GLuint makeTexture(const Image& image) {
+  GLuint tex = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return tex;
+}
+
+void setupLitLayout() {
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(LitVertex), gl::offset(offsetof(LitVertex, pos)));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(LitVertex), gl::offset(offsetof(LitVertex, normal)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(LitVertex), gl::offset(offsetof(LitVertex, colour)));
+}
+
+void setMat4(GLuint program, const char* name, const Mat4f& m) {
+  glUniformMatrix4fv(glGetUniformLocation(program, name), 1, GL_FALSE, m.data());
+}
+void setVec3(GLuint program, const char* name, const Vec3& v) {
+  glUniform3f(glGetUniformLocation(program, name), static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
+}
+void setFloat(GLuint program, const char* name, double v) { glUniform1f(glGetUniformLocation(program, name), static_cast<float>(v)); }
+void setInt(GLuint program, const char* name, int v) { glUniform1i(glGetUniformLocation(program, name), v); }
+
+}  // namespace
+
+Renderer::Renderer(const RendererDef& def) : m_def(def), m_gpu(std::make_unique<Gpu>()) {
+  // The sun behind the flyer's left shoulder, 37° up: it lights the kite's painted
+  // windward face and throws the kite's shadow downwind, into the flyer's view.
+  m_sunDir = Vec3(-0.6, 0.6, 0.5).normalized();
+}
+
+Result<std::unique_ptr<Renderer>> Renderer::create(const RendererDef& def) {
+  if (def.widthPx <= 0 || def.heightPx <= 0) return makeError("", "size", "the framebuffer needs a positive width and height");
+  std::unique_ptr<Renderer> r(new Renderer(def));
+  TAKO_TRY(r->init());
+  return r;
+}
+
+void Renderer::reportGlError(const std::string& message) {
+  ++m_glErrors;
+  m_lastGlError = message;
+  log::warn("render: GL: ", message);
+}
+
+void Renderer::checkGl(const char* pass) {
+  for (GLenum e = glGetError(); e != GL_NO_ERROR; e = glGetError()) reportGlError(std::string(pass) + ": " + gl::errorName(e));
+}
+
+Status Renderer::init() {
+  Gpu& g = *m_gpu;
+  // Debug output where the driver has it (GL 4.3 or KHR_debug; llvmpipe does).
+  GLint extensions = 0;
+  glGetIntegerv(GL_NUM_EXTENSIONS, &extensions);
+  for (GLint i = 0; i < extensions; ++i) {
+    const auto* name = reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, static_cast<GLuint>(i)));
+    if (name != nullptr && std::strcmp(name, "GL_KHR_debug") == 0) m_debugOutput = true;
+  }
+  if (m_debugOutput) {
+    glEnable(GL_DEBUG_OUTPUT);
+    glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
+    glDebugMessageCallback(debugCallback, this);
+  }
+  std::string error;
+  g.skyProgram = gl::buildProgram("sky", shaders::kSkyVs, shaders::kSkyFs, error);
+  if (g.skyProgram != 0) g.litProgram = gl::buildProgram("lit", shaders::kLitVs, shaders::kLitFs, error);
+  if (g.litProgram != 0) g.kiteProgram = gl::buildProgram("kite", shaders::kKiteVs, shaders::kKiteFs, error);
+  if (g.kiteProgram != 0) g.colourProgram = gl::buildProgram("colour", shaders::kColourVs, shaders::kColourFs, error);
+  if (g.colourProgram != 0) g.depthProgram = gl::buildProgram("depth", shaders::kDepthVs, shaders::kDepthFs, error);
+  if (g.depthProgram == 0) return makeError("<built-in shaders>", "", error);
+
+  glGenVertexArrays(1, &g.emptyVao);
+  // Terrain and lit streams share the lit layout.
+  glGenVertexArrays(1, &g.terrainVao);
+  glGenBuffers(1, &g.terrainVbo);
+  glGenBuffers(1, &g.terrainIbo);
+  glBindVertexArray(g.terrainVao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.terrainVbo);
+  setupLitLayout();
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.terrainIbo);
+  glGenVertexArrays(1, &g.litVao);
+  glGenBuffers(1, &g.litVbo);
+  glBindVertexArray(g.litVao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.litVbo);
+  setupLitLayout();
+  // Kites.
+  glGenVertexArrays(1, &g.kiteVao);
+  glGenBuffers(1, &g.kiteVbo);
+  glGenBuffers(1, &g.kiteIbo);
+  glBindVertexArray(g.kiteVao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.kiteVbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(KiteVertex), gl::offset(offsetof(KiteVertex, pos)));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(KiteVertex), gl::offset(offsetof(KiteVertex, normal)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(KiteVertex), gl::offset(offsetof(KiteVertex, uv)));
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(KiteVertex), gl::offset(offsetof(KiteVertex, colour)));
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.kiteIbo);
+  // Ribbons and lines.
+  glGenVertexArrays(1, &g.colourVao);
+  glGenBuffers(1, &g.colourVbo);
+  glBindVertexArray(g.colourVao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.colourVbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(ColourVertex), gl::offset(offsetof(ColourVertex, pos)));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(ColourVertex), gl::offset(offsetof(ColourVertex, colour)));
+  glBindVertexArray(0);
+  g.whiteTexture = makeTexture(Image::filled(1, 1, {255, 255, 255, 255}));
+
+  GLint maxSamples = 1;
+  glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
+  g.samples = std::clamp(m_def.samples, 1, std::max(1, static_cast<int>(maxSamples)));
+  createTargets();
+  if (m_def.shadowMapPx > 0) {
+    glGenTextures(1, &g.shadowDepth);
+    glBindTexture(GL_TEXTURE_2D, g.shadowDepth);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, m_def.shadowMapPx, m_def.shadowMapPx, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    glGenFramebuffers(1, &g.shadowFbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, g.shadowFbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, g.shadowDepth, 0);
+    glDrawBuffer(GL_NONE);
+    glReadBuffer(GL_NONE);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) return makeError("", "shadow map", "incomplete framebuffer");
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, g.msaaFbo);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) return makeError("", "framebuffer", "the multisampled framebuffer is incomplete");
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  checkGl("init");
+  return Status::success();
+}
+
+void Renderer::createTargets() {
+  Gpu& g = *m_gpu;
+  const int w = m_def.widthPx, h = m_def.heightPx;
+  glGenRenderbuffers(1, &g.msaaColour);
+  glBindRenderbuffer(GL_RENDERBUFFER, g.msaaColour);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, g.samples, GL_RGBA8, w, h);
+  glGenRenderbuffers(1, &g.msaaDepth);
+  glBindRenderbuffer(GL_RENDERBUFFER, g.msaaDepth);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, g.samples, GL_DEPTH_COMPONENT24, w, h);
+  glGenFramebuffers(1, &g.msaaFbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, g.msaaFbo);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.msaaColour);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.msaaDepth);
+  glGenRenderbuffers(1, &g.resolveColour);
+  glBindRenderbuffer(GL_RENDERBUFFER, g.resolveColour);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+  glGenFramebuffers(1, &g.resolveFbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, g.resolveFbo);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.resolveColour);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void Renderer::destroyTargets() {
+  Gpu& g = *m_gpu;
+  glDeleteFramebuffers(1, &g.msaaFbo);
+  glDeleteFramebuffers(1, &g.resolveFbo);
+  glDeleteRenderbuffers(1, &g.msaaColour);
+  glDeleteRenderbuffers(1, &g.msaaDepth);
+  glDeleteRenderbuffers(1, &g.resolveColour);
+  g.msaaFbo = g.resolveFbo = g.msaaColour = g.msaaDepth = g.resolveColour = 0;
+}
+
+Renderer::~Renderer() {
+  Gpu& g = *m_gpu;
+  destroyTargets();
+  glUseProgram(0);
+  for (GLuint p : {g.skyProgram, g.litProgram, g.kiteProgram, g.colourProgram, g.depthProgram})
+    if (p != 0) glDeleteProgram(p);
+  for (GLuint vao : {g.emptyVao, g.terrainVao, g.litVao, g.kiteVao, g.colourVao}) glDeleteVertexArrays(1, &vao);
+  for (GLuint b : {g.terrainVbo, g.terrainIbo, g.litVbo, g.kiteVbo, g.kiteIbo, g.colourVbo}) glDeleteBuffers(1, &b);
+  for (auto& k : g.kites)
+    if (k.texture != 0) glDeleteTextures(1, &k.texture);
+  glDeleteTextures(1, &g.whiteTexture);
+  if (g.shadowDepth != 0) glDeleteTextures(1, &g.shadowDepth);
+  if (g.shadowFbo != 0) glDeleteFramebuffers(1, &g.shadowFbo);
+  if (m_debugOutput) glDebugMessageCallback(nullptr, nullptr);
+}
+
+void Renderer::resize(int widthPx, int heightPx) {
+  if (widthPx <= 0 || heightPx <= 0 || (widthPx == m_def.widthPx && heightPx == m_def.heightPx)) return;
+  destroyTargets();
+  m_def.widthPx = widthPx;
+  m_def.heightPx = heightPx;
+  createTargets();
+  checkGl("resize");
+}
+
+void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style) {
+  Gpu& g = *m_gpu;
+  g.terrain = terrain;
+  std::vector<LitVertex> verts;
+  std::vector<std::uint32_t> indices;
+  if (!terrain.empty() && terrain.countX() >= 2 && terrain.countZ() >= 2) {
+    // At most ~256 samples a side: llvmpipe draws every triangle on the CPU.
+    const std::size_t stride = std::max<std::size_t>(1, (std::max(terrain.countX(), terrain.countZ()) + 255) / 256);
+    const std::size_t nx = (terrain.countX() - 1) / stride + 1, nz = (terrain.countZ() - 1) / stride + 1;
+    const double minH = terrain.minHeightM();
+    verts.reserve(nx * nz);
+    for (std::size_t jz = 0; jz < nz; ++jz)
+      for (std::size_t jx = 0; jx < nx; ++jx) {
+        const std::size_t ix = jx * stride, iz = jz * stride;
+        const double x = terrain.originXM() + static_cast<double>(ix) * terrain.spacingM();
+        const double z = terrain.originZM() + static_cast<double>(iz) * terrain.spacingM();
+        const double y = terrain.sample(ix, iz);
+        const Vec3 n = terrain.normalAt(x, z);
+        // Grass with patches and mown stripes across the wind; bare soil on steep slopes,
+        // sand and water near the lowest ground when there is a water level.
+        const double patch = valueNoise(x / 9.0, z / 9.0), fine = valueNoise(x / 2.3 + 17.0, z / 2.3);
+        const double stripe = 0.5 + 0.5 * std::sin(z * kPi / 6.0);
+        Vec3 c = Vec3(0.30, 0.52, 0.18) * (0.82 + 0.22 * patch + 0.08 * fine + 0.07 * stripe);
+        const double slope = 1.0 - n.y();
+        if (slope > 0.08) c = c + std::min(1.0, (slope - 0.08) * 6.0) * (Vec3(0.50, 0.40, 0.27) - c);
+        if (style.waterLevelM) {
+          if (y < *style.waterLevelM) c = Vec3(0.16, 0.36, 0.52) * (0.9 + 0.1 * fine);
+          else if (y < *style.waterLevelM + 1.2) c = Vec3(0.80, 0.72, 0.52) * (0.92 + 0.08 * fine);
+        }
+        (void)minH;
+        LitVertex v{};
+        put(v.pos, Vec3(x, y, z));
+        put(v.normal, n);
+        put(v.colour, rgb(c.x(), c.y(), c.z()));
+        verts.push_back(v);
+      }
+    for (std::size_t jz = 0; jz + 1 < nz; ++jz)
+      for (std::size_t jx = 0; jx + 1 < nx; ++jx) {
+        const auto i = static_cast<std::uint32_t>(jx + nx * jz), w = static_cast<std::uint32_t>(nx);
+        indices.insert(indices.end(), {i, i + w, i + 1, i + 1, i + w, i + w + 1});
+      }
+    // A flat skirt out to the horizon around the grid, at its lowest height, so the
+    // ground never ends in the sky.
+    const double x0 = terrain.originXM(), z0 = terrain.originZM(), x1 = x0 + terrain.sizeXM(), z1 = z0 + terrain.sizeZM();
+    const double far = 4000.0;
+    const Vec3 grass = Vec3(0.30, 0.52, 0.18) * 0.9;
+    const Vec3 skirtColour = style.waterLevelM ? Vec3(0.16, 0.36, 0.52) : grass;
+    auto quad = [&](double ax, double az, double bx, double bz) {
+      const auto base = static_cast<std::uint32_t>(verts.size());
+      for (const Vec3& p : {Vec3(ax, minH, az), Vec3(bx, minH, az), Vec3(bx, minH, bz), Vec3(ax, minH, bz)}) {
+        LitVertex v{};
+        put(v.pos, p);
+        put(v.normal, Vec3::UnitY());
+        put(v.colour, rgb(skirtColour.x(), skirtColour.y(), skirtColour.z()));
+        verts.push_back(v);
+      }
+      indices.insert(indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+    };
+    quad(x0 - far, z0 - far, x1 + far, z0);
+    quad(x0 - far, z1, x1 + far, z1 + far);
+    quad(x0 - far, z0, x0, z1);
+    quad(x1, z0, x1 + far, z1);
+  }
+  glBindVertexArray(g.terrainVao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.terrainVbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(LitVertex)), verts.data(), GL_STATIC_DRAW);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.terrainIbo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  g.terrainIndexCount = static_cast<GLsizei>(indices.size());
+  checkGl("terrain upload");
+}
+
+Status Renderer::setKiteMesh(std::size_t kite, MeshData mesh, const std::string& name) {
+  TAKO_TRY(validate(mesh, name));
+  Gpu& g = *m_gpu;
+  if (g.kites.size() <= kite) g.kites.resize(kite + 1);
+  Gpu::KiteLook& look = g.kites[kite];
+  if (look.texture != 0) glDeleteTextures(1, &look.texture);
+  look.texture = mesh.texture.empty() ? 0 : makeTexture(mesh.texture);
+  look.mesh = std::move(mesh);
+  look.hasMesh = true;
+  checkGl("kite texture");
+  return Status::success();
+}
+
+void Renderer::clearKiteMeshes() {
+  for (auto& k : m_gpu->kites)
+    if (k.texture != 0) glDeleteTextures(1, &k.texture);
+  m_gpu->kites.clear();
+}
+
+FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& camera, const DebugFrame* debug) {
+  TAKO_PROFILE_SCOPE("render.frame");
+  Gpu& g = *m_gpu;
+  FrameInfo info;
+  const int w = m_def.widthPx, h = m_def.heightPx;
+  const double aspect = static_cast<double>(w) / h;
+  const Mat4 view = viewMatrix(camera), proj = projectionMatrix(camera, aspect);
+  m_viewProj = proj * view;
+  const Mat4f viewProj = m_viewProj.cast<float>();
+  const Vec3 eye = camera.eyeM;
+
+  // ---- Build this frame's dynamic geometry on the CPU.
+  g.lit.clear();
+  g.kiteVerts.clear();
+  g.kiteIndices.clear();
+  g.ribbons.clear();
+  g.lines.clear();
+  Vec3 windDir = snapshot.meanWindDirection;
+  windDir.y() = 0.0;
+  windDir = windDir.norm() > 1e-9 ? Vec3(windDir.normalized()) : Vec3(Vec3::UnitX());
+
+  // The flyer figures: one per kite, standing just upwind of its hand, facing the kite.
+  for (const sim::KiteView& k : snapshot.kites) {
+    const Vec3 hand = k.sample.handPositionM;
+    Vec3 toKite = k.positionWorldM - hand;
+    toKite.y() = 0.0;
+    const Vec3 fwd = toKite.norm() > 1e-6 ? Vec3(toKite.normalized()) : windDir;
+    const Vec3 side = fwd.cross(Vec3::UnitY()).normalized();
+    Vec3 feet = hand - 0.45 * fwd;
+    feet.y() = g.terrain.empty() ? 0.0 : g.terrain.heightAt(feet.x(), feet.z());
+    const Rgba8 coat = rgb(0.14, 0.20, 0.42), trousers = rgb(0.18, 0.16, 0.15), skin = rgb(0.90, 0.72, 0.56),
+                band = rgb(0.80, 0.18, 0.14);
+    const Vec3 hip = feet + Vec3(0.0, 0.9, 0.0), neck = feet + Vec3(0.0, 1.48, 0.0);
+    addBox(g.lit, feet + 0.12 * side, hip + 0.1 * side, 0.14, 0.16, trousers, fwd);
+    addBox(g.lit, feet - 0.12 * side, hip - 0.1 * side, 0.14, 0.16, trousers, fwd);
+    addBox(g.lit, hip - Vec3(0, 0.05, 0), neck, 0.42, 0.24, coat, fwd);
+    addBox(g.lit, neck + Vec3(0, 0.02, 0), neck + Vec3(0, 0.28, 0), 0.2, 0.22, skin, fwd);
+    addBox(g.lit, neck + Vec3(0, 0.2, 0), neck + Vec3(0, 0.25, 0), 0.22, 0.24, band, fwd);  // hachimaki
+    // Both arms reach for the hand (the string is held two-handed near the reel).
+    const Vec3 shoulderR = neck - Vec3(0, 0.06, 0) + 0.24 * side, shoulderL = neck - Vec3(0, 0.06, 0) - 0.24 * side;
+    addBox(g.lit, shoulderR, hand + 0.05 * side, 0.09, 0.09, coat, fwd);
+    addBox(g.lit, shoulderL, hand - 0.05 * side - 0.08 * fwd, 0.09, 0.09, coat, fwd);
+    addBox(g.lit, hand - 0.08 * side, hand + 0.08 * side, 0.09, 0.09, rgb(0.55, 0.36, 0.18), fwd);  // the reel
+  }
+
+  // Ribbons: each string and tail faces the camera and is at least ~1.5 px wide, so a
+  // 1 mm line 30 m away is still seen.
+  const double pixelAngle = 2.0 * std::tan(0.5 * camera.fovYRad) / h;
+  auto addRibbon = [&](const std::vector<Vec3>& nodes, double widthM, auto colourOf) {
+    if (nodes.size() < 2) return;
+    Vec3 prevL = Vec3::Zero(), prevR = Vec3::Zero();
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const Vec3& p = nodes[i];
+      const Vec3 t = nodes[std::min(i + 1, nodes.size() - 1)] - nodes[i > 0 ? i - 1 : 0];
+      Vec3 s = t.cross(eye - p);
+      s = s.norm() > 1e-12 ? Vec3(s.normalized()) : Vec3(Vec3::UnitY());
+      const double half = 0.5 * std::max(widthM, 1.5 * pixelAngle * (eye - p).norm());
+      const Vec3 l = p - half * s, r = p + half * s;
+      if (i > 0) {
+        const Rgba8 c = colourOf(i - 1);
+        for (const Vec3* q : std::initializer_list<const Vec3*>{&prevL, &prevR, &r, &prevL, &r, &l}) {
+          ColourVertex v{};
+          put(v.pos, *q);
+          put(v.colour, c);
+          g.ribbons.push_back(v);
+        }
+      }
+      prevL = l;
+      prevR = r;
+    }
+  };
+  for (const sim::KiteView& k : snapshot.kites) {
+    addRibbon(k.string.nodesWorldM, k.string.widthM, [](std::size_t) { return kStringColour; });
+    for (const auto& tail : k.tails)
+      addRibbon(tail.nodesWorldM, std::max(tail.widthM, 0.01),
+                [](std::size_t seg) { return (seg / 2) % 2 == 0 ? kVermilion : kPaperWhite; });
+  }
+
+  // Kites: the mesh (own or fallback), bowed by this snapshot's sail grid, posed in the world.
+  struct KiteDraw {
+    GLint firstIndex;
+    GLsizei count;
+    GLuint texture;
+    Mat4f model;
+  };
+  std::vector<KiteDraw> kiteDraws;
+  for (std::size_t i = 0; i < snapshot.kites.size(); ++i) {
+    const sim::KiteView& k = snapshot.kites[i];
+    SailGridView grid{k.sailGridPoints, k.sailGridBodyM, k.sailFlatMinBodyM, k.sailFlatMaxBodyM};
+    const bool own = i < g.kites.size() && g.kites[i].hasMesh;
+    const MeshData* mesh = &g.fallbackMesh;
+    GLuint texture = g.whiteTexture;
+    if (own) {
+      mesh = &g.kites[i].mesh;
+      if (g.kites[i].texture != 0) texture = g.kites[i].texture;
+    } else {
+      // No look given: a plain plane over the flat grid in the fallback colour.
+      MeshData& fb = g.fallbackMesh;
+      fb = MeshData{};
+      const int n = std::max(2, k.sailGridPoints);
+      for (int iy = 0; iy < n; ++iy)
+        for (int ix = 0; ix < n; ++ix) {
+          const double fx = static_cast<double>(ix) / (n - 1), fy = static_cast<double>(iy) / (n - 1);
+          const Vec2 p = k.sailFlatMinBodyM + Vec2(fx, fy).cwiseProduct(k.sailFlatMaxBodyM - k.sailFlatMinBodyM);
+          fb.positionsBodyM.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), 0.0f);
+          fb.normalsBody.emplace_back(0.0f, 0.0f, 1.0f);
+          fb.uv.emplace_back(static_cast<float>(fx), static_cast<float>(1.0 - fy));
+          fb.colours.push_back(kFallbackKiteColour);
+        }
+      for (int iy = 0; iy + 1 < n; ++iy)
+        for (int ix = 0; ix + 1 < n; ++ix) {
+          const auto a = static_cast<std::uint32_t>(ix + n * iy), nn = static_cast<std::uint32_t>(n);
+          fb.indices.insert(fb.indices.end(), {a, a + 1, a + nn + 1, a, a + nn + 1, a + nn});
+        }
+    }
+    bowVertices(*mesh, grid, g.bowedPositions, g.bowedNormals);
+    const auto base = static_cast<std::uint32_t>(g.kiteVerts.size());
+    for (std::size_t v = 0; v < mesh->positionsBodyM.size(); ++v) {
+      KiteVertex kv{};
+      std::memcpy(kv.pos, g.bowedPositions[v].data(), sizeof(kv.pos));
+      std::memcpy(kv.normal, g.bowedNormals[v].data(), sizeof(kv.normal));
+      kv.uv[0] = mesh->uv[v].x();
+      kv.uv[1] = mesh->uv[v].y();
+      put(kv.colour, mesh->colours[v]);
+      g.kiteVerts.push_back(kv);
+    }
+    const auto first = static_cast<GLint>(g.kiteIndices.size());
+    for (std::uint32_t index : mesh->indices) g.kiteIndices.push_back(base + index);
+    Mat4 model = Mat4::Identity();
+    model.block<3, 3>(0, 0) = k.orientationWorld.normalized().toRotationMatrix();
+    model.block<3, 1>(0, 3) = k.positionWorldM;
+    kiteDraws.push_back({first, static_cast<GLsizei>(mesh->indices.size()), texture, model.cast<float>()});
+  }
+
+  // Debug lines and arrows (an arrow: a shaft and a two-stroke head facing the camera).
+  if (debug != nullptr) {
+    auto addLine = [&](const Vec3& a, const Vec3& b, const Color& c) {
+      const Rgba8 col{toByte(c.r), toByte(c.g), toByte(c.b), toByte(c.a)};
+      ColourVertex va{}, vb{};
+      put(va.pos, a);
+      put(vb.pos, b);
+      put(va.colour, col);
+      put(vb.colour, col);
+      g.lines.push_back(va);
+      g.lines.push_back(vb);
+    };
+    for (const DebugLine& l : debug->lines) addLine(l.from, l.to, l.color);
+    for (const DebugArrow& a : debug->arrows) {
+      const Vec3 tip = a.origin + a.vector;
+      addLine(a.origin, tip, a.color);
+      const double len = a.vector.norm();
+      if (len < 1e-9) continue;
+      const Vec3 dir = a.vector / len;
+      Vec3 s = dir.cross(eye - tip);
+      if (s.norm() < 1e-9) continue;
+      s.normalize();
+      const double head = std::min(0.25 * len, 0.3);
+      addLine(tip, tip - head * dir + 0.5 * head * s, a.color);
+      addLine(tip, tip - head * dir - 0.5 * head * s, a.color);
+    }
+  }
+
+  // ---- Upload.
+  glBindVertexArray(g.litVao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.litVbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.lit.size() * sizeof(LitVertex)), g.lit.data(), GL_STREAM_DRAW);
+  glBindVertexArray(g.kiteVao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.kiteVbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.kiteVerts.size() * sizeof(KiteVertex)), g.kiteVerts.data(), GL_STREAM_DRAW);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.kiteIbo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.kiteIndices.size() * sizeof(std::uint32_t)), g.kiteIndices.data(), GL_STREAM_DRAW);
+  glBindVertexArray(0);
+  checkGl("upload");
+
+  // ---- Shadow pass: depth from the sun over a square around the flyer and the kites.
+  Vec3 focus = snapshot.flyerPositionM;
+  if (!snapshot.kites.empty()) {
+    Vec3 sum = Vec3::Zero();
+    for (const auto& k : snapshot.kites) sum += k.positionWorldM;
+    focus = 0.5 * (focus + sum / static_cast<double>(snapshot.kites.size()));
+  }
+  focus.y() = g.terrain.empty() ? 0.0 : g.terrain.heightAt(focus.x(), focus.z());
+  const double r = m_def.shadowRadiusM;
+  const Mat4f lightViewProj = ortho(r, r, 1.0, 400.0) * lookAt(focus + 200.0 * m_sunDir, focus, Vec3::UnitY());
+  const bool shadows = m_def.shadowMapPx > 0 && g.shadowFbo != 0;
+  glDisable(GL_CULL_FACE);
+  if (shadows) {
+    glBindFramebuffer(GL_FRAMEBUFFER, g.shadowFbo);
+    glViewport(0, 0, m_def.shadowMapPx, m_def.shadowMapPx);
+    glEnable(GL_DEPTH_TEST);
+    glDepthMask(GL_TRUE);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glUseProgram(g.depthProgram);
+    setMat4(g.depthProgram, "uLightViewProj", lightViewProj);
+    setInt(g.depthProgram, "uTexture", 0);
+    glActiveTexture(GL_TEXTURE0);
+    setMat4(g.depthProgram, "uModel", Mat4f::Identity());
+    setFloat(g.depthProgram, "uUseTexture", 0.0);
+    if (!g.lit.empty()) {
+      glBindVertexArray(g.litVao);
+      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(g.lit.size()));
+      ++info.drawCalls;
+    }
+    setFloat(g.depthProgram, "uUseTexture", 1.0);
+    glBindVertexArray(g.kiteVao);
+    for (const KiteDraw& d : kiteDraws) {
+      setMat4(g.depthProgram, "uModel", d.model);
+      glBindTexture(GL_TEXTURE_2D, d.texture);
+      glDrawElements(GL_TRIANGLES, d.count, GL_UNSIGNED_INT, gl::offset(static_cast<std::size_t>(d.firstIndex) * sizeof(std::uint32_t)));
+      ++info.drawCalls;
+    }
+    checkGl("shadow pass");
+  }
+
+  // ---- Main pass into the multisampled target.
+  glBindFramebuffer(GL_FRAMEBUFFER, g.msaaFbo);
+  glViewport(0, 0, w, h);
+  glClearColor(static_cast<float>(kHazeColour.x()), static_cast<float>(kHazeColour.y()), static_cast<float>(kHazeColour.z()), 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  // Sky: a full-screen triangle behind everything.
+  glDisable(GL_DEPTH_TEST);
+  glDepthMask(GL_FALSE);
+  glUseProgram(g.skyProgram);
+  setMat4(g.skyProgram, "uInvViewProj", m_viewProj.inverse().cast<float>());
+  setVec3(g.skyProgram, "uEye", eye);
+  setVec3(g.skyProgram, "uSunDir", m_sunDir);
+  setVec3(g.skyProgram, "uHaze", kHazeColour);
+  glBindVertexArray(g.emptyVao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  ++info.drawCalls;
+  checkGl("sky");
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  auto lighting = [&](GLuint program) {
+    glUseProgram(program);
+    setMat4(program, "uViewProj", viewProj);
+    setMat4(program, "uLightViewProj", lightViewProj);
+    setVec3(program, "uSunDir", m_sunDir);
+    setVec3(program, "uEye", eye);
+    setVec3(program, "uHaze", kHazeColour);
+    setFloat(program, "uShadowOn", shadows ? 1.0 : 0.0);
+    setFloat(program, "uShadowTexel", shadows ? 1.0 / m_def.shadowMapPx : 0.0);
+    setInt(program, "uShadow", 1);
+    setInt(program, "uTexture", 0);
+  };
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, shadows ? g.shadowDepth : 0);
+  glActiveTexture(GL_TEXTURE0);
+  lighting(g.litProgram);
+  if (g.terrainIndexCount > 0) {
+    glBindVertexArray(g.terrainVao);
+    glDrawElements(GL_TRIANGLES, g.terrainIndexCount, GL_UNSIGNED_INT, nullptr);
+    ++info.drawCalls;
+    info.triangles += static_cast<std::size_t>(g.terrainIndexCount / 3);
+  }
+  if (!g.lit.empty()) {
+    glBindVertexArray(g.litVao);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(g.lit.size()));
+    ++info.drawCalls;
+    info.triangles += g.lit.size() / 3;
+  }
+  checkGl("terrain and flyer");
+
+  lighting(g.kiteProgram);
+  glBindVertexArray(g.kiteVao);
+  for (const KiteDraw& d : kiteDraws) {
+    setMat4(g.kiteProgram, "uModel", d.model);
+    glBindTexture(GL_TEXTURE_2D, d.texture);
+    glDrawElements(GL_TRIANGLES, d.count, GL_UNSIGNED_INT, gl::offset(static_cast<std::size_t>(d.firstIndex) * sizeof(std::uint32_t)));
+    ++info.drawCalls;
+    info.triangles += static_cast<std::size_t>(d.count / 3);
+  }
+  checkGl("kites");
+
+  glUseProgram(g.colourProgram);
+  setMat4(g.colourProgram, "uViewProj", viewProj);
+  setVec3(g.colourProgram, "uEye", eye);
+  setVec3(g.colourProgram, "uHaze", kHazeColour);
+  setFloat(g.colourProgram, "uHazeOn", 1.0);
+  glBindVertexArray(g.colourVao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.colourVbo);
+  if (!g.ribbons.empty()) {
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.ribbons.size() * sizeof(ColourVertex)), g.ribbons.data(), GL_STREAM_DRAW);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(g.ribbons.size()));
+    ++info.drawCalls;
+    info.triangles += g.ribbons.size() / 3;
+  }
+  // Overlays on top of everything, unhazed, so they read at any distance.
+  if (!g.lines.empty()) {
+    glDisable(GL_DEPTH_TEST);
+    setFloat(g.colourProgram, "uHazeOn", 0.0);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.lines.size() * sizeof(ColourVertex)), g.lines.data(), GL_STREAM_DRAW);
+    glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(g.lines.size()));
+    ++info.drawCalls;
+  }
+  glBindVertexArray(0);
+  checkGl("ribbons and overlays");
+
+  // ---- Resolve the samples.
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.msaaFbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.resolveFbo);
+  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDepthMask(GL_TRUE);
+  glEnable(GL_DEPTH_TEST);
+  checkGl("resolve");
+  return info;
+}
+
+void Renderer::bindOutput() {
+  glBindFramebuffer(GL_FRAMEBUFFER, m_gpu->resolveFbo);
+  glViewport(0, 0, m_def.widthPx, m_def.heightPx);
+}
+
+void Renderer::present(int windowWidthPx, int windowHeightPx) {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, m_gpu->resolveFbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glBlitFramebuffer(0, 0, m_def.widthPx, m_def.heightPx, 0, 0, windowWidthPx, windowHeightPx, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  checkGl("present");
+}
+
+Image Renderer::readPixels() const {
+  Image image = Image::filled(m_def.widthPx, m_def.heightPx, {0, 0, 0, 0});
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, m_gpu->resolveFbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  std::vector<std::uint8_t> rows(image.rgba.size());
+  glReadPixels(0, 0, m_def.widthPx, m_def.heightPx, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  // GL's row 0 is the bottom; the image's is the top.
+  const std::size_t stride = static_cast<std::size_t>(m_def.widthPx) * 4;
+  for (int y = 0; y < m_def.heightPx; ++y)
+    std::memcpy(&image.rgba[static_cast<std::size_t>(y) * stride], &rows[static_cast<std::size_t>(m_def.heightPx - 1 - y) * stride], stride);
+  return image;
+}
+
+std::optional<Vec2> Renderer::project(const Vec3& worldM) const {
+  const Vec4 clip = m_viewProj * Vec4(worldM.x(), worldM.y(), worldM.z(), 1.0);
+  if (clip.w() <= 1e-9) return std::nullopt;
+  const double x = clip.x() / clip.w(), y = clip.y() / clip.w();
+  return Vec2((x * 0.5 + 0.5) * m_def.widthPx, (0.5 - y * 0.5) * m_def.heightPx);
+}
+
+}  // namespace tako::render

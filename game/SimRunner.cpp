@@ -1,0 +1,185 @@
+#include "SimRunner.h"
+
+#include "tako/core/Log.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace tako::game {
+namespace {
+
+double nowS() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+}  // namespace
+
+StepPacer::StepPacer(double dtS, int maxCatchUpSteps) : m_dtS(dtS), m_max(maxCatchUpSteps) {}
+
+void StepPacer::rebase(double nowS) {
+  m_baseS = nowS;
+  m_steps = 0;
+  m_started = true;
+}
+
+double StepPacer::nextDeadlineS() const { return m_baseS + static_cast<double>(m_steps + 1) * m_dtS; }
+
+int StepPacer::due(double nowS) {
+  if (!m_started) {
+    // The first wake owes one step and starts the schedule.
+    rebase(nowS - m_dtS);
+  }
+  // Steps whose deadline has passed and that have not run yet (a tiny epsilon keeps a
+  // wake exactly on its deadline from counting as early).
+  const double owed = std::floor((nowS - m_baseS) / m_dtS + 1e-9);
+  long long n = static_cast<long long>(owed) - static_cast<long long>(m_steps);
+  if (n <= 0) return 0;
+  if (n > m_max) {
+    // Too far behind: skip the surplus and move the schedule, so the clock stays real-time.
+    m_dropped += static_cast<std::uint64_t>(n - m_max);
+    m_baseS += static_cast<double>(n - m_max) * m_dtS;
+    n = m_max;
+  }
+  m_doubled += static_cast<std::uint64_t>(n - 1);
+  m_steps += static_cast<std::uint64_t>(n);
+  return static_cast<int>(n);
+}
+
+SimRunner::SimRunner(std::unique_ptr<sim::World> world, haptics::HandExchange* exchange)
+    : m_world(std::move(world)), m_exchange(exchange), m_dtS(m_world->scenario().dtS) {
+  m_world->snapshot(m_scratch);
+  m_snapshots.write(m_scratch);
+}
+
+SimRunner::~SimRunner() { stop(); }
+
+void SimRunner::start() {
+  if (m_running.exchange(true)) return;
+  m_stop = false;
+  m_thread = std::thread([this] { run(); });
+}
+
+void SimRunner::stop() {
+  m_stop = true;
+  if (m_thread.joinable()) m_thread.join();
+  m_running = false;
+}
+
+void SimRunner::setPaused(bool paused) { m_paused = paused; }
+
+void SimRunner::replaceWorld(std::unique_ptr<sim::World> world) {
+  {
+    std::lock_guard lock(m_pendingMutex);
+    m_pending = std::move(world);
+  }
+  m_hasPending = true;
+  // In lockstep mode there is no thread to pick it up.
+  if (!m_running) takePendingWorld();
+}
+
+void SimRunner::setSnapshotOptions(bool elements, bool wind) {
+  m_wantElements = elements;
+  m_wantWind = wind;
+}
+
+void SimRunner::takePendingWorld() {
+  if (!m_hasPending.exchange(false)) return;
+  std::unique_ptr<sim::World> next;
+  {
+    std::lock_guard lock(m_pendingMutex);
+    next = std::move(m_pending);
+  }
+  if (!next) return;
+  // The old world is destroyed here, on the simulation thread, between two steps.
+  m_world = std::move(next);
+  m_dtS = m_world->scenario().dtS;
+  m_lastCommandSequence = 0;
+  m_world->snapshot(m_scratch);
+  m_snapshots.write(m_scratch);
+}
+
+void SimRunner::stepOnce() {
+  sim::World& world = *m_world;
+  // The device's hand (servo loop) moves the first kite's hand; the others hold.
+  if (m_exchange != nullptr && world.kiteCount() > 0) {
+    haptics::HandCommand command;
+    m_exchange->latestCommand(command);
+    if (command.sequence != 0 && allFinite(command.targetWorldM)) world.setHandInput(0, command.targetWorldM, command.reelRateMps);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const sim::RunStatus status = world.step();
+  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  // A running mean over about the last thousand steps.
+  m_stepUs = m_stepUs.load(std::memory_order_relaxed) * 0.999 + 0.001 * us;
+  m_status = static_cast<int>(status);
+  m_steps.fetch_add(1, std::memory_order_relaxed);
+  m_simTimeS = world.timeS();
+  if (m_exchange != nullptr && world.kiteCount() > 0) {
+    const sim::KiteSample& s = world.kiteSample(0);
+    haptics::HandFeedback feedback;
+    feedback.tensionN = std::isfinite(s.tensionAtHandN) ? std::max(0.0, s.tensionAtHandN) : 0.0;
+    feedback.directionWorld = allFinite(s.lineDirectionAtHand) ? s.lineDirectionAtHand : Vec3::UnitY();
+    feedback.simTimeS = world.timeS();
+    feedback.sequence = ++m_feedbackSequence;
+    m_exchange->publishFeedback(feedback);
+  }
+  sim::SnapshotOptions options;
+  options.elements = m_wantElements.load(std::memory_order_relaxed);
+  // The wind grid changes every wind substep (10 ms); a copy every 50 steps is plenty to look at.
+  options.wind = m_wantWind.load(std::memory_order_relaxed) && world.steps() % 50 == 0;
+  world.snapshot(m_scratch, options);
+  m_snapshots.write(m_scratch);
+}
+
+void SimRunner::advance(int steps) {
+  takePendingWorld();
+  for (int i = 0; i < steps; ++i) {
+    if (m_world->status() != sim::RunStatus::Ok) break;
+    stepOnce();
+  }
+}
+
+void SimRunner::run() {
+  StepPacer pacer(m_dtS);
+  pacer.rebase(nowS());
+  bool wasPaused = false;
+  while (!m_stop.load()) {
+    if (m_hasPending.load()) {
+      takePendingWorld();
+      pacer.rebase(nowS());
+    }
+    if (m_paused.load()) {
+      wasPaused = true;
+      if (m_singleSteps.load() > 0) {
+        m_singleSteps.fetch_sub(1);
+        if (m_world->status() == sim::RunStatus::Ok) stepOnce();
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      continue;
+    }
+    if (wasPaused) {
+      // Nothing is owed for the time spent paused.
+      pacer.rebase(nowS());
+      wasPaused = false;
+    }
+    const int n = pacer.due(nowS());
+    for (int i = 0; i < n && m_world->status() == sim::RunStatus::Ok; ++i) stepOnce();
+    m_doubled = pacer.doubled();
+    m_dropped = pacer.dropped();
+    // Sleep to the next deadline; the OS wakes us a little after it.
+    const double wait = pacer.nextDeadlineS() - nowS();
+    if (wait > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
+  }
+}
+
+SimStats SimRunner::stats() const {
+  SimStats s;
+  s.steps = m_steps.load();
+  s.doubled = m_doubled.load();
+  s.dropped = m_dropped.load();
+  s.stepUs = m_stepUs.load();
+  s.simTimeS = m_simTimeS.load();
+  s.paused = m_paused.load();
+  s.status = static_cast<sim::RunStatus>(m_status.load());
+  return s;
+}
+
+}  // namespace tako::game
