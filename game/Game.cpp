@@ -99,8 +99,8 @@ Status Game::init() {
   TAKO_TRY(m_mouse.open());
   m_device = &m_mouse;
   TAKO_TRY(startFlight(m_options));
-  if (m_options.device != "mouse")
-    if (auto s = useDevice(m_options.device); !s.ok()) warn(s.error().describe());
+  // The servo loop starts on the chosen device (the mouse when it cannot be opened).
+  if (auto s = useDevice(m_options.device); !s.ok()) warn(s.error().describe());
   return Status::success();
 }
 
@@ -187,6 +187,7 @@ Status Game::useDevice(const std::string& name) {
   if (m_otherDevice) m_otherDevice->close();
   m_otherDevice.reset();
   m_device = &m_mouse;
+  m_deviceSeenConnected = false;
   Status result = Status::success();
   if (next) {
     if (auto s = next->open(); s.ok()) {
@@ -205,7 +206,10 @@ Status Game::useDevice(const std::string& name) {
 
 void Game::checkDevice(double now) {
   // A device that disappears mid-flight (unplugged, the bridge quit): back to the mouse.
-  if (m_device != &m_mouse && m_device != nullptr && !m_device->connected()) {
+  // An OSC device is not connected until its bridge says hello, so only a device that
+  // was seen connected can be lost.
+  if (m_device != &m_mouse && m_device != nullptr && m_device->connected()) m_deviceSeenConnected = true;
+  if (m_device != &m_mouse && m_device != nullptr && m_deviceSeenConnected && !m_device->connected()) {
     const std::string lost = m_device->name();
     (void)useDevice("mouse");
     warn("the " + lost + " device disconnected: the mouse has the line now");
@@ -240,7 +244,7 @@ void Game::handleEvents(bool& quit) {
         break;
       case SDL_MOUSEWHEEL:
         if (m_cameraMode == render::CameraMode::Orbit && (SDL_GetModState() & KMOD_SHIFT) != 0)
-          m_orbit.distanceM = std::clamp(m_orbit.distanceM * std::pow(0.9, e.wheel.y), 3.0, 300.0);
+          m_orbit.distanceM = std::clamp((m_orbit.distanceM > 0.0 ? m_orbit.distanceM : 40.0) * std::pow(0.9, e.wheel.y), 3.0, 300.0);
         else
           m_mouse.mouseWheel(e.wheel.y);
         break;
@@ -372,7 +376,9 @@ void Game::frame(double now, bool lockstep) {
       const SimStats st = m_sim->stats();
       m_ui->timings({st.stepUs, m_frameMs, m_hapticHz, st.steps, st.doubled, st.dropped});
     }
-    if (debugFrame != nullptr) m_ui->labels(*debugFrame, [this](const Vec3& p) { return m_renderer->project(p); });
+    // With the element view on, its α/CL/CD labels replace aero's α-only ones at the same points.
+    if (debugFrame != nullptr)
+      m_ui->labels(*debugFrame, [this](const Vec3& p) { return m_renderer->project(p); }, m_overlays.enabled("elements") ? "aero.alpha" : nullptr);
     m_ui->endFrame(now);
   }
   if (!lockstep) {
@@ -388,7 +394,10 @@ void Game::frame(double now, bool lockstep) {
 void Game::runLockstep(int frames) {
   const int perFrame = std::max(1, static_cast<int>(std::lround(kFrameDtS / m_sim->dtS())));
   for (int f = 0; f < frames; ++f) {
+    // The servo loop ticks once per frame on this thread (no servo thread in lockstep).
+    if (m_servo && !m_servo->running()) m_servo->tick(m_sim->stats().simTimeS);
     m_sim->advance(perFrame);
+    checkDevice(nowS());
     frame(nowS(), true);
   }
 }

@@ -94,6 +94,7 @@ class Game {
   std::unique_ptr<haptics::ServoLoop> m_servo;
   haptics::ServoDef m_servoDef;
   bool m_realtime = false;
+  bool m_deviceSeenConnected = false;
 
   sim::WorldSnapshot m_prev, m_cur, m_view, m_fresh;
   double m_curArrivalS = 0.0;

@@ -185,7 +185,7 @@ MenuActions DebugUi::menu(MenuState& s, const std::vector<std::string>& kites, c
 }
 
 void DebugUi::plots(const History& tensionN, const History& altitudeM, const History& alphaDeg) {
-  ImGui::SetNextWindowPos(ImVec2(10.0f, 200.0f), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowPos(ImVec2(10.0f, 40.0f), ImGuiCond_FirstUseEver);
   ImGui::Begin("Plots", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   auto plot = [&](const char* label, const History& h, const char* unit) {
     h.values(m_scratch);
@@ -200,7 +200,8 @@ void DebugUi::plots(const History& tensionN, const History& altitudeM, const His
 }
 
 void DebugUi::curves(const CoefficientCurves& c, double alphaDeg, double cl, double cd) {
-  ImGui::SetNextWindowPos(ImVec2(330.0f, 200.0f), ImGuiCond_FirstUseEver);
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - 10.0f, vp->WorkPos.y + 40.0f), ImGuiCond_FirstUseEver, ImVec2(1.0f, 0.0f));
   ImGui::Begin("Coefficients", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   const ImVec2 size(300.0f, 150.0f);
   const ImVec2 origin = ImGui::GetCursorScreenPos();
@@ -224,7 +225,8 @@ void DebugUi::curves(const CoefficientCurves& c, double alphaDeg, double cl, dou
 }
 
 void DebugUi::timings(const TimingData& t) {
-  ImGui::SetNextWindowPos(ImVec2(10.0f, 420.0f), ImGuiCond_FirstUseEver);
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - 10.0f, vp->WorkPos.y + vp->WorkSize.y - 10.0f), ImGuiCond_FirstUseEver, ImVec2(1.0f, 1.0f));
   ImGui::Begin("Timings", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   ImGui::Text("sim   %.1f us/step", t.simUsPerStep);
   ImGui::Text("frame %.2f ms (%.0f fps)", t.frameMs, t.frameMs > 0.0 ? 1000.0 / t.frameMs : 0.0);
@@ -234,9 +236,10 @@ void DebugUi::timings(const TimingData& t) {
   ImGui::End();
 }
 
-void DebugUi::labels(const DebugFrame& frame, const std::function<std::optional<Vec2>(const Vec3&)>& project) {
+void DebugUi::labels(const DebugFrame& frame, const std::function<std::optional<Vec2>(const Vec3&)>& project, const char* skipChannel) {
   ImDrawList* draw = ImGui::GetForegroundDrawList();
   for (const DebugLabel& l : frame.labels) {
+    if (skipChannel != nullptr && l.channel == skipChannel) continue;
     const auto p = project(l.position);
     if (!p) continue;
     const ImVec2 at(static_cast<float>(p->x()), static_cast<float>(p->y()));

@@ -59,9 +59,19 @@ Camera makeCamera(CameraMode mode, const sim::WorldSnapshot& snapshot, std::size
       break;
     }
     case CameraMode::Orbit: {
-      c.targetM = 0.5 * (flyer + kite);
+      // Around the middle of the flyer and the kites; distance 0 frames them all.
+      Vec3 kites = kite;
+      double extent = (kite - flyer).norm();
+      if (!snapshot.kites.empty()) {
+        kites.setZero();
+        for (const auto& k : snapshot.kites) kites += k.positionWorldM;
+        kites /= static_cast<double>(snapshot.kites.size());
+        for (const auto& k : snapshot.kites) extent = std::max(extent, (k.positionWorldM - flyer).norm());
+      }
+      c.targetM = 0.5 * (flyer + kites);
+      const double distance = orbit.distanceM > 0.0 ? orbit.distanceM : 1.3 * std::max(extent, 10.0);
       const double cp = std::cos(orbit.pitchRad);
-      c.eyeM = c.targetM + orbit.distanceM * Vec3(std::cos(orbit.yawRad) * cp, std::sin(orbit.pitchRad), std::sin(orbit.yawRad) * cp);
+      c.eyeM = c.targetM + distance * Vec3(std::cos(orbit.yawRad) * cp, std::sin(orbit.pitchRad), std::sin(orbit.yawRad) * cp);
       c.fovYRad = 60.0 * kPi / 180.0;
       break;
     }

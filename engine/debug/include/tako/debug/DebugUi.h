@@ -106,8 +106,9 @@ class DebugUi {
   void curves(const CoefficientCurves& curves, double alphaDeg, double cl, double cd);
   void timings(const TimingData& data);
   /// Draws each label of `frame` at its projected position (x right, y down, px); a
-  /// label whose point is behind the camera is skipped.
-  void labels(const DebugFrame& frame, const std::function<std::optional<Vec2>(const Vec3&)>& project);
+  /// label whose point is behind the camera is skipped, and so are those of channel
+  /// `skipChannel` (when not null).
+  void labels(const DebugFrame& frame, const std::function<std::optional<Vec2>(const Vec3&)>& project, const char* skipChannel = nullptr);
   /// A message line at the top of the screen for `seconds` (warnings the game must show).
   void notify(const std::string& message, double nowS, double seconds = 6.0);
   /// Renders everything built since beginFrame() into the bound framebuffer.

@@ -29,8 +29,8 @@ struct Camera {
 /// The free orbit's state, changed by the mouse: angles about the target (rad), distance (m).
 struct OrbitState {
   double yawRad = 2.6;       ///< about +Y, 0 looking along +X
-  double pitchRad = 0.35;    ///< above the horizontal
-  double distanceM = 25.0;
+  double pitchRad = 0.15;    ///< above the horizontal
+  double distanceM = 0.0;    ///< from the target (m); 0 = far enough to frame the flyer and every kite
 };
 
 /// The camera of `mode` for kite `focusKite` of the snapshot (any index past the last

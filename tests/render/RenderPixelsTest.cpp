@@ -1,0 +1,202 @@
+// The renderer, read back pixel by pixel on llvmpipe (SDL's offscreen driver): the sky
+// is at the top, the ground at the bottom, the kite's painting where the kite projects,
+// the string between hand and kite, an overlay only when it is on, the kite's shadow on
+// the ground — with no GL error.
+#include "tako/render/Render.h"
+
+#include "tako/assets/ScenarioLoader.h"
+#include "tako/sim/World.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace tako::render {
+namespace {
+
+constexpr int kW = 320, kH = 180;
+
+double luminance(const Rgba8& c) { return 0.299 * c[0] + 0.587 * c[1] + 0.114 * c[2]; }
+
+class RenderPixels : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    WindowDef wd;
+    wd.widthPx = kW;
+    wd.heightPx = kH;
+    wd.hidden = true;
+    wd.vsync = false;
+    auto window = Window::create(wd);
+    ASSERT_TRUE(window.ok()) << window.error().describe();
+    m_window = std::move(*window);
+    RendererDef rd;
+    rd.widthPx = kW;
+    rd.heightPx = kH;
+    rd.shadowMapPx = 1024;
+    auto renderer = Renderer::create(rd);
+    ASSERT_TRUE(renderer.ok()) << renderer.error().describe();
+    m_renderer = std::move(*renderer);
+    auto def = assets::loadWorldDef(std::filesystem::path(TAKO_SOURCE_DIR) / "content/scenarios/steady-flight.json");
+    ASSERT_TRUE(def.ok()) << def.error().describe();
+    m_def = *def;
+    auto world = sim::World::create(m_def);
+    ASSERT_TRUE(world.ok()) << world.error().describe();
+    // Half a second of flight: the line is taut and the frame bowed.
+    for (int i = 0; i < 500; ++i) ASSERT_EQ((*world)->step(), sim::RunStatus::Ok);
+    (*world)->snapshot(m_snap);
+    m_renderer->setTerrain(m_def.terrain);
+    ASSERT_TRUE(m_renderer->setKiteMesh(0, makeSailMesh(m_def.kites[0], 16, paintKite(m_def.kites[0], "rectangle"))).ok());
+  }
+
+  void TearDown() override {
+    if (m_renderer) {
+      EXPECT_EQ(m_renderer->glErrorCount(), 0u) << m_renderer->lastGlError();
+    }
+    m_renderer.reset();
+    m_window.reset();
+  }
+
+  // The world position of a file-frame point (m) on kite 0's sail, bow included.
+  Vec3 onKite(double xFileM, double yFileM) const {
+    const sim::KiteView& k = m_snap.kites[0];
+    const aero::KiteMassProperties mass = aero::computeMassProperties(m_def.kites[0]);
+    const Vec3 body = aero::fileToBody(mass, Vec3(xFileM, yFileM, 0.0));
+    const SailGridView grid{k.sailGridPoints, k.sailGridBodyM, k.sailFlatMinBodyM, k.sailFlatMaxBodyM};
+    return k.positionWorldM + k.orientationWorld * (body + bowAt(grid, body.x(), body.y()));
+  }
+
+  Rgba8 pixelAt(const Image& image, const Vec3& world) const {
+    const auto p = m_renderer->project(world);
+    EXPECT_TRUE(p.has_value());
+    const int x = std::clamp(static_cast<int>(p->x()), 0, kW - 1), y = std::clamp(static_cast<int>(p->y()), 0, kH - 1);
+    return image.at(x, y);
+  }
+
+  std::unique_ptr<Window> m_window;
+  std::unique_ptr<Renderer> m_renderer;
+  sim::WorldDef m_def;
+  sim::WorldSnapshot m_snap;
+};
+
+TEST_F(RenderPixels, SkyAtTheTopTerrainAtTheBottom) {
+  m_renderer->render(m_snap, makeCamera(CameraMode::Flyer, m_snap, 0));
+  const Image image = m_renderer->readPixels();
+  ASSERT_TRUE(writePng(std::filesystem::temp_directory_path() / "tako-render-flyer.png", image).ok());
+  // Sky: blue clearly above red, at both top corners and the middle.
+  for (int x : {2, kW / 2, kW - 3}) {
+    const Rgba8 c = image.at(x, 2);
+    EXPECT_GT(c[2], c[0] + 60) << "x " << x;
+    EXPECT_GT(c[2], c[1]) << "x " << x;
+  }
+  // Ground: grass green, above both red and blue.
+  for (int x : {2, kW - 3}) {
+    const Rgba8 c = image.at(x, kH - 3);
+    EXPECT_GT(c[1], c[0]) << "x " << x;
+    EXPECT_GT(c[1], c[2]) << "x " << x;
+  }
+}
+
+TEST_F(RenderPixels, KiteShowsItsPaintingWhereItProjects) {
+  m_renderer->render(m_snap, makeCamera(CameraMode::Chase, m_snap, 0));
+  const Image image = m_renderer->readPixels();
+  // The rectangle (file frame x ±0.4, y ±0.6): the red sun is centred at v = 0.15 of the
+  // half-chord, clear of the ink strokes at u = -0.35; the indigo border is |u| > 0.86.
+  const Rgba8 sun = pixelAt(image, onKite(-0.14, 0.09));
+  EXPECT_GT(sun[0], sun[1] + 50) << int(sun[0]) << " " << int(sun[1]) << " " << int(sun[2]);
+  EXPECT_GT(sun[0], sun[2] + 50);
+  const Rgba8 border = pixelAt(image, onKite(-0.38, -0.2));
+  EXPECT_GT(border[2], border[0] + 15) << int(border[0]) << " " << int(border[1]) << " " << int(border[2]);
+  // Without its painting the kite is drawn in the fallback colour (orange): the painting
+  // was what made the border indigo.
+  m_renderer->clearKiteMeshes();
+  m_renderer->render(m_snap, makeCamera(CameraMode::Chase, m_snap, 0));
+  const Rgba8 plain = pixelAt(m_renderer->readPixels(), onKite(-0.38, -0.2));
+  EXPECT_GT(plain[0], plain[2] + 40);
+}
+
+TEST_F(RenderPixels, HandBuiltMeshIsDrawnInItsTextureColour) {
+  // A 2-triangle square of 0.6 m, textured solid green: what an imported mesh looks like to the renderer.
+  MeshData mesh;
+  for (const auto& [x, y] : {std::pair{-0.3f, -0.3f}, {0.3f, -0.3f}, {0.3f, 0.3f}, {-0.3f, 0.3f}}) {
+    mesh.positionsBodyM.emplace_back(x, y, 0.0f);
+    mesh.normalsBody.emplace_back(0.0f, 0.0f, 1.0f);
+    mesh.uv.emplace_back(x + 0.5f, 0.5f - y);
+    mesh.colours.push_back({255, 255, 255, 255});
+  }
+  mesh.indices = {0, 1, 2, 0, 2, 3};
+  mesh.texture = Image::filled(8, 8, {20, 200, 40, 255});
+  ASSERT_TRUE(m_renderer->setKiteMesh(0, mesh, "green square").ok());
+  // An invalid mesh is refused with its name, and the square stays.
+  MeshData bad = mesh;
+  bad.indices = {0, 1, 9};
+  const Status refused = m_renderer->setKiteMesh(0, bad, "broken.glb");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().describe().find("broken.glb"), std::string::npos);
+  m_renderer->render(m_snap, makeCamera(CameraMode::Chase, m_snap, 0));
+  const sim::KiteView& k = m_snap.kites[0];
+  const Rgba8 c = pixelAt(m_renderer->readPixels(), k.positionWorldM);
+  EXPECT_GT(c[1], c[0] + 60) << int(c[0]) << " " << int(c[1]) << " " << int(c[2]);
+  EXPECT_GT(c[1], c[2] + 60);
+}
+
+TEST_F(RenderPixels, StringRunsFromTheHandToTheKite) {
+  m_renderer->render(m_snap, makeCamera(CameraMode::Flyer, m_snap, 0));
+  const Image image = m_renderer->readPixels();
+  const auto& nodes = m_snap.kites[0].string.nodesWorldM;
+  ASSERT_GT(nodes.size(), 4u);
+  for (double f : {0.3, 0.5, 0.7}) {
+    const auto p = m_renderer->project(nodes[static_cast<std::size_t>(f * static_cast<double>(nodes.size() - 1))]);
+    ASSERT_TRUE(p.has_value());
+    const int x = static_cast<int>(p->x()), y = static_cast<int>(p->y());
+    ASSERT_TRUE(x > 20 && x < kW - 20 && y > 1 && y < kH - 1) << "string point off screen: " << x << "," << y;
+    // The dark line is within a pixel of the projected node (the ribbon is ≥ 1.5 px wide);
+    // 20 px to the side is the sky, clearly brighter (the line is dark brown).
+    double darkest = 255.0;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) darkest = std::min(darkest, luminance(image.at(x + dx, y + dy)));
+    const double side = luminance(image.at(x + 20, y));
+    EXPECT_LT(darkest, 0.7 * side) << "at fraction " << f << ": darkest " << darkest << ", beside " << side;
+  }
+}
+
+TEST_F(RenderPixels, OverlayPixelsOnlyWhenItIsOn) {
+  const Camera camera = makeCamera(CameraMode::Chase, m_snap, 0);
+  auto magentaPixels = [&](const DebugFrame* frame) {
+    m_renderer->render(m_snap, camera, frame);
+    const Image image = m_renderer->readPixels();
+    int count = 0;
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x) {
+        const Rgba8 c = image.at(x, y);
+        if (c[0] > 200 && c[1] < 90 && c[2] > 200) ++count;
+      }
+    return count;
+  };
+  DebugFrame frame;
+  const Vec3 kite = m_snap.kites[0].positionWorldM;
+  frame.arrows.push_back({kite, Vec3(0.0, 2.0, 0.0), Color{1, 0, 1, 1}, "test"});
+  frame.lines.push_back({kite, kite + Vec3(0.0, 0.0, 1.5), Color{1, 0, 1, 1}, "test"});
+  EXPECT_EQ(magentaPixels(nullptr), 0);
+  EXPECT_GT(magentaPixels(&frame), 20);
+}
+
+TEST_F(RenderPixels, KiteCastsAShadowOnTheGround) {
+  // Where the sun's ray through the kite's centre meets the flat ground (y = 0).
+  const Vec3 sun = m_renderer->sunDirection();
+  const Vec3 kite = m_snap.kites[0].positionWorldM;
+  const Vec3 shadow = kite - sun * (kite.y() / sun.y());
+  // Look straight down at it from 6 m: the kite's shadow fills the centre, open ground the corners.
+  Camera down;
+  down.eyeM = shadow + Vec3(0.0, 6.0, 0.0);
+  down.targetM = shadow;
+  down.up = Vec3::UnitX();
+  down.fovYRad = degToRad(40.0);
+  m_renderer->render(m_snap, down);
+  const Image image = m_renderer->readPixels();
+  const double centre = luminance(image.at(kW / 2, kH / 2));
+  const double open = luminance(image.at(10, 10));
+  EXPECT_LT(centre, 0.8 * open) << "centre " << centre << " open " << open;
+}
+
+}  // namespace
+}  // namespace tako::render
