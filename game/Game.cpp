@@ -396,6 +396,7 @@ void Game::runLockstep(int frames) {
   for (int f = 0; f < frames; ++f) {
     // The servo loop ticks once per frame on this thread (no servo thread in lockstep).
     if (m_servo && !m_servo->running()) m_servo->tick(m_sim->stats().simTimeS);
+    m_sim->setSnapshotOptions(m_overlays.needsElements(), m_overlays.needsWind());
     m_sim->advance(perFrame);
     checkDevice(nowS());
     frame(nowS(), true);

@@ -64,6 +64,8 @@ class Game {
   /// The camera of the last frame.
   const render::Camera& shownCamera() const { return m_camera; }
   debug::OverlaySet& overlays() { return m_overlays; }
+  void setCamera(render::CameraMode mode) { m_cameraMode = mode; }
+  render::CameraMode camera() const { return m_cameraMode; }
   std::string deviceName() const;
   /// Switches the input device ("mouse", "controller", "osc"); on failure keeps the
   /// mouse and says why in the returned error.

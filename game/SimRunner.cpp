@@ -90,6 +90,7 @@ void SimRunner::takePendingWorld() {
   if (!next) return;
   // The old world is destroyed here, on the simulation thread, between two steps.
   m_world = std::move(next);
+  m_lastWind.reset();
   m_dtS = m_world->scenario().dtS;
   m_lastCommandSequence = 0;
   m_world->snapshot(m_scratch);
@@ -124,8 +125,13 @@ void SimRunner::stepOnce() {
   sim::SnapshotOptions options;
   options.elements = m_wantElements.load(std::memory_order_relaxed);
   // The wind grid changes every wind substep (10 ms); a copy every 50 steps is plenty to look at.
-  options.wind = m_wantWind.load(std::memory_order_relaxed) && world.steps() % 50 == 0;
+  const bool wantWind = m_wantWind.load(std::memory_order_relaxed);
+  options.wind = wantWind && (world.steps() % 50 == 0 || !m_lastWind);
   world.snapshot(m_scratch, options);
+  // Between copies every snapshot carries the last one, so the wind view never blinks.
+  if (options.wind) m_lastWind = m_scratch.wind;
+  else if (wantWind) m_scratch.wind = m_lastWind;
+  else m_lastWind.reset();
   m_snapshots.write(m_scratch);
 }
 

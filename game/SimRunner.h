@@ -92,6 +92,7 @@ class SimRunner {
   double m_dtS;
   haptics::TripleBuffer<sim::WorldSnapshot> m_snapshots;
   sim::WorldSnapshot m_scratch;
+  std::shared_ptr<const fluid::WindSnapshot> m_lastWind;
   std::uint64_t m_feedbackSequence = 0;
   std::uint64_t m_lastCommandSequence = 0;
   std::mutex m_pendingMutex;  // guards m_pending only; held for a pointer swap

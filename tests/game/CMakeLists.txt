@@ -1,0 +1,4 @@
+tako_add_test(game
+  SOURCES GameOptionsTest.cpp StepPacerTest.cpp FreeFlightTest.cpp GameLoopTest.cpp
+  LIBS tako_game_lib SDL2::SDL2
+  ENVIRONMENT SDL_VIDEODRIVER=offscreen SDL_AUDIODRIVER=dummy)
