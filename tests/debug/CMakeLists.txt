@@ -1,4 +1,3 @@
 tako_add_test(debug
   SOURCES OverlaysTest.cpp DebugUiTest.cpp
-  LIBS tako::debug tako::render tako::assets
-  ENVIRONMENT SDL_VIDEODRIVER=offscreen SDL_AUDIODRIVER=dummy)
+  LIBS tako::debug tako::render tako::assets)

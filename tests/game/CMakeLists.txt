@@ -1,4 +1,3 @@
 tako_add_test(game
   SOURCES GameOptionsTest.cpp StepPacerTest.cpp FreeFlightTest.cpp GameLoopTest.cpp
-  LIBS tako_game_lib SDL2::SDL2
-  ENVIRONMENT SDL_VIDEODRIVER=offscreen SDL_AUDIODRIVER=dummy)
+  LIBS tako_game_lib SDL2::SDL2)

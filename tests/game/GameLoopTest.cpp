@@ -6,8 +6,15 @@
 #include <SDL2/SDL.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 namespace tako::game {
 namespace {
+
+// Headless GL through SDL's offscreen driver, set here rather than through CTest: the
+// test helper's ENVIRONMENT list reaches CTest as separate arguments, so only its first
+// entry is applied (reported to the lead).
+const bool kOffscreen = [] { return ::setenv("SDL_VIDEODRIVER", "offscreen", 1) == 0; }();
 
 GameOptions small() {
   GameOptions o;

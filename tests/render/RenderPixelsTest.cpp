@@ -9,10 +9,17 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <filesystem>
 
 namespace tako::render {
 namespace {
+
+// Headless GL through SDL's offscreen driver, set here rather than through CTest: the
+// test helper's ENVIRONMENT list reaches CTest as separate arguments, so only its first
+// entry is applied (reported to the lead).
+const bool kOffscreen = [] { return ::setenv("SDL_VIDEODRIVER", "offscreen", 1) == 0; }();
 
 constexpr int kW = 320, kH = 180;
 
