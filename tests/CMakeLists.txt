@@ -1,13 +1,17 @@
 include(GoogleTest)
-# One folder per engine module (tests/<module>/), plus tests of the programs.
-foreach(module IN LISTS TAKO_MODULE_ORDER ITEMS tools game scenarios integration)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
+# Every folder here with a CMakeLists.txt is a test suite: one per engine module
+# (tests/<module>/, in the module order), then the programs' and the cross-module
+# suites (tools, game, scenarios, integration, regress, robust, fuzz, …) by name.
+set(tako_test_dirs ${TAKO_MODULE_ORDER})
+file(GLOB tako_test_entries RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT tako_test_entries)
+foreach(entry IN LISTS tako_test_entries)
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${entry} AND NOT entry IN_LIST tako_test_dirs)
+    list(APPEND tako_test_dirs ${entry})
   endif()
 endforeach()
-# Robustness (issue 11): the stress slice and long run; the fuzz targets' replay tests.
-foreach(extra robust fuzz)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${extra}/CMakeLists.txt)
-    add_subdirectory(${extra})
+foreach(dir IN LISTS tako_test_dirs)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
   endif()
 endforeach()

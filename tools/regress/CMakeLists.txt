@@ -17,9 +17,3 @@ add_dependencies(tako-regress tako-sim)
 # Merges ./tako bench results and checks them against docs/bench/budget.json (not named
 # tako-bench-*: ./tako bench runs every program with that prefix).
 tako_add_tool(tako-budget SOURCES Budget.cpp LIBS tako_regress_support)
-
-# tests/ only descends into engine modules and a fixed list of folders, so the tests of
-# these tools are added from here.
-if(EXISTS ${PROJECT_SOURCE_DIR}/tests/regress/CMakeLists.txt)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/regress ${CMAKE_BINARY_DIR}/tests/regress)
-endif()
