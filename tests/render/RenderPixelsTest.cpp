@@ -113,12 +113,15 @@ TEST_F(RenderPixels, KiteShowsItsPaintingWhereItProjects) {
   EXPECT_GT(sun[0], sun[2] + 50);
   const Rgba8 border = pixelAt(image, onKite(-0.38, -0.2));
   EXPECT_GT(border[2], border[0] + 15) << int(border[0]) << " " << int(border[1]) << " " << int(border[2]);
-  // Without its painting the kite is drawn in the fallback colour (orange): the painting
-  // was what made the border indigo.
+  // Without its painting the kite is drawn in the fallback colour (orange, 230/120/60):
+  // where the painting had its vermilion sun, the plain sail is orange — red over blue,
+  // and far more green than the sun's. (Sampled inside the sail: at this resolution the
+  // border is a pixel wide, and its pixels blend with the sky under multisampling.)
   m_renderer->clearKiteMeshes();
   m_renderer->render(m_snap, makeCamera(CameraMode::Chase, m_snap, 0));
-  const Rgba8 plain = pixelAt(m_renderer->readPixels(), onKite(-0.38, -0.2));
-  EXPECT_GT(plain[0], plain[2] + 40);
+  const Rgba8 plain = pixelAt(m_renderer->readPixels(), onKite(-0.14, 0.09));
+  EXPECT_GT(plain[0], plain[2] + 40) << int(plain[0]) << " " << int(plain[1]) << " " << int(plain[2]);
+  EXPECT_GT(plain[1], sun[1] + 20);
 }
 
 TEST_F(RenderPixels, HandBuiltMeshIsDrawnInItsTextureColour) {

@@ -76,8 +76,9 @@ Track fly(WorldDef def, double untilS = -1.0) {
 // The paper's 1 % extension limit; the projection enforces it to round-off.
 constexpr double kStrainLimit = 0.01 + 1e-6;
 
-TEST(Flight, SteadyFlightMatchesTheQuasiStaticEquilibrium) {
-  WorldDef def = load("steady-flight");
+// Flies `def` and compares its second half with the independent quasi-static
+// equilibrium (tests/scenarios/QuasiStatic.h) in the same wind the world blows.
+void expectQuasiStaticFlight(const WorldDef& def) {
   Track track = fly(def);
   ASSERT_EQ(track.summary.status, RunStatus::Ok) << track.summary.message;
   ASSERT_EQ(track.summary.kites.size(), 1u);
@@ -111,6 +112,18 @@ TEST(Flight, SteadyFlightMatchesTheQuasiStaticEquilibrium) {
       << "quasi-static: alpha " << eq->alphaDeg << " deg, elevation " << eq->elevationDeg << " deg, tension "
       << eq->tensionAtHandN << " N; simulated alpha " << k.angleOfAttackMeanDeg;
   EXPECT_NEAR(k.tensionMeanN, eq->tensionAtHandN, 0.10 * eq->tensionAtHandN);
+}
+
+TEST(Flight, SteadyFlightMatchesTheQuasiStaticEquilibrium) { expectQuasiStaticFlight(load("steady-flight")); }
+
+// In a stronger wind the pull grows with the dynamic pressure; the line then rides its
+// 1 % extension limit, and the tension reported (to the HUD, the haptic device and the
+// frame's bow) must include what the limit carries, or it saturates (it once read a
+// constant 34 N from 7 m/s up while the equilibrium asks for about twice that at 10 m/s).
+TEST(Flight, TensionInAStrongWindMatchesTheQuasiStaticEquilibrium) {
+  WorldDef def = load("steady-flight");
+  def.environment.wind.speedMps = 10.0;
+  expectQuasiStaticFlight(def);
 }
 
 TEST(Flight, PullingTheLineMakesTheKiteClimb) {

@@ -331,14 +331,29 @@ void World::refreshSamples(bool updateDeflection) {
     KiteRuntime& k = impl.kites[i];
     const physics::KiteState body = impl.physics->kiteState(k.handle);
     const physics::LineReading line = impl.physics->lineReading(k.handle);
-    if (updateDeflection) k.deflection->update(line.tensionAtKiteFilteredN);
+    // Why: the tension is the line's whole pull, the sensor reading plus what the 1 %
+    // extension limit carried this step. Past about 7 m/s the limit carries a growing
+    // share; the sensor alone then saturates (it read 34 N at every wind from 8 to 12 m/s
+    // while the equilibrium asks for 71 N at 10 m/s) and the HUD, the haptic device and
+    // the frame's bow would all see a wind that stopped getting stronger.
+    const double tensionAtKiteN = line.kiteForceTotalFilteredWorldN.norm();
+    if (updateDeflection) k.deflection->update(tensionAtKiteN);
     KiteSample& s = m_kiteSamples[i];
     s.timeS = m_timeS;
     s.kitePositionM = body.pose.positionWorldM;
     s.handPositionM = line.handPositionWorldM;
-    s.tensionAtHandN = line.tensionAtHandFilteredN;
-    s.tensionAtKiteN = line.tensionAtKiteFilteredN;
-    if (line.handForceFilteredWorldN.norm() > 1e-9) s.lineDirectionAtHand = line.handForceFilteredWorldN.normalized();
+    // At the hand neither the limit's estimate nor the sensor alone will do: the hand
+    // end is driven, so the impulse that moves its light first node is mostly the hand's
+    // own motion (hand sensor + limit read 118 N at 10 m/s against 67 N at the kite and
+    // the equilibrium's 71 N), and the sensor alone saturates like the kite's. A light
+    // line (≤ 0.2 N of weight on the shipped kites) passes on the pull it puts through
+    // the kite, so the hand feels at least that; in a yank the hand's sensor reads the
+    // snatch first and is the larger. Direction: the sensed line at the hand.
+    const Vec3 handSensed = line.handForceFilteredWorldN;
+    const double handSensedN = handSensed.norm();
+    if (handSensedN > 1e-9) s.lineDirectionAtHand = handSensed / handSensedN;
+    s.tensionAtHandN = std::max(handSensedN, tensionAtKiteN);
+    s.tensionAtKiteN = tensionAtKiteN;
     s.maxStrain = impl.physics->strain().thisStep;
     s.lineOutM = line.lengthM;
     const double heightAboveGroundM =
@@ -415,7 +430,7 @@ void World::snapshot(WorldSnapshot& out, const SnapshotOptions& options) const {
     v.aeroForceWorldN = k.lastLoads.forceWorldN;
     v.aeroMomentWorldNm = k.lastLoads.momentAboutCgWorldNm;
     v.gravityForceWorldN = Vec3(0.0, -m_def.gravityMps2 * k.aero->massProperties().massKg, 0.0);
-    v.stringForceAtKiteWorldN = line.kiteForceFilteredWorldN;
+    v.stringForceAtKiteWorldN = line.kiteForceTotalFilteredWorldN;
     v.elements.clear();
     if (options.elements && m_steps > 0) {
       v.elements.resize(k.aero->elementCount());

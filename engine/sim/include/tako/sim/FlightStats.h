@@ -46,8 +46,8 @@ struct KiteSample {
   double timeS = 0.0;
   Vec3 kitePositionM = Vec3::Zero();   ///< centre of gravity (world, m)
   Vec3 handPositionM = Vec3::Zero();   ///< the flyer's hand (world, m)
-  double tensionAtHandN = 0.0;         ///< string tension at the hand (N), filtered
-  double tensionAtKiteN = 0.0;         ///< string tension at the kite (N), filtered
+  double tensionAtHandN = 0.0;         ///< string tension at the hand (N), filtered; the whole pull incl. the extension limit's share
+  double tensionAtKiteN = 0.0;         ///< string tension at the kite (N), filtered; the same
   double maxStrain = 0.0;              ///< worst segment strain of string and tails this step (fraction)
   double angleOfAttackDeg = 0.0;       ///< the kite's mean angle of attack (deg)
   double lineOutM = 0.0;               ///< string length paid out (m)
