@@ -21,6 +21,7 @@ struct Image {
   int height = 0;                   ///< pixels up (v)
   std::vector<std::uint8_t> rgba;   ///< width · height · 4 bytes, row 0 = bottom of the picture
 
+  /// True when the picture has no pixels.
   bool empty() const { return width <= 0 || height <= 0; }
   /// One pixel as RGBA in [0, 1] (x from the left, y from the bottom), clamped to the picture.
   Vec4 pixel(int x, int y) const;

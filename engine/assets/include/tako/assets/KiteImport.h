@@ -52,12 +52,13 @@ struct ImportReport {
   double meshAreaM2 = 0.0;             ///< Σ projected triangle areas of the front faces (m²)
 };
 
-/// Everything but the writing: reads, normalises, decomposes, bakes. The kite JSON is
-/// returned in `json` (ordered as written).
+/// An import before it is written: the report (with the def and mesh) and the kite JSON.
 struct ImportedKite {
-  ImportReport report;
-  json::OrderedJson json;
+  ImportReport report;     ///< what was done, the def and the mesh (file frame)
+  json::OrderedJson json;  ///< kite.json as it will be written (fields in file order)
 };
+/// Everything but the writing: reads, normalises, decomposes, bakes. Errors name the
+/// mesh file (or the rectangles file) and the field or option.
 Result<ImportedKite> buildImportedKite(const std::filesystem::path& meshFile, const ImportOptions& options);
 
 /// Imports `meshFile` and writes the kite folder. Errors name the file and the field or option.

@@ -28,6 +28,7 @@ struct KiteMesh {
   std::vector<std::uint32_t> indices;  ///< three per triangle, counter-clockwise seen from the +z (windward) face
   Image texture;                       ///< RGBA8, bottom row first (upload as is); never empty
 
+  /// Number of triangles.
   std::size_t triangleCount() const { return indices.size() / 3; }
   /// Sanity of the arrays (sizes agree, indices in range, texture present); an error names `label`.
   Status validate(const std::string& label) const;

@@ -20,7 +20,7 @@ namespace tako::assets {
 
 /// One material as the kite needs it: a base colour and, maybe, its texture.
 struct SourceMaterial {
-  std::string name;
+  std::string name;                ///< the file's material name (for messages)
   Vec4 baseColour = Vec4::Ones();  ///< RGBA in [0, 1] (glTF baseColorFactor, OBJ Kd)
   std::optional<Image> texture;    ///< base-colour texture; absent when none or unreadable
 };
@@ -33,11 +33,12 @@ struct SourceMesh {
   std::vector<Vec4> colours;                ///< per-vertex RGBA in [0, 1]; white when the file has none
   std::vector<std::uint32_t> indices;       ///< three per triangle
   std::vector<std::uint32_t> triangleMaterial;  ///< per triangle: index into materials
-  std::vector<SourceMaterial> materials;
+  std::vector<SourceMaterial> materials;    ///< every material of the file (assimp adds a default one)
   bool hasVertexColours = false;            ///< some mesh carried colours
   std::size_t meshCount = 0;                ///< meshes merged
   std::vector<std::string> warnings;        ///< missing or corrupt textures, dropped points and lines, …
 
+  /// Number of triangles.
   std::size_t triangleCount() const { return indices.size() / 3; }
 };
 

@@ -24,8 +24,11 @@ struct OutlineRaster {
   int ny = 0;                         ///< cells along y
   std::vector<std::uint8_t> covered;  ///< nx · ny, row-major from the bottom row: 1 = inside
 
+  /// Cell width along x (m).
   double cellWidthM() const { return (maxM.x() - minM.x()) / nx; }
+  /// Cell height along y (m).
   double cellHeightM() const { return (maxM.y() - minM.y()) / ny; }
+  /// Whether cell (ix from the left, iy from the bottom) is inside the outline.
   bool at(int ix, int iy) const { return covered[static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(ix)] != 0; }
   /// Area of the covered cells (m²).
   double areaM2() const;
