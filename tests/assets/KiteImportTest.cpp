@@ -234,6 +234,7 @@ TEST_F(KiteImport, RefusesFilesAssimpCannotReadOrWithoutFaces) {
   auto points = importKite(m_dir / "points.obj", options("a"));
   ASSERT_FALSE(points.ok());
   EXPECT_NE(points.error().describe().find("points.obj"), std::string::npos) << points.error().describe();
+  EXPECT_NE(points.error().message.find("no faces"), std::string::npos) << points.error().describe();
   EXPECT_TRUE(kitesFolder().empty());
 }
 

@@ -74,8 +74,9 @@ Result<SourceMesh> readMeshFile(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return makeError(path.string(), "", "the mesh file does not exist");
   Assimp::Importer importer;
-  // Why: points and lines are not sail; dropping them here keeps every mesh triangles only.
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // Why: SortByPType splits meshes that mix points, lines and triangles, so the loop
+  // below can skip what is not sail; a file with no triangles at all then gets our
+  // "no faces" message rather than assimp's "No meshes remaining".
   const unsigned flags = aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_TransformUVCoords |
                          aiProcess_GenNormals | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
   const aiScene* scene = importer.ReadFile(path.string(), flags);
