@@ -254,6 +254,9 @@ Result<ImportedKite> buildImportedKite(const fs::path& meshFile, const ImportOpt
       return makeError(file, "size", "the mesh's longest side is " + fmt(longestUnits) +
                                          " units, which is no kite in m, cm or mm (" + fmt(kMinSideM) + "–10 m); pass --unit or --span-m");
     scale = *guess;
+    if (src.declaredCmPerUnit)
+      why += "; the file declares " + fmt(*src.declaredCmPerUnit) + " cm per unit (FBX UnitScaleFactor), which exporters often " +
+             "leave at 1 whatever the unit: pass --unit " + fmt(0.01 * *src.declaredCmPerUnit, 6) + " to follow it";
     rep.notes.push_back(why);
   }
   rep.metresPerUnit = scale;

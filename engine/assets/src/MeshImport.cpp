@@ -84,6 +84,12 @@ Result<SourceMesh> readMeshFile(const std::filesystem::path& path) {
     return makeError(path.string(), "", std::string("assimp cannot read the file: ") + importer.GetErrorString());
 
   SourceMesh out;
+  if (scene->mMetaData != nullptr) {
+    double d = 0.0;
+    float f = 0.0f;
+    if (scene->mMetaData->Get("UnitScaleFactor", d)) out.declaredCmPerUnit = d;
+    else if (scene->mMetaData->Get("UnitScaleFactor", f)) out.declaredCmPerUnit = static_cast<double>(f);
+  }
   for (unsigned i = 0; i < scene->mNumMaterials; ++i) out.materials.push_back(readMaterial(*scene, *scene->mMaterials[i], path, out.warnings));
   if (out.materials.empty()) out.materials.emplace_back();
   for (unsigned mi = 0; mi < scene->mNumMeshes; ++mi) {

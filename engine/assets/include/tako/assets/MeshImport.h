@@ -36,6 +36,9 @@ struct SourceMesh {
   std::vector<SourceMaterial> materials;    ///< every material of the file (assimp adds a default one)
   bool hasVertexColours = false;            ///< some mesh carried colours
   std::size_t meshCount = 0;                ///< meshes merged
+  /// FBX's UnitScaleFactor (cm per file unit) when the file declares one. Only a hint:
+  /// assimp 5.2 writes 1 (cm) whatever its vertices' unit, so sizes decide (KiteImport).
+  std::optional<double> declaredCmPerUnit;
   std::vector<std::string> warnings;        ///< missing or corrupt textures, dropped points and lines, …
 
   /// Number of triangles.
