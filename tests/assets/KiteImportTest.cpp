@@ -361,3 +361,38 @@ TEST_F(KiteImport, TheShippedYakkoMeshImportsAsItsBodyAndSleeves) {
 
 }  // namespace
 }  // namespace tako::assets
+
+namespace tako::assets {
+namespace {
+
+TEST_F(KiteImport, TheShippedRectangleMeshImportsToTheShippedRectangle) {
+  // kitegen's rectangle.glb (a 1800-triangle grid, single-precision floats) through the
+  // whole importer gives back rectangle.json's aero fields: the same rectangle, bridle,
+  // spars and tails (to the micrometre grid the importer writes on).
+  auto rep = importKite(std::filesystem::path(TAKO_SOURCE_DIR) / "content" / "kites" / "rectangle.glb", options("rect2"));
+  ASSERT_TRUE(rep.ok()) << rep.error().describe();
+  auto shipped = aero::loadKiteFile(std::filesystem::path(TAKO_SOURCE_DIR) / "content" / "kites" / "rectangle.json");
+  ASSERT_TRUE(shipped.ok());
+  const aero::KiteDef& a = rep->def;
+  const aero::KiteDef& b = *shipped;
+  ASSERT_EQ(a.pitchSet.size(), 1u);
+  EXPECT_NEAR((a.pitchSet[0].sizeM - b.pitchSet[0].sizeM).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((a.pitchSet[0].centerM - b.pitchSet[0].centerM).norm(), 0.0, 1e-9);
+  EXPECT_EQ(a.pitchSet[0].cellsX, b.pitchSet[0].cellsX);
+  EXPECT_EQ(a.pitchSet[0].cellsY, b.pitchSet[0].cellsY);
+  EXPECT_TRUE(a.rollSet.empty());
+  EXPECT_NEAR((a.bridleM - b.bridleM).norm(), 0.0, 1e-9);
+  ASSERT_EQ(a.frame.spars.size(), b.frame.spars.size());
+  for (std::size_t i = 0; i < a.frame.spars.size(); ++i) {
+    EXPECT_NEAR((a.frame.spars[i].fromM - b.frame.spars[i].fromM).norm(), 0.0, 1e-9) << i;
+    EXPECT_NEAR((a.frame.spars[i].toM - b.frame.spars[i].toM).norm(), 0.0, 1e-9) << i;
+  }
+  EXPECT_EQ(a.frame.bowSpar, b.frame.bowSpar);
+  ASSERT_EQ(a.tails.size(), b.tails.size());
+  for (std::size_t i = 0; i < a.tails.size(); ++i) EXPECT_NEAR((a.tails[i].attachM - b.tails[i].attachM).norm(), 0.0, 1e-9) << i;
+  EXPECT_DOUBLE_EQ(a.arealDensityKgM2, b.arealDensityKgM2);
+  EXPECT_DOUBLE_EQ(effectiveAspectRatio(a), effectiveAspectRatio(b));
+}
+
+}  // namespace
+}  // namespace tako::assets

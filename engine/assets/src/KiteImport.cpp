@@ -309,7 +309,8 @@ Result<ImportedKite> buildImportedKite(const fs::path& meshFile, const ImportOpt
     if (std::abs(r.centerM.x()) < std::abs(spine->centerM.x())) spine = &r;
   const double spineX = std::clamp(0.0, spine->centerM.x() - 0.5 * spine->sizeM.x(), spine->centerM.x() + 0.5 * spine->sizeM.x());
   const double spineLo = spine->centerM.y() - 0.5 * spine->sizeM.y(), spineHi = spine->centerM.y() + 0.5 * spine->sizeM.y();
-  const double bridleY = std::clamp(topY - 0.3 * chord, spineLo, spineHi);
+  // On the rectangles' micrometre grid, so float noise of the mesh (0.24000001) stays out of kite.json.
+  const double bridleY = std::clamp(std::round((topY - 0.3 * chord) * 1e6) * 1e-6, spineLo, spineHi);
   const aero::RectangleDef* widest = &d.rollSet.front();
   for (const auto& r : d.rollSet) {
     const bool holdsBridle = std::abs(r.centerM.y() - bridleY) <= 0.5 * r.sizeM.y();
