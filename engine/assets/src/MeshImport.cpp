@@ -74,8 +74,9 @@ Result<SourceMesh> readMeshFile(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return makeError(path.string(), "", "the mesh file does not exist");
   Assimp::Importer importer;
-  // Why: points and lines are not sail; dropping them here keeps every mesh triangles only.
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // Why: SortByPType splits meshes that mix points, lines and triangles, so the loop
+  // below can skip what is not sail; a file with no triangles at all then gets our
+  // "no faces" message rather than assimp's "No meshes remaining".
   const unsigned flags = aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_TransformUVCoords |
                          aiProcess_GenNormals | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
   const aiScene* scene = importer.ReadFile(path.string(), flags);
@@ -83,6 +84,12 @@ Result<SourceMesh> readMeshFile(const std::filesystem::path& path) {
     return makeError(path.string(), "", std::string("assimp cannot read the file: ") + importer.GetErrorString());
 
   SourceMesh out;
+  if (scene->mMetaData != nullptr) {
+    double d = 0.0;
+    float f = 0.0f;
+    if (scene->mMetaData->Get("UnitScaleFactor", d)) out.declaredCmPerUnit = d;
+    else if (scene->mMetaData->Get("UnitScaleFactor", f)) out.declaredCmPerUnit = static_cast<double>(f);
+  }
   for (unsigned i = 0; i < scene->mNumMaterials; ++i) out.materials.push_back(readMaterial(*scene, *scene->mMaterials[i], path, out.warnings));
   if (out.materials.empty()) out.materials.emplace_back();
   for (unsigned mi = 0; mi < scene->mNumMeshes; ++mi) {
