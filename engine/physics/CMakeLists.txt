@@ -8,5 +8,6 @@ tako_add_module(physics
     src/PhysicsDefs.cpp
     src/PhysicsWorld.cpp
     src/RopeSoftBodySolver.cpp
+    src/StringContact.cpp
   MODULES core
   PRIVATE_LIBS PkgConfig::BULLET)

@@ -43,6 +43,9 @@ Status validate(const LineDef& def) {
   if (!positive(def.maxStrain) || def.maxStrain > 0.5) return fieldError("LineDef", "maxStrain", "expected 0 < strain ≤ 0.5");
   if (!std::isfinite(def.maxLengthM) || def.maxLengthM < def.lengthM)
     return fieldError("LineDef", "maxLengthM", "expected at least lengthM");
+  if (!std::isfinite(def.abrasiveness) || def.abrasiveness < 0.0)
+    return fieldError("LineDef", "abrasiveness", "expected a non-negative number");
+  if (!positive(def.cutStrengthNm)) return fieldError("LineDef", "cutStrengthNm", "expected a positive wear");
   return Status::success();
 }
 
@@ -83,6 +86,10 @@ Status validate(const PhysicsWorldDef& def) {
   if (!positive(def.runawayTensionN)) return fieldError("PhysicsWorldDef", "runawayTensionN", "expected a positive force");
   if (!std::isfinite(def.groundFriction) || def.groundFriction < 0.0)
     return fieldError("PhysicsWorldDef", "groundFriction", "expected a non-negative coefficient");
+  if (!positive(def.stringContactRadiusM) || def.stringContactRadiusM > 0.5)
+    return fieldError("PhysicsWorldDef", "stringContactRadiusM", "expected 0 < radius ≤ 0.5 m");
+  if (!std::isfinite(def.stringFriction) || def.stringFriction < 0.0)
+    return fieldError("PhysicsWorldDef", "stringFriction", "expected a non-negative coefficient");
   return Status::success();
 }
 

@@ -3,6 +3,7 @@
 #include "tako/core/Profile.h"
 #include "tako/physics/ExtensionLimit.h"
 #include "tako/physics/RopeDrag.h"
+#include "tako/physics/StringContact.h"
 
 #include "RopeSoftBodySolver.h"
 
@@ -34,6 +35,15 @@ constexpr int kTerrainUserIndex = -2;
 constexpr double kSensorMassKg = 0.001;   // STACK.md: a 1 g sphere between rope and kite
 constexpr double kSensorRadiusM = 0.01;
 constexpr double kContactDistanceM = 0.005;  // a manifold point this close counts as touching
+// How far beyond touching a string pair is kept as a candidate for the step's contact
+// rounds (m): what the rest of the step may still move a node (≤ 5 cm at 1 kHz and 50 m/s).
+constexpr double kContactPairMarginM = 0.05;
+// Time constant of each of the two low-passes on the rate at which a string's material
+// passes a contact, which gives the sliding speed for wear (s). A line pressed over
+// another jitters along itself by about a centimetre a step (the contact and the links'
+// solve push it back and forth at hundreds of hertz); two 30 ms poles take that down by
+// 10⁻⁴ and keep a saw's strokes (~1 Hz, ≈ 4 % lost around each reversal).
+constexpr double kContactSlideFilterS = 0.03;
 
 btVector3 toBt(const Vec3& v) {
   return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
@@ -70,6 +80,22 @@ struct Rope {
   double segmentLengthM = 0.0;
   double maxStrain = 0.01;
   double maxLengthM = 0.0;
+  // Which ends are held: a whole string has both; after a cut, the flyer's piece keeps the
+  // hand end and the kite's piece the kite end. A tail hangs from the kite at its front.
+  bool handEnd = false;
+  bool kiteEnd = false;
+  // After a cut both pieces live in the one soft body (btSoftBody::cutLink): the body is
+  // deleted with the piece that owns it, and relinking rebuilds both pieces' links.
+  bool ownsBody = true;
+  int sibling = -1;
+  // Wear (docs/kenka.md): per segment (N m), how hard this line abrades others (–), how
+  // much wear a segment takes before it parts (N m), and whether it still can.
+  std::vector<double> wearNm;
+  double abrasiveness = 0.0;
+  double cutStrengthNm = 1.0;
+  bool cuttable = false;
+  Vec3 contactForceWorldN = Vec3::Zero();  // sum of this step's contact forces on it
+
   // Work arrays so that a step allocates nothing.
   std::vector<Vec3> positions, velocities, before, forces;
   std::vector<double> inverseMasses;
@@ -85,6 +111,11 @@ struct Kite {
   bool held = false;
   // String and its sensors (STACK.md "A kite that flies").
   int stringRope = -1;
+  int freeRope = -1;  // after a cut: the piece still tied to the kite
+  LineWear wear;
+  // The body frame (kite axes) at the start of the step, for contacts crossed within it.
+  Vec3 startOriginWorldM = Vec3::Zero();
+  Mat3 startRotation = Mat3::Identity();
   std::vector<RopeHandle> tails;
   btRigidBody* kiteSensor = nullptr;
   btRigidBody* handSensor = nullptr;
@@ -123,6 +154,45 @@ struct PhysicsWorld::Impl {
   StrainReport strain;
   std::uint64_t steps = 0;
   std::string rejectedInput;  // the first input refused since the last step, reported by step()
+  // Contact: this step's contacts, every cut so far, and the broad phase's work arrays.
+  std::vector<StringContact> contacts;
+  std::vector<CutEvent> cuts;
+  SegmentGrid grid;
+  std::vector<BroadPhaseBox> boxes;
+  std::vector<std::uint32_t> boxRope, boxSegment;  // per box: rope and segment, or kite (rope = UINT32_MAX)
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  std::vector<double> pairLambda;  // per pair: the normal impulse of this step's rounds so far (kg m)
+  bool pairsFound = false;         // pairs were found in this step's first solver round
+  // Per pair of strings in contact: where the contact is along each (m from the kite
+  // end) and the filtered rates at which that changes (m/s), for the sliding speed.
+  struct SlideTrack {
+    std::uint32_t ropeA = 0, ropeB = 0;
+    double arcA = 0.0, arcB = 0.0;
+    double rateA1 = 0.0, rateB1 = 0.0, rateA = 0.0, rateB = 0.0;
+    std::uint64_t step = 0;
+  };
+  std::vector<SlideTrack> slideTracks;
+  double slideSpeed(std::uint32_t ropeA, std::uint32_t segA, double s, const Vec3& uA, std::uint32_t ropeB,
+                    std::uint32_t segB, double t, const Vec3& uB, const Vec3& normal, double dtS);
+  // The hook that runs contact rounds inside the rope solve.
+  struct RoundHook final : PositionRoundHook {
+    Impl* impl = nullptr;
+    bool active() const override { return impl->contactThisStep(); }
+    void afterRound(int round, int /*rounds*/) override {
+      if (round == 0) {
+        impl->findContactPairs();
+        impl->pairsFound = true;
+      }
+      impl->contactRound();
+    }
+  } roundHook;
+  struct PendingCut {
+    std::uint32_t rope;
+    std::uint32_t segment;
+    double at;
+    KiteHandle by;
+  };
+  std::vector<PendingCut> pendingCuts;
 
   void reject(std::string message) {
     if (rejectedInput.empty()) rejectedInput = std::move(message);
@@ -142,6 +212,19 @@ struct PhysicsWorld::Impl {
   void groundRope(Rope& rope);
   void limitExtension(Rope& rope, double dtS);
   void detectGround(double dtS);
+  bool contactThisStep() const;
+  void findContactPairs();
+  void contactRound();
+  void resolveContacts(double dtS);
+  // One pair's contact. dtS = 0: a round inside the rope solve (positions only; the
+  // impulse is added to lambdaKgM); dtS > 0: the step's last pass, with the step's
+  // whole impulse for friction and wear.
+  void stringStringContact(std::uint32_t ropeA, std::uint32_t segA, std::uint32_t ropeB, std::uint32_t segB, double dtS,
+                           double& lambdaKgM);
+  void kiteStringContact(std::uint32_t kite, std::uint32_t rope, std::uint32_t segment, double dtS);
+  void cutRope(std::uint32_t rope, std::uint32_t segment, double at, KiteHandle by);
+  double nodeInverseMass(const Rope& rope, std::size_t chainIndex) const;
+  Mat3 kiteRotation(const Kite& kite) const;
   StepStatus check() const;
   Vec3 bridleWorld(const Kite& kite) const;
 };
@@ -155,6 +238,7 @@ PhysicsWorld::Impl::~Impl() {
     delete k->handJoint;
   }
   for (auto& r : ropes) {
+    if (!r->ownsBody) continue;
     world->removeSoftBody(r->body);
     delete r->body;
   }
@@ -193,6 +277,8 @@ Result<std::unique_ptr<PhysicsWorld>> PhysicsWorld::create(const PhysicsWorldDef
   // The ropes' own soft-body solver: Bullet's integration and constraint solve without the
   // collision-tree and face work that ropes with collisions off never use (RopeSoftBodySolver.h).
   impl->softSolver = new RopeSoftBodySolver();
+  impl->roundHook.impl = impl.get();
+  impl->softSolver->setPositionRoundHook(&impl->roundHook);
   impl->world = new btSoftRigidDynamicsWorld(impl->dispatcher, impl->broadphase, impl->solver, impl->collisionConfig,
                                              impl->softSolver);
   // Soft bodies take gravity from the world info, not from setGravity: set both (STACK.md).
@@ -273,7 +359,8 @@ Result<KiteHandle> PhysicsWorld::addKite(const KiteBodyDef& def, const Pose& pos
   kite->body->setActivationState(DISABLE_DEACTIVATION);
   kite->body->setLinearVelocity(toBt(velocityWorldMps));
   kite->body->setUserIndex(static_cast<int>(m_impl->kites.size()));
-  m_impl->world->addRigidBody(kite->body, kGroupKite, kGroupTerrain);
+  // Kites collide with the terrain and, for kenka-dako, with each other.
+  m_impl->world->addRigidBody(kite->body, kGroupKite, kGroupTerrain | (m_impl->def.kiteCollisions ? kGroupKite : 0));
   m_impl->kites.push_back(std::move(kite));
   return KiteHandle{static_cast<std::uint32_t>(m_impl->kites.size() - 1)};
 }
@@ -329,11 +416,17 @@ void PhysicsWorld::Impl::setNodeMasses(Rope& rope, std::size_t chainIndex) {
 void PhysicsWorld::Impl::relink(Rope& rope) {
   btSoftBody* sb = rope.body;
   sb->m_links.resize(0);
-  for (std::size_t j = 0; j + 1 < rope.chain.size(); ++j) {
-    sb->appendLink(rope.chain[j], rope.chain[j + 1]);
-    btSoftBody::Link& link = sb->m_links[sb->m_links.size() - 1];
-    link.m_rl = static_cast<btScalar>(rope.restLengthsM[j]);
-    link.m_c1 = link.m_rl * link.m_rl;
+  // A cut string's two pieces share the body: both are linked, the flyer's piece first.
+  Rope* pieces[2] = {&rope, rope.sibling >= 0 ? ropes[static_cast<std::size_t>(rope.sibling)].get() : nullptr};
+  if (pieces[1] && pieces[1]->handEnd) std::swap(pieces[0], pieces[1]);
+  for (Rope* piece : pieces) {
+    if (!piece) continue;
+    for (std::size_t j = 0; j + 1 < piece->chain.size(); ++j) {
+      sb->appendLink(piece->chain[j], piece->chain[j + 1]);
+      btSoftBody::Link& link = sb->m_links[sb->m_links.size() - 1];
+      link.m_rl = static_cast<btScalar>(piece->restLengthsM[j]);
+      link.m_c1 = link.m_rl * link.m_rl;
+    }
   }
   // Bullet's own constant update would reset the rest lengths to the current
   // (stretched) lengths: do only the mass-dependent part here, and keep it off.
@@ -369,6 +462,12 @@ Result<RopeHandle> PhysicsWorld::attachString(KiteHandle kiteHandle, const Vec3&
   Rope* rope = m_impl->makeRope(nodes, std::vector<double>(static_cast<std::size_t>(segments), restM),
                                 std::max(capacity, segments + 1));
   rope->isString = true;
+  rope->handEnd = true;
+  rope->kiteEnd = true;
+  rope->abrasiveness = def.abrasiveness;
+  rope->cutStrengthNm = def.cutStrengthNm;
+  rope->cuttable = true;
+  rope->wearNm.assign(static_cast<std::size_t>(segments), 0.0);
   rope->kite = kiteHandle.index;
   rope->massPerMeterKg = def.massPerMeterKg;
   rope->segmentLengthM = def.segmentLengthM;
@@ -585,12 +684,22 @@ void PhysicsWorld::Impl::updateReel(Kite& kite, double dtS) {
     rope.restLengthsM[0] = firstM;
     rope.restLengthsM.push_back(rope.segmentLengthM);
     std::rotate(rope.restLengthsM.begin() + 1, rope.restLengthsM.end() - 1, rope.restLengthsM.end());
+    // Both halves of the split segment are the same worn line.
+    if (!rope.wearNm.empty()) {
+      rope.wearNm.push_back(rope.wearNm[0]);
+      std::rotate(rope.wearNm.begin() + 1, rope.wearNm.end() - 1, rope.wearNm.end());
+    }
     topologyChanged = true;
   } else if (rope.restLengthsM[0] < minFirstM && rope.chain.size() > 3) {
     // Merge the hand segment into the next one and park the node between them.
     const int removed = rope.chain[1];
     rope.restLengthsM[1] += rope.restLengthsM[0];
     rope.restLengthsM.erase(rope.restLengthsM.begin());
+    // The merged segment is as worn as the more worn of the two.
+    if (rope.wearNm.size() > 1) {
+      rope.wearNm[1] = std::max(rope.wearNm[0], rope.wearNm[1]);
+      rope.wearNm.erase(rope.wearNm.begin());
+    }
     rope.chain.erase(rope.chain.begin() + 1);
     sb->setMass(removed, 0);
     btSoftBody::Node& parked = sb->m_nodes[removed];
@@ -656,7 +765,7 @@ void PhysicsWorld::Impl::groundRope(Rope& rope) {
   // for convex ones), so rope nodes meet the ground here: pushed up to the surface,
   // their inward velocity removed and their sliding slowed by Coulomb friction.
   const double maxX = terrain.originXM() + terrain.sizeXM(), maxZ = terrain.originZM() + terrain.sizeZM();
-  const std::size_t first = rope.isString ? 1 : 0;  // the hand end is driven, not grounded
+  const std::size_t first = (rope.isString && rope.handEnd) ? 1 : 0;  // the hand end is driven, not grounded
   for (std::size_t i = first; i < rope.chain.size(); ++i) {
     btSoftBody::Node& node = rope.body->m_nodes[rope.chain[i]];
     if (node.m_im <= 0 || static_cast<double>(node.m_x.y()) >= terrainMaxM) continue;
@@ -698,11 +807,8 @@ void PhysicsWorld::Impl::limitExtension(Rope& rope, double dtS) {
     if (maxStrainBefore <= rope.maxStrain || n < 2) {
       strain.beforeLimitThisStep = std::max(strain.beforeLimitThisStep, maxStrainBefore);
       strain.thisStep = std::max(strain.thisStep, maxStrainBefore);
-      if (rope.isString) {
-        kite.reading.handLimitForceWorldN = Vec3::Zero();
-        kite.reading.kiteLimitForceWorldN = Vec3::Zero();
-        filterTotals(kite, dtS);
-      }
+      if (rope.isString && rope.handEnd) kite.reading.handLimitForceWorldN = Vec3::Zero();
+      if (rope.isString && rope.kiteEnd) kite.reading.kiteLimitForceWorldN = Vec3::Zero();
       return;
     }
   }
@@ -718,10 +824,11 @@ void PhysicsWorld::Impl::limitExtension(Rope& rope, double dtS) {
   // The ends: the hand is driven (fixed for the projection); a tail's top hangs on the
   // kite (≥ 40 × heavier than a tail); the string's kite end moves with the kite's
   // effective inverse mass at the bridle along the line, 1/m + (r×n)·I⁻¹·(r×n).
-  rope.inverseMasses[0] = 0.0;
+  // A cut string's kite piece has a free front end (the cut), its hand piece a free back end.
+  if (!rope.isString || rope.handEnd) rope.inverseMasses[0] = 0.0;
   Vec3 leverWorldM = Vec3::Zero();
   Mat3 inverseInertiaWorld = Mat3::Zero();
-  if (rope.isString) {
+  if (rope.isString && rope.kiteEnd) {
     if (kite.held) {
       rope.inverseMasses[n - 1] = 0.0;
     } else {
@@ -743,12 +850,14 @@ void PhysicsWorld::Impl::limitExtension(Rope& rope, double dtS) {
   if (rope.isString) {
     // Impulse into the chain at an end = the line's pull on what holds that end.
     const double perDt2 = 1.0 / (dtS * dtS);
-    kite.reading.handLimitForceWorldN = stats.startImpulseKgM * perDt2;
-    kite.reading.kiteLimitForceWorldN = stats.endImpulseKgM * perDt2;
-    // A movable kite end: its whole move (the finishing pass included) is the impulse Δx/w.
-    if (rope.inverseMasses[n - 1] > 0.0)
-      kite.reading.kiteLimitForceWorldN = (rope.positions[n - 1] - rope.before[n - 1]) / rope.inverseMasses[n - 1] * perDt2;
-    filterTotals(kite, dtS);
+    if (rope.handEnd) kite.reading.handLimitForceWorldN = stats.startImpulseKgM * perDt2;
+    if (rope.kiteEnd) {
+      kite.reading.kiteLimitForceWorldN = stats.endImpulseKgM * perDt2;
+      // A movable kite end: its whole move (the finishing pass included) is the impulse Δx/w.
+      if (rope.inverseMasses[n - 1] > 0.0)
+        kite.reading.kiteLimitForceWorldN =
+            (rope.positions[n - 1] - rope.before[n - 1]) / rope.inverseMasses[n - 1] * perDt2;
+    }
   }
   if (stats.iterations > 0) ++strain.projections;
   if (stats.usedFollowTheLeader) ++strain.followTheLeaderPasses;
@@ -764,7 +873,7 @@ void PhysicsWorld::Impl::limitExtension(Rope& rope, double dtS) {
   }
   // The kite end's move is the bridle's: turn it into the position impulse J = Δx/w and
   // move and spin the kite by J/m and I⁻¹(r×J), with the matching velocity change.
-  if (rope.isString && !kite.held) {
+  if (rope.isString && rope.kiteEnd && !kite.held) {
     const Vec3 delta = rope.positions[n - 1] - rope.before[n - 1];
     if (!delta.isZero(0.0) && rope.inverseMasses[n - 1] > 0.0) {
       const Vec3 impulse = delta / rope.inverseMasses[n - 1];
@@ -889,6 +998,13 @@ StepStatus PhysicsWorld::step(double dtS) {
     k->kiteFeedback = btJointFeedback();
     k->handFeedback = btJointFeedback();
   }
+  // The kites' frames before the step: a string that passes through a sail within one
+  // step is caught by comparing sides then and now.
+  if (w.kites.size() > 1 && w.def.stringContact)
+    for (auto& k : w.kites) {
+      k->startOriginWorldM = toVec(k->body->getWorldTransform().getOrigin());
+      k->startRotation = w.kiteRotation(*k);
+    }
   // One Bullet step per call: soft-body forces are cleared in every internal substep, so
   // substeps would drop the rope drag after the first (STACK.md).
   {
@@ -905,8 +1021,16 @@ StepStatus PhysicsWorld::step(double dtS) {
       w.groundRope(*r);
       w.limitExtension(*r, dtS);
     }
+    for (auto& k : w.kites)
+      if (k->stringRope >= 0) w.filterTotals(*k, dtS);
     w.strain.beforeLimitRun = std::max(w.strain.beforeLimitRun, w.strain.beforeLimitThisStep);
     w.strain.run = std::max(w.strain.run, w.strain.thisStep);
+  }
+  // Contact last, after the extension limit: the limit's shortening pass would otherwise
+  // pull a string bent over another straight back through it.
+  {
+    TAKO_PROFILE_SCOPE("physics.contact");
+    w.resolveContacts(dtS);
   }
   w.detectGround(dtS);
   ++w.steps;
@@ -960,7 +1084,486 @@ void PhysicsWorld::hashInto(StateHash& hash) const {
       hash.add(toVec(r->body->m_nodes[idx].m_v));
     }
     for (double l : r->restLengthsM) hash.add(l);
+    for (double wear : r->wearNm) hash.add(wear);
   }
+  hash.add(static_cast<std::uint64_t>(m_impl->cuts.size()));
+}
+
+Mat3 PhysicsWorld::Impl::kiteRotation(const Kite& kite) const {
+  // Bullet's body frame is the principal one; the kite's axes are principalToBody from it.
+  return toMat(kite.body->getWorldTransform().getBasis()) * kite.principalToBody.transpose();
+}
+
+double PhysicsWorld::Impl::nodeInverseMass(const Rope& rope, std::size_t chainIndex) const {
+  // The hand end is driven: contact cannot move it.
+  if (rope.handEnd && chainIndex == 0) return 0.0;
+  return static_cast<double>(rope.body->m_nodes[rope.chain[chainIndex]].m_im);
+}
+
+bool PhysicsWorld::Impl::contactThisStep() const { return def.stringContact && kites.size() > 1; }
+
+void PhysicsWorld::Impl::findContactPairs() {
+  const double radiusM = def.stringContactRadiusM;
+  // Broad phase: a box per string segment around its start position and where it is
+  // now (so that a crossing within the step is found), and one per kite around its sail
+  // then and now; all grown by a contact radius and a margin for what the rest of the
+  // step's solve may still move them (a few centimetres at most at 1 kHz).
+  boxes.clear();
+  boxRope.clear();
+  boxSegment.clear();
+  double largestM = 0.0;
+  const Vec3 grow = Vec3::Constant(radiusM + kContactPairMarginM);
+  for (std::size_t r = 0; r < ropes.size(); ++r) {
+    const Rope& rope = *ropes[r];
+    if (!rope.isString) continue;
+    for (std::size_t j = 0; j + 1 < rope.chain.size(); ++j) {
+      const btSoftBody::Node& a = rope.body->m_nodes[rope.chain[j]];
+      const btSoftBody::Node& b = rope.body->m_nodes[rope.chain[j + 1]];
+      BroadPhaseBox box;
+      box.minM = toVec(a.m_x).cwiseMin(toVec(b.m_x)).cwiseMin(toVec(a.m_q)).cwiseMin(toVec(b.m_q)) - grow;
+      box.maxM = toVec(a.m_x).cwiseMax(toVec(b.m_x)).cwiseMax(toVec(a.m_q)).cwiseMax(toVec(b.m_q)) + grow;
+      box.group = rope.kite;
+      largestM = std::max(largestM, (box.maxM - box.minM).maxCoeff());
+      boxes.push_back(box);
+      boxRope.push_back(static_cast<std::uint32_t>(r));
+      boxSegment.push_back(static_cast<std::uint32_t>(j));
+    }
+  }
+  for (std::size_t k = 0; k < kites.size(); ++k) {
+    const Kite& kite = *kites[k];
+    const Vec3 h = kite.def.collisionHalfExtentsM;
+    const Vec3 extentNow = kiteRotation(kite).cwiseAbs() * h;
+    const Vec3 extentStart = kite.startRotation.cwiseAbs() * h;
+    const Vec3 now = toVec(kite.body->getWorldTransform().getOrigin());
+    BroadPhaseBox box;
+    box.minM = (now - extentNow).cwiseMin(kite.startOriginWorldM - extentStart) - grow;
+    box.maxM = (now + extentNow).cwiseMax(kite.startOriginWorldM + extentStart) + grow;
+    box.group = static_cast<std::uint32_t>(k);
+    boxes.push_back(box);
+    boxRope.push_back(UINT32_MAX);
+    boxSegment.push_back(static_cast<std::uint32_t>(k));
+  }
+  // Cells about a segment's box: a segment enters ≤ 8 cells, a kite a few dozen.
+  grid.findPairs(boxes, std::max(largestM, 0.1), pairs);
+  pairLambda.assign(pairs.size(), 0.0);
+}
+
+void PhysicsWorld::Impl::contactRound() {
+  // Inside the rope solve: push crossed strings apart, nothing else (no friction, wear or
+  // velocities; the solve's own velocity update follows the moved positions).
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const auto [i, j] = pairs[p];
+    if (boxRope[i] == UINT32_MAX || boxRope[j] == UINT32_MAX) continue;
+    stringStringContact(boxRope[i], boxSegment[i], boxRope[j], boxSegment[j], 0.0, pairLambda[p]);
+  }
+}
+
+void PhysicsWorld::Impl::resolveContacts(double dtS) {
+  contacts.clear();
+  for (auto& r : ropes) r->contactForceWorldN = Vec3::Zero();
+  // Contact is between different kites: with one kite there is nothing to do.
+  if (!contactThisStep()) return;
+  if (!pairsFound) findContactPairs();
+  pairsFound = false;
+  pendingCuts.clear();
+  // The step's last pass, after the extension limit: push apart, friction, wear, forces,
+  // pair by pair in the sorted order (deterministic).
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const auto [i, j] = pairs[p];
+    const bool iKite = boxRope[i] == UINT32_MAX, jKite = boxRope[j] == UINT32_MAX;
+    if (iKite && jKite) continue;  // kite against kite is Bullet's
+    if (iKite) kiteStringContact(boxSegment[i], boxRope[j], boxSegment[j], dtS);
+    else if (jKite) kiteStringContact(boxSegment[j], boxRope[i], boxSegment[i], dtS);
+    else stringStringContact(boxRope[i], boxSegment[i], boxRope[j], boxSegment[j], dtS, pairLambda[p]);
+  }
+  // Cuts after the whole pass, so that no index above changes under it; one per rope.
+  for (std::size_t c = 0; c < pendingCuts.size(); ++c) {
+    bool first = true;
+    for (std::size_t e = 0; e < c; ++e) first = first && pendingCuts[e].rope != pendingCuts[c].rope;
+    if (first) cutRope(pendingCuts[c].rope, pendingCuts[c].segment, pendingCuts[c].at, pendingCuts[c].by);
+  }
+}
+
+void PhysicsWorld::Impl::stringStringContact(std::uint32_t ropeA, std::uint32_t segA, std::uint32_t ropeB,
+                                             std::uint32_t segB, double dtS, double& lambdaKgM) {
+  Rope& a = *ropes[ropeA];
+  Rope& b = *ropes[ropeB];
+  btSoftBody::Node* n[4] = {&a.body->m_nodes[a.chain[segA]], &a.body->m_nodes[a.chain[segA + 1]],
+                            &b.body->m_nodes[b.chain[segB]], &b.body->m_nodes[b.chain[segB + 1]]};
+  const SegmentClosestPoints now =
+      closestPointsSegmentSegment(toVec(n[0]->m_x), toVec(n[1]->m_x), toVec(n[2]->m_x), toVec(n[3]->m_x));
+  const double contactM = 2.0 * def.stringContactRadiusM;
+  // Which side of B's line A's line was on at the start of the step: the sign of their
+  // signed distance along the common normal uA × uB. If it flipped while the two were in
+  // touch at the start, the strings were pulled through each other within the step (a
+  // taut line over light nodes straightens by centimetres in one solve), and are pushed
+  // back to the side they came from, however far through they went.
+  // (Near-parallel strings have no such side: they take the closest points' direction.)
+  const SegmentClosestPoints start =
+      closestPointsSegmentSegment(toVec(n[0]->m_q), toVec(n[1]->m_q), toVec(n[2]->m_q), toVec(n[3]->m_q));
+  if (now.distanceM >= contactM && start.distanceM >= 1.5 * contactM) return;
+  const Vec3 separation = now.pointOnFirstM - now.pointOnSecondM;
+  const Vec3 uA = toVec(n[1]->m_x - n[0]->m_x), uB = toVec(n[3]->m_x - n[2]->m_x);
+  const Vec3 uA0 = toVec(n[1]->m_q - n[0]->m_q), uB0 = toVec(n[3]->m_q - n[2]->m_q);
+  const Vec3 across = uA.cross(uB), across0 = uA0.cross(uB0);
+  constexpr double kMinSine = 0.05;  // below ~3° the strings count as parallel
+  Vec3 normal = worldUp();
+  double gapM = std::numeric_limits<double>::infinity();
+  bool crossed = false;
+  if (across.norm() > kMinSine * uA.norm() * uB.norm() && across0.norm() > kMinSine * uA0.norm() * uB0.norm()) {
+    const Vec3 m = across.normalized();
+    const Vec3 m0 = across0.dot(across) >= 0.0 ? Vec3(across0.normalized()) : Vec3(-across0.normalized());
+    const double sideNow = toVec(n[0]->m_x - n[2]->m_x).dot(m);
+    const double sideStart = toVec(n[0]->m_q - n[2]->m_q).dot(m0);
+    if (sideNow * sideStart < 0.0) {
+      if (start.distanceM < 1.5 * contactM) {
+        crossed = true;
+        normal = sideStart > 0.0 ? m : Vec3(-m);
+        gapM = separation.dot(normal);
+      }
+    }
+    if (!crossed && !(now.distanceM > 1e-9)) {
+      normal = sideStart >= 0.0 ? m : Vec3(-m);
+      gapM = 0.0;
+    }
+  }
+  if (!crossed && now.distanceM > 1e-9) {
+    normal = separation / now.distanceM;
+    gapM = now.distanceM;
+  } else if (!crossed && !std::isfinite(gapM)) {
+    gapM = 0.0;
+  }
+  // A polyline kinks at its nodes where a real line bends smoothly, and the straight
+  // segments' normal would make a line bent over another near a node push sideways (a
+  // kinked line pressed at a segment's middle is held only if its two sides pull
+  // differently). The normal used is that of the smooth curves through the nodes at the
+  // contact: tangents interpolated between the nodes' central-difference tangents.
+  const auto smoothTangent = [&](const Rope& rope, std::uint32_t seg, double at) -> Vec3 {
+    const auto x = [&](std::size_t i) { return toVec(rope.body->m_nodes[rope.chain[i]].m_x); };
+    const Vec3 segment = x(seg + 1) - x(seg);
+    const Vec3 t0 = seg > 0 ? Vec3(x(seg + 1) - x(seg - 1)) : segment;
+    const Vec3 t1 = seg + 2 < rope.chain.size() ? Vec3(x(seg + 2) - x(seg)) : segment;
+    return (1.0 - at) * t0.normalized() + at * t1.normalized();
+  };
+  {
+    const Vec3 smooth = smoothTangent(a, segA, now.s).cross(smoothTangent(b, segB, now.t));
+    if (smooth.norm() > kMinSine) {
+      const Vec3 candidate = smooth.dot(normal) >= 0.0 ? Vec3(smooth.normalized()) : Vec3(-smooth.normalized());
+      normal = candidate;
+      gapM = crossed || !(now.distanceM > 1e-9) ? std::min(gapM, separation.dot(normal)) : separation.dot(normal);
+    }
+  }
+  if (gapM >= contactM) return;
+  const double depthM = contactM - gapM;
+  // Position-based response (as the extension limit): the closest points are pushed
+  // apart along the normal by the depth, each node by its share (barycentric weight ×
+  // inverse mass), with equal and opposite impulses λ on the two strings.
+  const double s = now.s, t = now.t;
+  const double weight[4] = {1.0 - s, s, 1.0 - t, t};
+  const double inverseMass[4] = {nodeInverseMass(a, segA), nodeInverseMass(a, segA + 1), nodeInverseMass(b, segB),
+                                 nodeInverseMass(b, segB + 1)};
+  double w = 0.0;
+  for (int k = 0; k < 4; ++k) w += weight[k] * weight[k] * inverseMass[k];
+  if (!(w > 0.0)) return;
+  const double roundLambda = depthM / w;  // kg m
+  const double sign[4] = {1.0, 1.0, -1.0, -1.0};
+  const bool finalPass = dtS > 0.0;
+  // After the solve, a move also changes the velocity by Δx/dt (as the extension limit's).
+  const btScalar invDt = finalPass ? static_cast<btScalar>(1.0 / dtS) : 0;
+  auto move = [&](const Vec3& impulseOnA) {
+    for (int k = 0; k < 4; ++k) {
+      const Vec3 dx = sign[k] * weight[k] * inverseMass[k] * impulseOnA;
+      n[k]->m_x += toBt(dx);
+      if (finalPass) n[k]->m_v += toBt(dx) * invDt;
+    }
+  };
+  move(roundLambda * normal);
+  lambdaKgM += roundLambda;
+  if (!finalPass) return;
+  // The step's whole normal impulse: the solve's rounds and this pass.
+  const double lambda = lambdaKgM;
+  // The sliding that wears the lines and that friction resists: how far the contact
+  // moved along each string's material in this step, Δt·u_B − Δs·u_A (the relative
+  // motion of the two materials at the contact), from the closest points' parameters at
+  // the start of the step and after the push. Unlike the contact points' displacement it
+  // does not see the push through and back across the normal that a taut line's solve
+  // and the contact repeat every step.
+  const SegmentClosestPoints after =
+      closestPointsSegmentSegment(toVec(n[0]->m_x), toVec(n[1]->m_x), toVec(n[2]->m_x), toVec(n[3]->m_x));
+  const Vec3 materialSlip = (after.t - start.t) * uB - (after.s - start.s) * uA;
+  const Vec3 tangentSlip = materialSlip - materialSlip.dot(normal) * normal;
+  const double slipM = tangentSlip.norm();
+  // Coulomb friction as a position impulse against that slip (Müller et al. 2020,
+  // "Detailed rigid body simulation with extended position based dynamics"): the slip is
+  // stopped outright if that takes an impulse within μ·λ, otherwise reduced by μ·λ.
+  double frictionImpulse = 0.0;
+  Vec3 slipDirection = Vec3::Zero();
+  if (slipM > 0.0) {
+    slipDirection = tangentSlip / slipM;
+    frictionImpulse = std::min(slipM / w, def.stringFriction * lambda);
+    // The slip is A's material moving relative to B's (v_A − v_B = ṫ·u_B − ṡ·u_A):
+    // friction pushes A back against it, and B the other way.
+    move(-frictionImpulse * slipDirection);
+  }
+  // The sliding speed for wear: how fast each string's material passes the contact,
+  // from the contact's distance along each line (from its kite end, so that reeling at
+  // the hand does not count) step to step, through two one-pole low-passes of time
+  // constant kContactSlideFilterS: v_A − v_B = ȧ_A·û_A − ȧ_B·û_B, across the normal.
+  const double slidingMps = slideSpeed(ropeA, segA, s, uA, ropeB, segB, t, uB, normal, dtS);
+  // Forces from the impulses over the step: F = λ / dt².
+  const double perDt2 = 1.0 / (dtS * dtS);
+  const double normalForceN = lambda * perDt2;
+  const Vec3 forceOnA = (lambda * normal - frictionImpulse * slipDirection) * perDt2;
+  a.contactForceWorldN += forceOnA;
+  b.contactForceWorldN -= forceOnA;
+  StringContact c;
+  c.kiteA = KiteHandle{a.kite};
+  c.kiteB = KiteHandle{b.kite};
+  c.pointWorldM = 0.5 * (now.pointOnFirstM + now.pointOnSecondM);
+  c.normalWorld = normal;
+  c.normalForceN = normalForceN;
+  c.slidingSpeedMps = slidingMps;
+  contacts.push_back(c);
+  // Wear: each line is abraded by the other's abrasiveness × normal force × sliding
+  // speed, on the segment that carries the contact.
+  const auto wear = [&](Rope& rope, std::uint32_t ropeIndex, std::uint32_t segment, double at, const Rope& other) {
+    if (segment >= rope.wearNm.size()) return;
+    rope.wearNm[segment] += wearRateNmPerS(other.abrasiveness, normalForceN, slidingMps) * dtS;
+    if (rope.cuttable && rope.wearNm[segment] >= rope.cutStrengthNm)
+      pendingCuts.push_back({ropeIndex, segment, at, KiteHandle{other.kite}});
+  };
+  wear(a, ropeA, segA, s, b);
+  wear(b, ropeB, segB, t, a);
+}
+
+double PhysicsWorld::Impl::slideSpeed(std::uint32_t ropeA, std::uint32_t segA, double s, const Vec3& uA,
+                                      std::uint32_t ropeB, std::uint32_t segB, double t, const Vec3& uB,
+                                      const Vec3& normal, double dtS) {
+  const auto arcFromKite = [&](std::uint32_t rope, std::uint32_t seg, double at) {
+    const std::vector<double>& rest = ropes[rope]->restLengthsM;
+    double arc = (1.0 - at) * rest[seg];
+    for (std::size_t k = seg + 1; k < rest.size(); ++k) arc += rest[k];
+    return arc;
+  };
+  const double arcA = arcFromKite(ropeA, segA, s), arcB = arcFromKite(ropeB, segB, t);
+  // The pair's track (few: one per pair of crossed strings), dropped when stale.
+  SlideTrack* track = nullptr;
+  for (SlideTrack& k : slideTracks)
+    if (k.ropeA == ropeA && k.ropeB == ropeB) track = &k;
+  if (track == nullptr || track->step + 1 < steps) {
+    if (track == nullptr) track = &slideTracks.emplace_back();
+    *track = SlideTrack{ropeA, ropeB, arcA, arcB, 0.0, 0.0, 0.0, 0.0, steps};
+  } else if (track->step + 1 == steps) {
+    // Once a step (a second contact of the same pair in this step reads the same rates).
+    const double alpha = 1.0 - std::exp(-dtS / kContactSlideFilterS);
+    track->rateA1 += alpha * ((arcA - track->arcA) / dtS - track->rateA1);
+    track->rateB1 += alpha * ((arcB - track->arcB) / dtS - track->rateB1);
+    track->rateA += alpha * (track->rateA1 - track->rateA);
+    track->rateB += alpha * (track->rateB1 - track->rateB);
+    track->arcA = arcA;
+    track->arcB = arcB;
+    track->step = steps;
+  }
+  // Arcs grow toward the hand, against u (which points toward the kite).
+  const Vec3 relative = -track->rateA * uA.normalized() + track->rateB * uB.normalized();
+  return (relative - relative.dot(normal) * normal).norm();
+}
+
+void PhysicsWorld::Impl::kiteStringContact(std::uint32_t kiteIndex, std::uint32_t ropeIndex, std::uint32_t segment,
+                                           double dtS) {
+  Kite& kite = *kites[kiteIndex];
+  Rope& rope = *ropes[ropeIndex];
+  btSoftBody::Node* n[2] = {&rope.body->m_nodes[rope.chain[segment]], &rope.body->m_nodes[rope.chain[segment + 1]]};
+  // The sail is the collision box's mid-plane, a rectangle in the kite's x–y plane; the
+  // string touches it within the box's half thickness plus its contact radius.
+  const Vec3 h = kite.def.collisionHalfExtentsM;
+  const Vec3 origin = toVec(kite.body->getWorldTransform().getOrigin());
+  const Mat3 rotation = kiteRotation(kite);
+  const auto local = [&](const btVector3& x, const Vec3& o, const Mat3& r) { return Vec3(r.transpose() * (toVec(x) - o)); };
+  const SegmentClosestPoints now =
+      closestPointsSegmentRectangle(local(n[0]->m_x, origin, rotation), local(n[1]->m_x, origin, rotation), h.x(), h.y());
+  const SegmentClosestPoints start = closestPointsSegmentRectangle(
+      local(n[0]->m_q, kite.startOriginWorldM, kite.startRotation), local(n[1]->m_q, kite.startOriginWorldM, kite.startRotation),
+      h.x(), h.y());
+  const double contactM = h.z() + def.stringContactRadiusM;
+  const Vec3 startSeparation = start.pointOnFirstM - start.pointOnSecondM;
+  const Vec3 separation = now.pointOnFirstM - now.pointOnSecondM;
+  Vec3 normalLocal;
+  double gapM;
+  if (start.distanceM > 1e-9 && separation.dot(startSeparation) < 0.0) {
+    normalLocal = startSeparation / start.distanceM;
+    gapM = separation.dot(normalLocal);
+  } else if (now.distanceM > 1e-9) {
+    normalLocal = separation / now.distanceM;
+    gapM = now.distanceM;
+  } else {
+    normalLocal = startSeparation.z() < 0.0 ? Vec3(-Vec3::UnitZ()) : Vec3(Vec3::UnitZ());
+    gapM = 0.0;
+  }
+  if (gapM >= contactM) return;
+  const double depthM = contactM - gapM;
+  const Vec3 normal = rotation * normalLocal;  // from the kite toward the string (world)
+  const Vec3 pointWorld = origin + rotation * now.pointOnSecondM;
+  // The kite's inverse mass at the contact point along the normal, 1/m + (r×n)·I⁻¹·(r×n).
+  const Vec3 lever = pointWorld - toVec(kite.body->getCenterOfMassPosition());
+  const Mat3 inverseInertia = toMat(kite.body->getInvInertiaTensorWorld());
+  const Vec3 rn = lever.cross(normal);
+  const double kiteW = kite.held ? 0.0 : 1.0 / kite.def.massKg + rn.dot(inverseInertia * rn);
+  const double s = now.s;
+  const double weight[2] = {1.0 - s, s};
+  const double inverseMass[2] = {nodeInverseMass(rope, segment), nodeInverseMass(rope, segment + 1)};
+  const double w = weight[0] * weight[0] * inverseMass[0] + weight[1] * weight[1] * inverseMass[1] + kiteW;
+  if (!(w > 0.0)) return;
+  // The string's nodes are pushed out of the sail; the kite takes the opposite impulse
+  // as a velocity change at the contact point (its position follows next step).
+  const double lambda = depthM / w;
+  const btScalar invDt = static_cast<btScalar>(1.0 / dtS);
+  for (int k = 0; k < 2; ++k) {
+    const Vec3 dx = weight[k] * inverseMass[k] * lambda * normal;
+    n[k]->m_x += toBt(dx);
+    n[k]->m_v += toBt(dx) * invDt;
+  }
+  if (!kite.held) kite.body->applyImpulse(toBt(-lambda / dtS * normal), toBt(lever));
+  const double perDt2 = 1.0 / (dtS * dtS);
+  rope.contactForceWorldN += lambda * perDt2 * normal;
+  StringContact c;
+  c.kiteA = KiteHandle{rope.kite};
+  c.kiteB = KiteHandle{kiteIndex};
+  c.withKiteBody = true;
+  c.pointWorldM = pointWorld;
+  c.normalWorld = normal;
+  c.normalForceN = lambda * perDt2;
+  contacts.push_back(c);
+}
+
+void PhysicsWorld::Impl::cutRope(std::uint32_t ropeIndex, std::uint32_t segment, double at, KiteHandle by) {
+  Rope& rope = *ropes[ropeIndex];
+  if (!rope.cuttable || !rope.handEnd || !rope.kiteEnd || segment + 1 >= rope.chain.size()) return;
+  Kite& kite = *kites[rope.kite];
+  // Part the segment where it was sawn, but not within a tenth of its ends: a sliver of a
+  // link would be far stiffer than its neighbours.
+  const double s = std::clamp(at, 0.1, 0.9);
+  btSoftBody* sb = rope.body;
+  const int node0 = rope.chain[segment], node1 = rope.chain[segment + 1];
+  const int added = sb->m_nodes.size();
+  // Bullet's cut: two new nodes at the cut point, the link split into two that end there
+  // (the first from node0, the second to node1). Its new nodes weigh 1 kg each (STACK.md):
+  // their masses are set below, and the links are rebuilt from the two chains.
+  if (!sb->cutLink(node0, node1, static_cast<btScalar>(s))) return;
+  const int handSide = added, kiteSide = added + 1;
+  const double restM = rope.restLengthsM[segment];
+  auto piece = std::make_unique<Rope>();
+  Rope& free = *piece;
+  free.body = sb;
+  free.ownsBody = false;
+  free.isString = true;
+  free.kite = rope.kite;
+  free.handEnd = false;
+  free.kiteEnd = true;
+  free.drag = rope.drag;
+  free.massPerMeterKg = rope.massPerMeterKg;
+  free.segmentLengthM = rope.segmentLengthM;
+  free.maxStrain = rope.maxStrain;
+  free.maxLengthM = rope.maxLengthM;
+  free.abrasiveness = rope.abrasiveness;
+  free.cutStrengthNm = rope.cutStrengthNm;
+  free.cuttable = false;
+  free.chain.push_back(kiteSide);
+  free.chain.insert(free.chain.end(), rope.chain.begin() + segment + 1, rope.chain.end());
+  free.restLengthsM.push_back((1.0 - s) * restM);
+  free.restLengthsM.insert(free.restLengthsM.end(), rope.restLengthsM.begin() + segment + 1, rope.restLengthsM.end());
+  free.wearNm.push_back(0.0);
+  free.wearNm.insert(free.wearNm.end(), rope.wearNm.begin() + segment + 1, rope.wearNm.end());
+  // The flyer's piece: from the hand to the cut.
+  rope.chain.resize(segment + 1);
+  rope.chain.push_back(handSide);
+  rope.restLengthsM.resize(segment);
+  rope.restLengthsM.push_back(s * restM);
+  rope.wearNm.resize(segment);
+  rope.wearNm.push_back(0.0);
+  rope.kiteEnd = false;
+  rope.cuttable = false;
+  const int freeIndex = static_cast<int>(ropes.size());
+  rope.sibling = freeIndex;
+  free.sibling = static_cast<int>(ropeIndex);
+  ropes.push_back(std::move(piece));
+  for (std::size_t i = 0; i < rope.chain.size(); ++i) setNodeMasses(rope, i);
+  for (std::size_t i = 0; i < free.chain.size(); ++i) setNodeMasses(free, i);
+  relink(rope);
+  kite.freeRope = freeIndex;
+  kite.reading.lengthM = 0.0;
+  for (double l : rope.restLengthsM) kite.reading.lengthM += l;
+  kite.reading.segments = static_cast<int>(rope.restLengthsM.size());
+  const Vec3 point = toVec(sb->m_nodes[handSide].m_x);
+  kite.wear.cut = true;
+  kite.wear.cutStep = steps + 1;
+  kite.wear.cutBy = by;
+  kite.wear.cutPointWorldM = point;
+  cuts.push_back(CutEvent{KiteHandle{rope.kite}, by, steps + 1, point});
+}
+
+std::span<const StringContact> PhysicsWorld::contacts() const { return m_impl->contacts; }
+
+LineWear PhysicsWorld::lineWear(KiteHandle kite) const {
+  const Kite* k = m_impl->kite(kite);
+  if (!k || k->stringRope < 0) return {};
+  LineWear out = k->wear;
+  out.maxWearFraction = 0.0;
+  out.mostWornSegment = -1;
+  for (int r : {k->stringRope, k->freeRope}) {
+    if (r < 0) continue;
+    const Rope& rope = *m_impl->ropes[static_cast<std::size_t>(r)];
+    for (std::size_t j = 0; j < rope.wearNm.size(); ++j) {
+      const double f = std::min(1.0, rope.wearNm[j] / rope.cutStrengthNm);
+      if (f > out.maxWearFraction) {
+        out.maxWearFraction = f;
+        out.mostWornSegment = r == k->stringRope ? static_cast<int>(j) : -1;
+      }
+    }
+  }
+  if (out.cut) out.maxWearFraction = 1.0;
+  return out;
+}
+
+void PhysicsWorld::lineWearFractions(KiteHandle kite, std::span<double> out) const {
+  const Kite* k = m_impl->kite(kite);
+  if (!k || k->stringRope < 0) return;
+  const Rope& rope = *m_impl->ropes[static_cast<std::size_t>(k->stringRope)];
+  assert(out.size() == rope.wearNm.size());
+  for (std::size_t j = 0; j < rope.wearNm.size() && j < out.size(); ++j)
+    out[j] = std::min(1.0, rope.wearNm[j] / rope.cutStrengthNm);
+}
+
+RopeHandle PhysicsWorld::freeLineOf(KiteHandle kite) const {
+  const Kite* k = m_impl->kite(kite);
+  return (k && k->freeRope >= 0) ? RopeHandle{static_cast<std::uint32_t>(k->freeRope)} : RopeHandle{};
+}
+
+std::span<const CutEvent> PhysicsWorld::cuts() const { return m_impl->cuts; }
+
+Vec3 PhysicsWorld::ropeContactForce(RopeHandle rope) const {
+  const Rope* r = m_impl->rope(rope);
+  return r ? r->contactForceWorldN : Vec3::Zero();
+}
+
+Status PhysicsWorld::cutString(KiteHandle kite, double fractionFromHand) {
+  Kite* k = m_impl->kite(kite);
+  if (!k || k->stringRope < 0) return makeError("", "cutString", "no such kite, or it has no string");
+  if (!(fractionFromHand >= 0.0 && fractionFromHand <= 1.0))
+    return makeError("", "cutString", "expected a fraction of the line from 0 to 1");
+  if (k->wear.cut) return Status::success();
+  Rope& rope = *m_impl->ropes[static_cast<std::size_t>(k->stringRope)];
+  double totalM = 0.0;
+  for (double l : rope.restLengthsM) totalM += l;
+  double remainingM = fractionFromHand * totalM;
+  std::size_t segment = 0;
+  while (segment + 1 < rope.restLengthsM.size() && remainingM > rope.restLengthsM[segment]) {
+    remainingM -= rope.restLengthsM[segment];
+    ++segment;
+  }
+  m_impl->cutRope(static_cast<std::uint32_t>(k->stringRope), static_cast<std::uint32_t>(segment),
+                  remainingM / rope.restLengthsM[segment], KiteHandle{});
+  return Status::success();
 }
 
 }  // namespace tako::physics

@@ -56,47 +56,82 @@ void RopeSoftBodySolver::predictMotion(btScalar solverdt) {
   }
 }
 
-void RopeSoftBodySolver::solveConstraints(btScalar /*solverdt: Bullet's body solve uses m_sst*/) {
-  for (int b = 0; b < m_softBodySet.size(); ++b) {
-    btSoftBody& sb = *m_softBodySet[b];
-    if (!sb.isActive()) continue;
-    const btSoftBody::SolverState& s = sb.m_sst;
-    // Links: the gradient and its weight at the start positions (btSoftBody::solveConstraints).
-    for (int i = 0, n = sb.m_links.size(); i < n; ++i) {
-      btSoftBody::Link& l = sb.m_links[i];
-      l.m_c3 = l.m_n[1]->m_q - l.m_n[0]->m_q;
-      l.m_c2 = 1 / (l.m_c3.length2() * l.m_c0);
-    }
-    // Anchors: the impulse matrix of node and body at the anchor point.
-    for (int i = 0, n = sb.m_anchors.size(); i < n; ++i) {
-      btSoftBody::Anchor& a = sb.m_anchors[i];
-      const btVector3 ra = a.m_body->getWorldTransform().getBasis() * a.m_local;
-      a.m_c0 = ImpulseMatrix(s.sdt, a.m_node->m_im, a.m_body->getInvMass(), a.m_body->getInvInertiaTensorWorld(), ra);
-      a.m_c1 = ra;
-      a.m_c2 = s.sdt * a.m_node->m_im;
-      a.m_body->activate();
-    }
-    // Positions: Bullet's solvers in the body's sequence, piterations times; for a chain,
-    // the same operations as a wavefront (RopeSoftBodySolver.h).
-    if (fillChain(sb)) {
-      solvePositionsWavefront(sb);
-      ++m_wavefrontSolves;
-    } else {
-      for (int iteration = 0; iteration < sb.m_cfg.piterations; ++iteration) {
-        const btScalar ti = static_cast<btScalar>(iteration) / static_cast<btScalar>(sb.m_cfg.piterations);
-        for (int k = 0; k < sb.m_cfg.m_psequence.size(); ++k) btSoftBody::getSolver(sb.m_cfg.m_psequence[k])(&sb, 1, ti);
-      }
-    }
-    // Velocities from the position change, damped by kDP; forces cleared.
-    if (sb.m_cfg.piterations > 0) {
-      const btScalar vc = s.isdt * (1 - sb.m_cfg.kDP);
-      for (int i = 0, n = sb.m_nodes.size(); i < n; ++i) {
-        btSoftBody::Node& node = sb.m_nodes[i];
-        node.m_v = (node.m_x - node.m_q) * vc;
-        node.m_f = btVector3(0, 0, 0);
-      }
+void RopeSoftBodySolver::prepareConstraints(btSoftBody& sb) {
+  const btSoftBody::SolverState& s = sb.m_sst;
+  // Links: the gradient and its weight at the start positions (btSoftBody::solveConstraints).
+  for (int i = 0, n = sb.m_links.size(); i < n; ++i) {
+    btSoftBody::Link& l = sb.m_links[i];
+    l.m_c3 = l.m_n[1]->m_q - l.m_n[0]->m_q;
+    l.m_c2 = 1 / (l.m_c3.length2() * l.m_c0);
+  }
+  // Anchors: the impulse matrix of node and body at the anchor point.
+  for (int i = 0, n = sb.m_anchors.size(); i < n; ++i) {
+    btSoftBody::Anchor& a = sb.m_anchors[i];
+    const btVector3 ra = a.m_body->getWorldTransform().getBasis() * a.m_local;
+    a.m_c0 = ImpulseMatrix(s.sdt, a.m_node->m_im, a.m_body->getInvMass(), a.m_body->getInvInertiaTensorWorld(), ra);
+    a.m_c1 = ra;
+    a.m_c2 = s.sdt * a.m_node->m_im;
+    a.m_body->activate();
+  }
+}
+
+void RopeSoftBodySolver::solvePositions(btSoftBody& sb, int firstIteration, int iterations) {
+  // Positions: Bullet's solvers in the body's sequence, piterations times; for a chain,
+  // the same operations as a wavefront (RopeSoftBodySolver.h). Iterations in rounds are
+  // the same operations as all at once (each iteration reads only the last one's result).
+  if (iterations <= 0) return;
+  if (fillChain(sb)) {
+    solvePositionsWavefront(sb, iterations);
+    ++m_wavefrontSolves;
+  } else {
+    for (int iteration = firstIteration; iteration < firstIteration + iterations; ++iteration) {
+      const btScalar ti = static_cast<btScalar>(iteration) / static_cast<btScalar>(sb.m_cfg.piterations);
+      for (int k = 0; k < sb.m_cfg.m_psequence.size(); ++k) btSoftBody::getSolver(sb.m_cfg.m_psequence[k])(&sb, 1, ti);
     }
   }
+}
+
+void RopeSoftBodySolver::updateVelocities(btSoftBody& sb) {
+  // Velocities from the position change, damped by kDP; forces cleared.
+  if (sb.m_cfg.piterations > 0) {
+    const btScalar vc = sb.m_sst.isdt * (1 - sb.m_cfg.kDP);
+    for (int i = 0, n = sb.m_nodes.size(); i < n; ++i) {
+      btSoftBody::Node& node = sb.m_nodes[i];
+      node.m_v = (node.m_x - node.m_q) * vc;
+      node.m_f = btVector3(0, 0, 0);
+    }
+  }
+}
+
+void RopeSoftBodySolver::solveConstraints(btScalar /*solverdt: Bullet's body solve uses m_sst*/) {
+  if (m_hook == nullptr || !m_hook->active()) {
+    // Body after body, as btSoftBody::solveConstraints does.
+    for (int b = 0; b < m_softBodySet.size(); ++b) {
+      btSoftBody& sb = *m_softBodySet[b];
+      if (!sb.isActive()) continue;
+      prepareConstraints(sb);
+      solvePositions(sb, 0, sb.m_cfg.piterations);
+      updateVelocities(sb);
+    }
+    return;
+  }
+  // With contact: every body's iterations in rounds, the hook between them.
+  for (int b = 0; b < m_softBodySet.size(); ++b)
+    if (m_softBodySet[b]->isActive()) prepareConstraints(*m_softBodySet[b]);
+  for (int round = 0; round < kHookRounds; ++round) {
+    for (int b = 0; b < m_softBodySet.size(); ++b) {
+      btSoftBody& sb = *m_softBodySet[b];
+      if (!sb.isActive()) continue;
+      const int total = sb.m_cfg.piterations;
+      const int first = total * round / kHookRounds, last = total * (round + 1) / kHookRounds;
+      solvePositions(sb, first, last - first);
+    }
+    // Not after the last round: the links have the last word, so that the contact's
+    // pushes do not leave the lines stretched for the velocity update.
+    if (round + 1 < kHookRounds) m_hook->afterRound(round, kHookRounds);
+  }
+  for (int b = 0; b < m_softBodySet.size(); ++b)
+    if (m_softBodySet[b]->isActive()) updateVelocities(*m_softBodySet[b]);
 }
 
 bool RopeSoftBodySolver::fillChain(btSoftBody& sb) {
@@ -151,9 +186,8 @@ bool RopeSoftBodySolver::fillChain(btSoftBody& sb) {
   return true;
 }
 
-void RopeSoftBodySolver::solvePositionsWavefront(btSoftBody& sb) {
+void RopeSoftBodySolver::solvePositionsWavefront(btSoftBody& sb, int iterations) {
   const int links = sb.m_links.size();
-  const int iterations = sb.m_cfg.piterations;
   const int anchors = static_cast<int>(m_anchorSlot.size());
   // Bullet's anchor and link solves with kst = 1 (btSoftBody::PSolve_Anchors, PSolve_Links).
   const btScalar kAHR = sb.m_cfg.kAHR * 1;

@@ -28,8 +28,26 @@
 
 namespace tako::physics {
 
+/// Called between rounds of the position iterations (string–string contact is solved
+/// there, inside the same Gauss–Seidel loop as the links, so that a taut line cannot be
+/// straightened through another by the links' solve before the contact sees it).
+class PositionRoundHook {
+ public:
+  virtual ~PositionRoundHook() = default;
+  /// Whether the hook has work this step (if not, the bodies are solved as without one).
+  virtual bool active() const = 0;
+  /// After round `round` of `rounds` of every body's position iterations (all but the last).
+  virtual void afterRound(int round, int rounds) = 0;
+};
+
 class RopeSoftBodySolver final : public btDefaultSoftBodySolver {
  public:
+  /// Rounds the position iterations are split into when a hook is active (each body's
+  /// piterations are divided as evenly as possible; at least one iteration a round).
+  static constexpr int kHookRounds = 3;
+  /// Sets (or clears, with nullptr) the hook; not owned.
+  void setPositionRoundHook(PositionRoundHook* hook) { m_hook = hook; }
+
   /// Bullet's predictMotion without the collision-tree, cluster, face, bounds and pose work.
   void predictMotion(btScalar solverdt) override;
   /// btSoftBody::solveConstraints without the cluster passes (two per body and step, each
@@ -50,7 +68,12 @@ class RopeSoftBodySolver final : public btDefaultSoftBodySolver {
   // A body whose links form one chain in order, with anchors on distinct rigid bodies and
   // a position sequence of anchors before links: the wavefront applies (see above).
   bool fillChain(btSoftBody& body);
-  void solvePositionsWavefront(btSoftBody& body);
+  void solvePositionsWavefront(btSoftBody& body, int iterations);
+  // The three parts of btSoftBody::solveConstraints for one body.
+  void prepareConstraints(btSoftBody& body);
+  void solvePositions(btSoftBody& body, int firstIteration, int iterations);
+  void updateVelocities(btSoftBody& body);
+  PositionRoundHook* m_hook = nullptr;
 
   // Scratch for the wavefront, reused from step to step.
   std::vector<btSoftBody::Node*> m_chain;       // chain nodes in order

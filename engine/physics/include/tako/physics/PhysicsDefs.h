@@ -37,6 +37,12 @@ struct LineDef {
   double dragCoefficient = 1.2;    ///< cross-flow drag coefficient of a cylinder (–)
   double maxStrain = 0.01;         ///< extension limit per segment (–), the paper's 1 %
   double maxLengthM = 300.0;       ///< most line the reel can pay out (m)
+  /// How hard this line abrades a line it saws against (–): the other line's wear grows by
+  /// abrasiveness × normal force × sliding speed (N m/s). Plain cotton 0.1; glass-coated
+  /// bidoro line 1 (LineMaterial in sim/Match.h; docs/kenka.md).
+  double abrasiveness = 0.1;
+  /// Wear a segment of this line takes before it parts (N m).
+  double cutStrengthNm = 20.0;
 };
 
 /// A tail: a ribbon hung from one of the kite's tail points.
@@ -74,6 +80,17 @@ struct PhysicsWorldDef {
   double runawaySpeedMps = 1000.0;   ///< any body or node faster than this (m/s) is a runaway
   double runawayTensionN = 10000.0;  ///< any line force above this (N) is a runaway
   double groundFriction = 0.8;       ///< Coulomb friction of kite and ropes on the terrain (–)
+  /// String–string and kite–string contact between different kites (docs/kenka.md). It
+  /// runs only when the world has two kites or more, so a lone kite pays nothing.
+  bool stringContact = true;
+  /// Contact radius of a string (m): two strings touch when their centre lines come closer
+  /// than twice this. Larger than a real line (~0.5 mm) on purpose: at 1 kHz a line
+  /// crossing another at 10 m/s moves 1 cm a step, and the skin must be thicker than that
+  /// for the pushed-apart lines to keep their sides (crossings are also caught from the
+  /// step's start positions, see docs/kenka.md).
+  double stringContactRadiusM = 0.01;
+  double stringFriction = 0.3;       ///< Coulomb friction between two strings (–), cotton on cotton ~0.3
+  bool kiteCollisions = true;        ///< kites' rigid bodies collide with each other (Bullet)
 };
 
 /// Checks a definition's values (positive lengths and masses, finite numbers); the error names the field.

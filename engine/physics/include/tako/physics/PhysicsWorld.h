@@ -91,6 +91,35 @@ struct StrainReport {
   std::uint64_t followTheLeaderPasses = 0; ///< of those, how many needed the finishing pass
 };
 
+/// One contact of the last step between a string and another kite's string or body.
+struct StringContact {
+  KiteHandle kiteA;                        ///< owner of the first string
+  KiteHandle kiteB;                        ///< owner of the second string, or the kite body touched
+  bool withKiteBody = false;               ///< B is kite B's rigid body (its sail), not its string
+  Vec3 pointWorldM = Vec3::Zero();         ///< midpoint of the two closest points (m, world)
+  Vec3 normalWorld = Vec3::UnitY();        ///< unit normal from B toward A (world)
+  double normalForceN = 0.0;               ///< normal force between them this step (N)
+  double slidingSpeedMps = 0.0;            ///< speed at which they slide over each other, after friction (m/s)
+};
+
+/// A string's wear and whether it has been cut.
+struct LineWear {
+  double maxWearFraction = 0.0;  ///< the most worn segment's wear / the line's cut strength (–, 0–1)
+  int mostWornSegment = -1;      ///< that segment, counted from the hand (−1 when unworn)
+  bool cut = false;              ///< the string has parted
+  std::uint64_t cutStep = 0;     ///< the step in which it parted (PhysicsWorld::stepCount() after it)
+  KiteHandle cutBy;              ///< whose string sawed it through (invalid for a cut by cutString)
+  Vec3 cutPointWorldM = Vec3::Zero();  ///< where it parted (m, world)
+};
+
+/// A cut, as it happened.
+struct CutEvent {
+  KiteHandle kite;               ///< whose string parted
+  KiteHandle by;                 ///< whose string sawed it through (invalid for cutString)
+  std::uint64_t step = 0;        ///< stepCount() after the step that cut it
+  Vec3 pointWorldM = Vec3::Zero();  ///< where (m, world)
+};
+
 /// How the last step went.
 struct StepStatus {
   enum class Kind { ok, nonFinite, runaway };
@@ -155,8 +184,29 @@ class PhysicsWorld {
   StrainReport strain() const;
   /// Steps taken and simulated time (s).
   std::uint64_t stepCount() const;
-  /// Adds every body's and node's position and velocity, and the line lengths, to `hash`.
+  /// Adds every body's and node's position and velocity, the line lengths, wear and cuts, to `hash`.
   void hashInto(StateHash& hash) const;
+
+  // String–string contact, wear and cutting (docs/kenka.md). After a cut, stringOf() is
+  // the piece the flyer still holds (from the hand to the cut) and freeLineOf() the
+  // piece that stays tied to the kite; lineReading() then reads the hand end of the first
+  // and the kite end of the second.
+
+  /// This step's contacts, in a fixed order.
+  std::span<const StringContact> contacts() const;
+  /// The string's wear and cut state.
+  LineWear lineWear(KiteHandle kite) const;
+  /// Wear / cut strength of each segment of stringOf(kite), from the hand (–; ropeNodeCount − 1 entries).
+  void lineWearFractions(KiteHandle kite, std::span<double> out) const;
+  /// The piece of a cut string that stays with the kite (invalid before a cut).
+  RopeHandle freeLineOf(KiteHandle kite) const;
+  /// Every cut so far, in order.
+  std::span<const CutEvent> cuts() const;
+  /// The total contact force on a rope in the last step (N, world): the sum over its contacts.
+  Vec3 ropeContactForce(RopeHandle rope) const;
+  /// Cuts the string now at `fractionFromHand` (0–1) of its length, as a sawn-through cut
+  /// would (for tests and scripted events). Does nothing to a string already cut.
+  Status cutString(KiteHandle kite, double fractionFromHand);
 
  private:
   struct Impl;
