@@ -6,4 +6,6 @@ tako_add_module(sim
     src/FlightStats.cpp
     src/World.cpp
     src/Runner.cpp
+    src/Pilot.cpp
+    src/Match.cpp
   MODULES core aero fluid physics)

@@ -1,10 +1,14 @@
 // tako-sim: runs one scenario headless and prints its JSON summary on stdout.
 //   tako-sim SCENARIO.json [--out trace.csv] [--trace-interval SECONDS]
+// A kenka-dako match (a file with time_limit_s, docs/match-format.md) is played to its
+// end, and the summary adds its events, winner and results.
 // Exit codes: 0 the run finished with status "ok"; 1 it ended "nan" or "diverged";
 // 2 bad arguments or a scenario that cannot be read or built.
 
+#include "tako/assets/MatchLoader.h"
 #include "tako/assets/ScenarioLoader.h"
 #include "tako/core/Log.h"
+#include "tako/sim/Match.h"
 #include "tako/sim/Runner.h"
 #include "tako/sim/Scenario.h"
 #include "tako/sim/World.h"
@@ -35,6 +39,46 @@ double peakResidentMb() {
   return -1.0;
 }
 
+// Plays a match to its end and prints the summary with events and winner.
+int runMatchFile(const std::string& path, const std::string& outPath, double traceIntervalS) {
+  auto loaded = tako::assets::loadMatchFile(path);
+  if (!loaded.ok()) {
+    std::fprintf(stderr, "tako sim: %s\n", loaded.error().describe().c_str());
+    return 2;
+  }
+  auto match = tako::sim::Match::create(loaded->match, loaded->world);
+  if (!match.ok()) {
+    std::fprintf(stderr, "tako sim: %s\n", match.error().describe().c_str());
+    return 2;
+  }
+  tako::sim::RunOptions options;
+  std::ofstream trace;
+  const std::string partial = outPath + ".partial";
+  if (!outPath.empty()) {
+    trace.open(partial, std::ios::trunc);
+    if (!trace) {
+      std::fprintf(stderr, "tako sim: %s: cannot open the trace file for writing\n", outPath.c_str());
+      return 2;
+    }
+    options.trace = &trace;
+    options.traceIntervalS = traceIntervalS;
+  }
+  const tako::sim::MatchSummary summary = tako::sim::runMatch(**match, options);
+  if (trace.is_open()) {
+    trace.close();
+    std::error_code ec;
+    std::filesystem::rename(partial, outPath, ec);
+    if (ec) {
+      std::fprintf(stderr, "tako sim: %s: cannot write the trace: %s\n", outPath.c_str(), ec.message().c_str());
+      return 2;
+    }
+  }
+  tako::json::OrderedJson out = summary.toJson();
+  out["peak_rss_mb"] = peakResidentMb();
+  std::cout << out.dump(2) << '\n';
+  return summary.run.status == tako::sim::RunStatus::Ok ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -61,6 +105,7 @@ int main(int argc, char** argv) {
   }
   if (scenarioPath.empty()) return usage("expected a scenario file");
 
+  if (tako::assets::isMatchFile(scenarioPath)) return runMatchFile(scenarioPath, outPath, traceIntervalS);
   auto def = tako::assets::loadWorldDef(scenarioPath);
   if (!def.ok()) {
     std::fprintf(stderr, "tako sim: %s\n", def.error().describe().c_str());

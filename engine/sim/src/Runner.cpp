@@ -14,6 +14,8 @@ json::OrderedJson vec3Json(const Vec3& v) { return json::OrderedJson::array({v.x
 // JSON cannot carry NaN: a non-finite value is written as null (the status says why).
 json::OrderedJson number(double x) { return std::isfinite(x) ? json::OrderedJson(x) : json::OrderedJson(nullptr); }
 
+}  // namespace
+
 void writeTraceRows(std::ostream& out, const World& world) {
   char line[512];
   for (std::size_t i = 0; i < world.kiteCount(); ++i) {
@@ -28,7 +30,6 @@ void writeTraceRows(std::ostream& out, const World& world) {
   }
 }
 
-}  // namespace
 
 std::string traceHeader() {
   return "t_s,kite_index,kite,x_m,y_m,z_m,altitude_m,elevation_deg,tension_hand_N,tension_kite_N,lateral_m,"

@@ -69,6 +69,10 @@ struct KiteRuntime {
   physics::KiteHandle handle;
   physics::RopeHandle string;
   std::vector<physics::RopeHandle> ropes;  // the string first, then the tails
+  // After a cut: the piece of line still tied to the kite, and when it parted.
+  physics::RopeHandle freeLine;
+  std::vector<Vec3> freeLineWindMps;
+  double cutAtS = -1.0;
   const KiteSlotDef* slot = nullptr;
   double lineLengthM = 0.0;
   // Scratch, sized once so the step does not allocate.
@@ -113,6 +117,8 @@ Result<std::unique_ptr<World>> World::create(const WorldDef& def) {
   if (def.kites.size() != scenario.kites.size() || def.kiteNames.size() != scenario.kites.size())
     return makeError(scenario.sourceFile, "kites", "internal: the world definition does not match its scenario");
   if (def.terrain.empty()) return makeError(scenario.sourceFile, "environment", "the environment has no terrain");
+  if (!def.lineWear.empty() && def.lineWear.size() != scenario.kites.size())
+    return makeError(scenario.sourceFile, "kites", "internal: line wear is given for some kites but not all");
 
   std::unique_ptr<World> world(new World(def));
   Impl& impl = *world->m_impl;
@@ -131,6 +137,7 @@ Result<std::unique_ptr<World>> World::create(const WorldDef& def) {
   physics::PhysicsWorldDef physicsDef;
   physicsDef.gravityWorldMps2 = Vec3(0.0, -def.gravityMps2, 0.0);
   physicsDef.airDensityKgM3 = def.airDensityKgM3;
+  physicsDef.stringContact = def.stringContact;
   auto physicsWorld = physics::PhysicsWorld::create(physicsDef, terrain);
   if (!physicsWorld.ok()) return physicsWorld.error();
   impl.physics = std::move(*physicsWorld);
@@ -182,6 +189,10 @@ Result<std::unique_ptr<World>> World::create(const WorldDef& def) {
     line.massPerMeterKg = kiteDef.line.massPerMKg;
     line.dragCoefficient = kiteDef.line.dragCoefficient;
     line.maxLengthM = slot.lineLengthM + 30.0;
+    if (!def.lineWear.empty()) {
+      line.abrasiveness = def.lineWear[i].abrasiveness;
+      line.cutStrengthNm = def.lineWear[i].cutStrengthNm;
+    }
     auto string = impl.physics->attachString(k.handle, handWorld, line);
     if (!string.ok()) return makeError(scenario.sourceFile, where + ".line_length_m", string.error().describe());
     k.string = *string;
@@ -296,6 +307,17 @@ RunStatus World::step() {
       }
       impl.physics->applyRopeDrag(rope, wind);
     }
+    // A cut kite's remaining line feels the air as its string did.
+    if (k.freeLine.valid()) {
+      const std::size_t n = impl.physics->ropeNodeCount(k.freeLine);
+      if (windStepped || k.freeLineWindMps.size() != n) {
+        k.nodeWorldM.resize(n);
+        k.freeLineWindMps.resize(n);
+        impl.physics->ropeNodePositions(k.freeLine, k.nodeWorldM);
+        impl.sampleWind(k.nodeWorldM, k.freeLineWindMps);
+      }
+      impl.physics->applyRopeDrag(k.freeLine, k.freeLineWindMps);
+    }
   }
   stage.addTo(m_costs.ropeDragS);
 
@@ -317,6 +339,7 @@ RunStatus World::step() {
     m_statusMessage = physicsStatus.message + " (t = " + std::to_string(m_timeS) + " s)";
     return m_status;
   }
+  noteCuts();
 
   // 8. The frame bows under the line's pull at the kite (Eq. 6); the smaller area feeds the next step.
   stage.restart();
@@ -346,6 +369,7 @@ void World::refreshSamples(bool updateDeflection) {
     if (body.grounded) k.grounded = true;
     else if (k.grounded && heightAboveGroundM > std::max(1.0, k.aero->chordM())) k.grounded = false;
     s.state = k.grounded ? KiteState::Grounded : KiteState::Flying;
+    if (k.freeLine.valid()) s.state = KiteState::Cut;
     // Angle of attack of the airflow relative to the kite at its CG: asin(|Û·n|).
     s.windAtKiteMps = impl.windAt(body.pose.positionWorldM);
     const Vec3 relative = s.windAtKiteMps - body.velocityWorldMps;
@@ -353,6 +377,67 @@ void World::refreshSamples(bool updateDeflection) {
     const double speed = relative.norm();
     s.angleOfAttackDeg = speed > 1e-9 ? radToDeg(std::asin(std::min(1.0, std::abs(relative.dot(normal)) / speed))) : 0.0;
   }
+}
+
+void World::noteCuts() {
+  // A string the physics parted in this step: its kite's remaining line joins the drag.
+  for (KiteRuntime& k : m_impl->kites) {
+    if (k.freeLine.valid()) continue;
+    k.freeLine = m_impl->physics->freeLineOf(k.handle);
+    if (k.freeLine.valid()) k.cutAtS = m_timeS;
+  }
+}
+
+KiteCombat World::combat(std::size_t kite) const {
+  const KiteRuntime& k = m_impl->kites.at(kite);
+  const physics::LineWear wear = m_impl->physics->lineWear(k.handle);
+  KiteCombat c;
+  c.cut = wear.cut;
+  c.cutAtS = k.cutAtS;
+  c.cutBy = wear.cut && wear.cutBy.valid() ? static_cast<int>(wear.cutBy.index) : -1;
+  c.cutPointWorldM = wear.cutPointWorldM;
+  c.lineWearFraction = wear.maxWearFraction;
+  c.inGroundContact = m_impl->physics->kiteState(k.handle).inGroundContact;
+  for (const physics::StringContact& contact : m_impl->physics->contacts()) {
+    if (contact.kiteA.index != k.handle.index && (contact.withKiteBody || contact.kiteB.index != k.handle.index)) continue;
+    ++c.contacts;
+    c.contactForceN = std::max(c.contactForceN, contact.normalForceN);
+  }
+  return c;
+}
+
+bool World::stringsTouch(std::size_t a, std::size_t b) const {
+  const std::uint32_t ia = m_impl->kites.at(a).handle.index, ib = m_impl->kites.at(b).handle.index;
+  for (const physics::StringContact& c : m_impl->physics->contacts())
+    if (!c.withKiteBody && ((c.kiteA.index == ia && c.kiteB.index == ib) || (c.kiteA.index == ib && c.kiteB.index == ia)))
+      return true;
+  return false;
+}
+
+bool World::stringContact(std::size_t a, std::size_t b, Vec3& pointWorldM, Vec3& normalTowardA) const {
+  const std::uint32_t ia = m_impl->kites.at(a).handle.index, ib = m_impl->kites.at(b).handle.index;
+  for (const physics::StringContact& c : m_impl->physics->contacts()) {
+    if (c.withKiteBody) continue;
+    if (c.kiteA.index == ia && c.kiteB.index == ib) {
+      pointWorldM = c.pointWorldM;
+      normalTowardA = c.normalWorld;
+      return true;
+    }
+    if (c.kiteA.index == ib && c.kiteB.index == ia) {
+      pointWorldM = c.pointWorldM;
+      normalTowardA = -c.normalWorld;
+      return true;
+    }
+  }
+  return false;
+}
+
+Status World::cutString(std::size_t kite, double fractionFromHand) {
+  if (kite >= m_impl->kites.size()) return makeError("", "cutString", "no such kite");
+  TAKO_TRY(m_impl->physics->cutString(m_impl->kites[kite].handle, fractionFromHand));
+  noteCuts();
+  refreshSamples();
+  return Status::success();
 }
 
 std::uint64_t World::stateHash() const {
@@ -414,12 +499,28 @@ void World::snapshot(WorldSnapshot& out, const SnapshotOptions& options) const {
     v.aeroMomentWorldNm = k.lastLoads.momentAboutCgWorldNm;
     v.gravityForceWorldN = Vec3(0.0, -m_def.gravityMps2 * k.aero->massProperties().massKg, 0.0);
     v.stringForceAtKiteWorldN = line.kiteForceFilteredWorldN;
+    const physics::LineWear wear = impl.physics->lineWear(k.handle);
+    v.cut = wear.cut;
+    v.lineWearFraction = wear.maxWearFraction;
+    v.cutPointWorldM = wear.cutPointWorldM;
+    v.stringWearFraction.resize(v.string.nodesWorldM.empty() ? 0 : v.string.nodesWorldM.size() - 1);
+    impl.physics->lineWearFractions(k.handle, v.stringWearFraction);
+    if (k.freeLine.valid()) {
+      copyRope(k.freeLine, v.freeString);
+    } else {
+      v.freeString.nodesWorldM.clear();
+    }
+    v.freeString.widthM = def.line.diameterM;
     v.elements.clear();
     if (options.elements && m_steps > 0) {
       v.elements.resize(k.aero->elementCount());
       k.aero->evaluateWithDiagnostics(k.lastAeroState, k.elementWindMps, m_def.airDensityKgM3, v.elements);
     }
   }
+  out.contacts.clear();
+  for (const physics::StringContact& c : impl.physics->contacts())
+    out.contacts.push_back(ContactView{static_cast<int>(c.kiteA.index), static_cast<int>(c.kiteB.index), c.withKiteBody,
+                                       c.pointWorldM, c.normalForceN, c.slidingSpeedMps});
   out.wind.reset();
   if (options.wind && impl.grid) out.wind = impl.grid->snapshot();
 }

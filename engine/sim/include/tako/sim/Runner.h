@@ -39,5 +39,7 @@ RunSummary run(World& world, const RunOptions& options = {});
 
 /// The CSV header of the time series.
 std::string traceHeader();
+/// Writes one row per kite of the time series for the world's current step.
+void writeTraceRows(std::ostream& out, const World& world);
 
 }  // namespace tako::sim

@@ -58,6 +58,12 @@ struct KiteSlotDef {
   LaunchDef launch;
 };
 
+/// How a kite's line wears another it saws against and is worn by it (kenka-dako).
+struct LineWearDef {
+  double abrasiveness = 0.1;   ///< (–) the other line's wear grows by this × normal force × sliding speed
+  double cutStrengthNm = 20.0; ///< wear a segment takes before it parts (N m)
+};
+
 /// Overrides of the environment's wind, each optional.
 struct WindOverrideDef {
   std::optional<double> speedMps;        ///< mean speed at the reference height (m/s)

@@ -46,9 +46,28 @@ struct KiteView {
   Vec3 aeroMomentWorldNm = Vec3::Zero();        ///< about the CG (N·m, world)
   Vec3 gravityForceWorldN = Vec3::Zero();
   Vec3 stringForceAtKiteWorldN = Vec3::Zero();  ///< the line's pull on the bridle, filtered (acts at the bridle)
+  // Kenka-dako (all zero/empty for a kite never in a fight).
+  bool cut = false;                             ///< the string has parted
+  double lineWearFraction = 0.0;                ///< the most worn segment: wear / strength (–, 0–1)
+  /// Per segment of `string` (from the hand): wear / strength (–, 0–1).
+  std::vector<double> stringWearFraction;
+  /// After a cut: the piece of line still tied to the kite, from the cut to the bridle
+  /// (`string` is then the flyer's piece, from the hand to the cut). Empty before.
+  RopeView freeString;
+  Vec3 cutPointWorldM = Vec3::Zero();           ///< where the string parted (m, world)
   /// Per element (pitch-set cells, then roll-set cells): working point, α, CL, CD, force.
   /// Filled only when SnapshotOptions::elements is set.
   std::vector<aero::ElementDiagnostics> elements;
+};
+
+/// A contact between two kites' strings (or a string and a kite's sail) at the step.
+struct ContactView {
+  int kiteA = -1;                     ///< the string's owner
+  int kiteB = -1;                     ///< the other string's owner, or the kite whose sail it touches
+  bool withKiteBody = false;          ///< B is a kite's sail, not its string
+  Vec3 pointWorldM = Vec3::Zero();    ///< where (m, world)
+  double normalForceN = 0.0;          ///< how hard they press (N)
+  double slidingSpeedMps = 0.0;       ///< how fast they saw (m/s)
 };
 
 /// What a snapshot should include beyond the always-present kinematics.
@@ -65,6 +84,7 @@ struct WorldSnapshot {
   Vec3 flyerPositionM = Vec3::Zero();  ///< where the flyers stand (m, world)
   Vec3 meanWindDirection = Vec3::UnitX();
   std::vector<KiteView> kites;
+  std::vector<ContactView> contacts;  ///< this step's string contacts (kenka-dako)
   std::shared_ptr<const fluid::WindSnapshot> wind;  ///< null unless SnapshotOptions::wind and a grid
 };
 

@@ -42,6 +42,23 @@ struct WorldDef {
   bool windGrid = true;
   /// Segments per string; 0 chooses ~0.5 m segments (10 to 120 of them).
   int stringSegments = 0;
+  /// Per kite (empty: the physics defaults): how its line wears others and is worn
+  /// (kenka-dako; sim/Match.h's LineMaterial fills these from a match's line types).
+  std::vector<LineWearDef> lineWear;
+  /// String–string and kite–string contact between kites (runs only with two kites or more).
+  bool stringContact = true;
+};
+
+/// One kite's fighting state after the last step (kenka-dako).
+struct KiteCombat {
+  bool cut = false;                  ///< its string has parted
+  double cutAtS = -1.0;              ///< when (s), −1 if not
+  int cutBy = -1;                    ///< whose string sawed it through (kite index), −1 if none or not cut
+  Vec3 cutPointWorldM = Vec3::Zero();  ///< where it parted (m, world)
+  double lineWearFraction = 0.0;     ///< the most worn segment's wear / its strength (–, 0–1)
+  bool inGroundContact = false;      ///< the kite's body touches the ground this step
+  int contacts = 0;                  ///< string contacts this step involving its string
+  double contactForceN = 0.0;        ///< the largest of their normal forces this step (N)
 };
 
 /// How a run is going.
@@ -95,8 +112,19 @@ class World {
   /// clock ten times a step). Steps are counted either way.
   const StepCosts& costs() const { return m_costs; }
   void setMeasureCosts(bool on) { m_measureCosts = on; }
-  /// Hash of the full simulation state (wind, bodies, ropes, time).
+  /// Hash of the full simulation state (wind, bodies, ropes, wear, time).
   std::uint64_t stateHash() const;
+
+  /// Kite i's fighting state (cut, wear, contacts) after the last step.
+  KiteCombat combat(std::size_t kite) const;
+  /// Whether kite a's string touches kite b's string this step (either way round).
+  bool stringsTouch(std::size_t a, std::size_t b) const;
+  /// Where a's string touches b's this step (m, world) and the unit normal from b's
+  /// string toward a's; false (outputs untouched) if they do not touch.
+  bool stringContact(std::size_t a, std::size_t b, Vec3& pointWorldM, Vec3& normalTowardA) const;
+  /// Cuts kite i's string now at `fractionFromHand` (0–1) of its length, as if sawn
+  /// through (for tests and scripted events; a match cuts only by contact).
+  Status cutString(std::size_t kite, double fractionFromHand);
 
   /// Copies this step's viewable state into `out`, reusing its storage. Does not change
   /// the simulation (the state hash is the same before and after).
@@ -108,6 +136,8 @@ class World {
   explicit World(const WorldDef& def);
   /// Fills this step's samples; after a step also bends the frames under the line's pull (Eq. 6).
   void refreshSamples(bool updateDeflection = false);
+  /// Picks up strings the physics cut in the last step.
+  void noteCuts();
 
   WorldDef m_def;
   std::unique_ptr<Impl> m_impl;
