@@ -1,3 +1,3 @@
 tako_add_test(sim
-  SOURCES ScenarioTest.cpp ControlTest.cpp FlightStatsTest.cpp WorldTest.cpp
+  SOURCES ScenarioTest.cpp ControlTest.cpp FlightStatsTest.cpp WorldTest.cpp MatchParseTest.cpp
   LIBS tako::sim)

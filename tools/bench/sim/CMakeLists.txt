@@ -1,1 +1,1 @@
-tako_add_benchmark(tako-bench-sim SOURCES SimBench.cpp LIBS tako::assets tako::sim)
+tako_add_benchmark(tako-bench-sim SOURCES SimBench.cpp MatchBench.cpp LIBS tako::assets tako::sim)
