@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace tako::physics {
@@ -162,7 +163,9 @@ struct PhysicsWorld::Impl {
   std::vector<std::uint32_t> boxRope, boxSegment;  // per box: rope and segment, or kite (rope = UINT32_MAX)
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   std::vector<double> pairLambda;  // per pair: the normal impulse of this step's rounds so far (kg m)
-  bool pairsFound = false;         // pairs were found in this step's first solver round
+  bool pairsFound = false;         // this step's pairs were found before the step
+  std::vector<BroadPhaseBox> candidateBoxes, groupBoxes;  // every box; per kite, the bounds of its boxes
+  std::vector<std::uint32_t> candidateRope, candidateSegment;
   // Per pair of strings in contact: where the contact is along each (m from the kite
   // end) and the filtered rates at which that changes (m/s), for the sliding speed.
   struct SlideTrack {
@@ -177,14 +180,8 @@ struct PhysicsWorld::Impl {
   // The hook that runs contact rounds inside the rope solve.
   struct RoundHook final : PositionRoundHook {
     Impl* impl = nullptr;
-    bool active() const override { return impl->contactThisStep(); }
-    void afterRound(int round, int /*rounds*/) override {
-      if (round == 0) {
-        impl->findContactPairs();
-        impl->pairsFound = true;
-      }
-      impl->contactRound();
-    }
+    bool active() const override { return impl->pairsFound && !impl->pairs.empty(); }
+    void afterRound(int /*round*/, int /*rounds*/) override { impl->contactRound(); }
   } roundHook;
   struct PendingCut {
     std::uint32_t rope;
@@ -213,7 +210,7 @@ struct PhysicsWorld::Impl {
   void limitExtension(Rope& rope, double dtS);
   void detectGround(double dtS);
   bool contactThisStep() const;
-  void findContactPairs();
+  void findContactPairs(double dtS);
   void contactRound();
   void resolveContacts(double dtS);
   // One pair's contact. dtS = 0: a round inside the rope solve (positions only; the
@@ -1000,11 +997,16 @@ StepStatus PhysicsWorld::step(double dtS) {
   }
   // The kites' frames before the step: a string that passes through a sail within one
   // step is caught by comparing sides then and now.
-  if (w.kites.size() > 1 && w.def.stringContact)
+  if (w.contactThisStep()) {
     for (auto& k : w.kites) {
       k->startOriginWorldM = toVec(k->body->getWorldTransform().getOrigin());
       k->startRotation = w.kiteRotation(*k);
     }
+    // The candidate pairs for the step's contact rounds and its last pass.
+    TAKO_PROFILE_SCOPE("physics.contact_broadphase");
+    w.findContactPairs(dtS);
+    w.pairsFound = true;
+  }
   // One Bullet step per call: soft-body forces are cleared in every internal substep, so
   // substeps would drop the rope drag after the first (STACK.md).
   {
@@ -1102,49 +1104,75 @@ double PhysicsWorld::Impl::nodeInverseMass(const Rope& rope, std::size_t chainIn
 
 bool PhysicsWorld::Impl::contactThisStep() const { return def.stringContact && kites.size() > 1; }
 
-void PhysicsWorld::Impl::findContactPairs() {
+void PhysicsWorld::Impl::findContactPairs(double dtS) {
   const double radiusM = def.stringContactRadiusM;
-  // Broad phase: a box per string segment around its start position and where it is
-  // now (so that a crossing within the step is found), and one per kite around its sail
-  // then and now; all grown by a contact radius and a margin for what the rest of the
-  // step's solve may still move them (a few centimetres at most at 1 kHz).
-  boxes.clear();
-  boxRope.clear();
-  boxSegment.clear();
-  double largestM = 0.0;
+  // Broad phase, before the step: a box per string segment around where it is and where
+  // its velocity takes it in the step (so that a crossing within the step is found), and
+  // one per kite around its sail now and then; all grown by a contact radius and a
+  // margin for what the step's forces and solve may add (a few centimetres at 1 kHz).
+  candidateBoxes.clear();
+  candidateRope.clear();
+  candidateSegment.clear();
+  groupBoxes.assign(kites.size(), BroadPhaseBox{Vec3::Constant(std::numeric_limits<double>::infinity()),
+                                                Vec3::Constant(-std::numeric_limits<double>::infinity()), 0});
   const Vec3 grow = Vec3::Constant(radiusM + kContactPairMarginM);
+  const btScalar dt = static_cast<btScalar>(dtS);
+  auto add = [&](const BroadPhaseBox& box, std::uint32_t rope, std::uint32_t segment) {
+    candidateBoxes.push_back(box);
+    candidateRope.push_back(rope);
+    candidateSegment.push_back(segment);
+    BroadPhaseBox& g = groupBoxes[box.group];
+    g.minM = g.minM.cwiseMin(box.minM);
+    g.maxM = g.maxM.cwiseMax(box.maxM);
+  };
   for (std::size_t r = 0; r < ropes.size(); ++r) {
     const Rope& rope = *ropes[r];
     if (!rope.isString) continue;
     for (std::size_t j = 0; j + 1 < rope.chain.size(); ++j) {
       const btSoftBody::Node& a = rope.body->m_nodes[rope.chain[j]];
       const btSoftBody::Node& b = rope.body->m_nodes[rope.chain[j + 1]];
+      const Vec3 a0 = toVec(a.m_x), b0 = toVec(b.m_x), a1 = toVec(a.m_x + a.m_v * dt), b1 = toVec(b.m_x + b.m_v * dt);
       BroadPhaseBox box;
-      box.minM = toVec(a.m_x).cwiseMin(toVec(b.m_x)).cwiseMin(toVec(a.m_q)).cwiseMin(toVec(b.m_q)) - grow;
-      box.maxM = toVec(a.m_x).cwiseMax(toVec(b.m_x)).cwiseMax(toVec(a.m_q)).cwiseMax(toVec(b.m_q)) + grow;
+      box.minM = a0.cwiseMin(b0).cwiseMin(a1).cwiseMin(b1) - grow;
+      box.maxM = a0.cwiseMax(b0).cwiseMax(a1).cwiseMax(b1) + grow;
       box.group = rope.kite;
-      largestM = std::max(largestM, (box.maxM - box.minM).maxCoeff());
-      boxes.push_back(box);
-      boxRope.push_back(static_cast<std::uint32_t>(r));
-      boxSegment.push_back(static_cast<std::uint32_t>(j));
+      add(box, static_cast<std::uint32_t>(r), static_cast<std::uint32_t>(j));
     }
   }
   for (std::size_t k = 0; k < kites.size(); ++k) {
     const Kite& kite = *kites[k];
     const Vec3 h = kite.def.collisionHalfExtentsM;
-    const Vec3 extentNow = kiteRotation(kite).cwiseAbs() * h;
-    const Vec3 extentStart = kite.startRotation.cwiseAbs() * h;
+    const Vec3 extent = kiteRotation(kite).cwiseAbs() * h;
     const Vec3 now = toVec(kite.body->getWorldTransform().getOrigin());
+    const Vec3 next = now + toVec(kite.body->getLinearVelocity()) * dtS;
     BroadPhaseBox box;
-    box.minM = (now - extentNow).cwiseMin(kite.startOriginWorldM - extentStart) - grow;
-    box.maxM = (now + extentNow).cwiseMax(kite.startOriginWorldM + extentStart) + grow;
+    box.minM = now.cwiseMin(next) - extent - grow;
+    box.maxM = now.cwiseMax(next) + extent + grow;
     box.group = static_cast<std::uint32_t>(k);
+    add(box, UINT32_MAX, static_cast<std::uint32_t>(k));
+  }
+  // Only boxes that reach into another kite's region (its strings' and body's bounds)
+  // go into the grid: lines flying apart cost one box test per segment and kite.
+  boxes.clear();
+  boxRope.clear();
+  boxSegment.clear();
+  double largestM = 0.0;
+  const auto overlaps = [](const BroadPhaseBox& a, const BroadPhaseBox& b) {
+    return (a.minM.array() <= b.maxM.array()).all() && (b.minM.array() <= a.maxM.array()).all();
+  };
+  for (std::size_t i = 0; i < candidateBoxes.size(); ++i) {
+    const BroadPhaseBox& box = candidateBoxes[i];
+    bool near = false;
+    for (std::size_t g = 0; g < groupBoxes.size() && !near; ++g) near = g != box.group && overlaps(box, groupBoxes[g]);
+    if (!near) continue;
     boxes.push_back(box);
-    boxRope.push_back(UINT32_MAX);
-    boxSegment.push_back(static_cast<std::uint32_t>(k));
+    boxRope.push_back(candidateRope[i]);
+    boxSegment.push_back(candidateSegment[i]);
+    if (candidateRope[i] != UINT32_MAX) largestM = std::max(largestM, (box.maxM - box.minM).maxCoeff());
   }
   // Cells about a segment's box: a segment enters ≤ 8 cells, a kite a few dozen.
-  grid.findPairs(boxes, std::max(largestM, 0.1), pairs);
+  if (boxes.empty()) pairs.clear();
+  else grid.findPairs(boxes, std::max(largestM, 0.1), pairs);
   pairLambda.assign(pairs.size(), 0.0);
 }
 
@@ -1163,7 +1191,7 @@ void PhysicsWorld::Impl::resolveContacts(double dtS) {
   for (auto& r : ropes) r->contactForceWorldN = Vec3::Zero();
   // Contact is between different kites: with one kite there is nothing to do.
   if (!contactThisStep()) return;
-  if (!pairsFound) findContactPairs();
+  if (!pairsFound) findContactPairs(dtS);
   pairsFound = false;
   pendingCuts.clear();
   // The step's last pass, after the extension limit: push apart, friction, wear, forces,
@@ -1188,6 +1216,9 @@ void PhysicsWorld::Impl::stringStringContact(std::uint32_t ropeA, std::uint32_t 
                                              std::uint32_t segB, double dtS, double& lambdaKgM) {
   Rope& a = *ropes[ropeA];
   Rope& b = *ropes[ropeB];
+  // Two flyers' hand segments: both ends driven, nothing the contact could move apart
+  // (the flyers' hands meeting is theirs to avoid).
+  if (segA == 0 && segB == 0 && a.handEnd && b.handEnd) return;
   btSoftBody::Node* n[4] = {&a.body->m_nodes[a.chain[segA]], &a.body->m_nodes[a.chain[segA + 1]],
                             &b.body->m_nodes[b.chain[segB]], &b.body->m_nodes[b.chain[segB + 1]]};
   const SegmentClosestPoints now =
@@ -1254,7 +1285,10 @@ void PhysicsWorld::Impl::stringStringContact(std::uint32_t ropeA, std::uint32_t 
     }
   }
   if (gapM >= contactM) return;
-  const double depthM = contactM - gapM;
+  // At most a contact's width per pass: a line dragged far through another by a driven
+  // hand comes back over a few passes instead of being thrown (and its neighbours with
+  // it) in one.
+  const double depthM = std::min(contactM - gapM, 2.0 * contactM);
   // Position-based response (as the extension limit): the closest points are pushed
   // apart along the normal by the depth, each node by its share (barycentric weight ×
   // inverse mass), with equal and opposite impulses λ on the two strings.

@@ -37,9 +37,9 @@ Scene crossedPairs(int kites, bool contact) {
   for (int k = 0; k < kites; ++k) {
     const double pairZ = 10.0 * (k / 2);
     const double side = (k % 2 == 0) ? -1.0 : 1.0;
-    const Vec3 hand(0.0, 1.5, pairZ + 2.0 * side);
-    // The second kite of a pair a little higher, so its string lies on the first's.
-    const Vec3 bridle(24.0, 17.0 + 0.3 * (k % 2), pairZ - 2.0 * side);
+    // The second flyer's hand 2 cm higher, so that its string lies on the first's where they cross.
+    const Vec3 hand(0.0, 1.5 + 0.02 * (k % 2), pairZ + 2.0 * side);
+    const Vec3 bridle(24.0, 17.0, pairZ - 2.0 * side);
     const tako::physics::Pose pose{bridle - body.bridlePointBodyM, tako::Quat::Identity()};
     const KiteHandle kite = scene.world->addKite(body, pose).value();
     scene.world->setKiteHeld(kite, true);
