@@ -37,7 +37,8 @@ void checkDecoded(const std::uint8_t* data, std::size_t size) {
   // One argument per type tag, each typed as its tag says.
   TAKO_FUZZ_CHECK(m.args.size() == m.types.size());
   for (std::size_t i = 0; i < m.args.size(); ++i) TAKO_FUZZ_CHECK(m.args[i].type == m.types[i]);
-  TAKO_FUZZ_CHECK(!m.path.empty() && m.path.size() <= size);
+  // An address is a '/'-led string inside the datagram.
+  TAKO_FUZZ_CHECK(!m.path.empty() && m.path.front() == '/' && m.path.size() <= size);
 }
 
 }  // namespace

@@ -18,6 +18,9 @@ OscDecode decodeOsc(const std::uint8_t* data, std::size_t size, OscMessage& out)
   out.types.clear();
   out.args.clear();
   if (size >= 8 && std::memcmp(data, "#bundle", 8) == 0) return OscDecode::Bundle;
+  // An OSC address starts with '/'; liblo only checks that it is a padded string, so an
+  // empty or slash-less path passed as a message (found by fuzzing).
+  if (size == 0 || data[0] != '/') return OscDecode::Malformed;
   // liblo validates the path, padding, type tags and argument sizes; it takes a
   // non-const pointer but does not write through it.
   int result = 0;
