@@ -11,6 +11,12 @@ namespace {
 // Points on an edge count as on the kite; rounding in a file must not move a bridle off it.
 constexpr double kEdgeToleranceM = 1e-9;
 
+// Why: the largest kites are tens of metres across; bounding every coordinate and size at
+// 100 m keeps areas, masses and inertias finite (an edge input to the content fuzz target: a 1e200 m sail loaded
+// with an infinite mass).
+const json::Range kCoordinateM = json::Range::between(-100.0, 100.0);
+const json::Range kSizeM{0.0, 100.0, true, false};
+
 // A point [x, y] (the sail is flat, so most kite coordinates are 2D).
 bool readVec2(json::Object& o, std::string_view key, Vec2& out, bool required, json::Range range = {}) {
   auto v = required ? o.value(key) : o.optValue(key);
@@ -80,9 +86,9 @@ void readRectangleSet(json::Object& o, std::string_view key, std::vector<Rectang
         auto r = v.asObject();
         if (!r) return;
         RectangleDef rect;
-        readVec2(*r, "center_m", rect.centerM, true);
+        readVec2(*r, "center_m", rect.centerM, true, kCoordinateM);
         // A zero-size rectangle has no area and no chord: reject it rather than divide by it.
-        readVec2(*r, "size_m", rect.sizeM, true, json::Range::above(0.0));
+        readVec2(*r, "size_m", rect.sizeM, true, kSizeM);
         readCells(*r, rect);
         out.push_back(rect);
       },
@@ -112,17 +118,20 @@ void parseKiteDef(json::Object& o, KiteDef& def) {
                 {{"paper", CoefficientModel::Paper}, {"bounded", CoefficientModel::Bounded}}, false);
   double ar = 0.0;
   if (o.optNumber("aspect_ratio", ar, json::Range::above(0.0))) def.aspectRatio = ar;
-  // A negative or zero areal density would give a kite of no or negative mass.
-  o.optNumber("areal_density_kg_m2", def.arealDensityKgM2, json::Range::above(0.0));
+  // A negative or zero areal density would give a kite of no or negative mass; above
+  // 10 kg/m² (plywood) is no kite, and 1e308 gave an infinite inertia (the content fuzz target).
+  o.optNumber("areal_density_kg_m2", def.arealDensityKgM2, json::Range{0.0, 10.0, true, false});
   readRectangleSet(o, "pitch_set", def.pitchSet, true);
   readRectangleSet(o, "roll_set", def.rollSet, false);
-  o.vec3("bridle_m", def.bridleM);
+  o.vec3("bridle_m", def.bridleM, kCoordinateM);
   o.optNumber("yaw_damping", def.yawDamping, json::Range::atLeast(0.0));
 
   if (auto f = o.optObject("frame")) {
-    f->optNumber("section_width_m", def.frame.sectionWidthM, json::Range::above(0.0));
-    f->optNumber("section_height_m", def.frame.sectionHeightM, json::Range::above(0.0));
-    f->optNumber("youngs_modulus_gpa", def.frame.youngsModulusGpa, json::Range::above(0.0));
+    // Why: from a 0.1 mm fibre to a 1 m beam, and from soft polymers (0.01 GPa) to steel and
+    // beyond; a vanishing stiffness (the content fuzz target: 1e-300 GPa) overflowed Eq. 6's bow to NaN.
+    f->optNumber("section_width_m", def.frame.sectionWidthM, json::Range::between(1e-4, 1.0));
+    f->optNumber("section_height_m", def.frame.sectionHeightM, json::Range::between(1e-4, 1.0));
+    f->optNumber("youngs_modulus_gpa", def.frame.youngsModulusGpa, json::Range::between(0.01, 1000.0));
     f->optNumber("linear_density_kg_per_m", def.frame.linearDensityKgPerM, json::Range::atLeast(0.0));
     f->array(
         "spars",
@@ -130,8 +139,8 @@ void parseKiteDef(json::Object& o, KiteDef& def) {
           auto s = v.asObject();
           if (!s) return;
           SparDef spar;
-          readVec2(*s, "from_m", spar.fromM, true);
-          readVec2(*s, "to_m", spar.toM, true);
+          readVec2(*s, "from_m", spar.fromM, true, kCoordinateM);
+          readVec2(*s, "to_m", spar.toM, true, kCoordinateM);
           if ((spar.toM - spar.fromM).norm() <= 0.0) s->fail("to_m", "a spar must have a length > 0");
           def.frame.spars.push_back(spar);
         },

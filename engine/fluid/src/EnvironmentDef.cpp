@@ -25,14 +25,16 @@ void parseShape(json::Object o, TerrainShapeDef& s) {
   o.enumeration("type", s.kind, {{"gaussian_hill", ShapeKind::GaussianHill}, {"ridge", ShapeKind::Ridge}});
   o.number("x_m", s.xM);
   o.number("z_m", s.zM);
-  o.number("height_m", s.heightM);
+  // Why: within Earth's relief (±10 km), so heights summed over shapes stay finite (an edge input to the content fuzz target
+  // loaded 1e308 + 1e308 as an infinite terrain).
+  o.number("height_m", s.heightM, json::Range::between(-1e4, 1e4));
   o.number("width_m", s.widthM, json::Range::above(0.0));
   if (s.kind == ShapeKind::Ridge) o.optNumber("crest_direction_deg", s.crestDirectionDeg, json::Range::between(-360.0, 360.0));
 }
 
 void parseTerrain(json::Object o, TerrainDef& t) {
   o.enumeration("type", t.kind, {{"flat", TerrainKind::Flat}, {"shapes", TerrainKind::Shapes}, {"heightmap", TerrainKind::Heightmap}});
-  o.optNumber("base_height_m", t.baseHeightM);
+  o.optNumber("base_height_m", t.baseHeightM, json::Range::between(-1e4, 1e4));
   if (t.kind != TerrainKind::Heightmap) {
     o.optNumber("extent_m", t.extentM, json::Range::above(0.0));
     o.optNumber("spacing_m", t.spacingM, json::Range::above(0.0));
@@ -54,7 +56,7 @@ void parseTerrain(json::Object o, TerrainDef& t) {
       h->integer("width_px", t.heightmap.widthPx, 2, 8192);
       h->integer("height_px", t.heightmap.heightPx, 2, 8192);
       h->number("extent_x_m", t.heightmap.extentXM, json::Range::above(0.0));
-      h->number("vertical_scale_m", t.heightmap.verticalScaleM, json::Range::atLeast(0.0));
+      h->number("vertical_scale_m", t.heightmap.verticalScaleM, json::Range::between(0.0, 1e4));
       if (t.heightmap.image.empty()) h->fail("image", "expected a path to a PNG heightmap, got an empty string");
     }
   }
