@@ -69,11 +69,36 @@ TEST_P(FuzzTarget, ReplaysTheCorpusAndEveryCrashFound) {
 
 // Tokens a mutation splices in: the edges where loaders break (huge, tiny, negative,
 // non-finite, wrong types, structure).
-const char* const kTokens[] = {"1e308", "-1e308", "1e-320", "0", "-0", "-1", "NaN", "Infinity", "9223372036854775807",
-                               "\"\"", "null", "true", "[]", "{}", "[", "{", "}", "]", ",", ":", "\"", "\\u0000",
-                               "#bundle", "/tako/device/state", ",iffffffif", "\x7f\x80\x00\x00", "\x89PNG\r\n\x1a\n"};
+const char* const kTokens[] = {"1e308",
+                               "-1e308",
+                               "1e-320",
+                               "0",
+                               "-0",
+                               "-1",
+                               "NaN",
+                               "Infinity",
+                               "9223372036854775807",
+                               "\"\"",
+                               "null",
+                               "true",
+                               "[]",
+                               "{}",
+                               "[",
+                               "{",
+                               "}",
+                               "]",
+                               ",",
+                               ":",
+                               "\"",
+                               "\\u0000",
+                               "#bundle",
+                               "/tako/device/state",
+                               ",iffffffif",
+                               "\x7f\x80\x00\x00",
+                               "\x89PNG\r\n\x1a\n"};
 
-std::vector<std::uint8_t> mutate(std::vector<std::uint8_t> in, const std::vector<std::vector<std::uint8_t>>& corpus, Rng& rng) {
+std::vector<std::uint8_t> mutate(std::vector<std::uint8_t> in, const std::vector<std::vector<std::uint8_t>>& corpus,
+                                 Rng& rng) {
   const auto edits = 1 + rng.below(8);
   for (std::uint64_t e = 0; e < edits; ++e) {
     const auto pos = in.empty() ? 0 : rng.below(in.size() + 1);
@@ -91,7 +116,8 @@ std::vector<std::uint8_t> mutate(std::vector<std::uint8_t> in, const std::vector
       }
       case 3: {  // repeat a range
         const auto n = std::min<std::size_t>(in.size() - std::min(pos, in.size()), rng.below(32) + 1);
-        const std::vector<std::uint8_t> piece(in.begin() + static_cast<std::ptrdiff_t>(pos), in.begin() + static_cast<std::ptrdiff_t>(pos + n));
+        const std::vector<std::uint8_t> piece(in.begin() + static_cast<std::ptrdiff_t>(pos),
+                                              in.begin() + static_cast<std::ptrdiff_t>(pos + n));
         in.insert(in.begin() + static_cast<std::ptrdiff_t>(pos), piece.begin(), piece.end());
         break;
       }

@@ -45,7 +45,8 @@ TEST(LongRun, WithoutWindEnergyNeverExceedsTheRelease) {
   ASSERT_TRUE(r.ok()) << r.error().describe();
   EXPECT_EQ(r->status, "ok");
   EXPECT_GT(r->initialEnergyJ, 0.0);
-  EXPECT_LE(r->maxEnergyJ, r->initialEnergyJ) << "energy rose from " << r->initialEnergyJ << " J to " << r->maxEnergyJ << " J";
+  EXPECT_LE(r->maxEnergyJ, r->initialEnergyJ)
+      << "energy rose from " << r->initialEnergyJ << " J to " << r->maxEnergyJ << " J";
   // It ends on the ground: most of the energy is gone (the line's weight keeps a little).
   EXPECT_LT(r->finalEnergyJ, 0.1 * r->initialEnergyJ);
 }

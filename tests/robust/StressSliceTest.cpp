@@ -90,7 +90,8 @@ TEST(StressSlice, NineSeedsFlyEveryKiteOverEveryEnvironment) {
     const CaseResult r = runCase(c);
     std::string why;
     for (const auto& f : r.failures) why += "\n  " + f;
-    EXPECT_TRUE(r.passed()) << describe(c) << why << "\n  replay: " << replayCommand(c) << " --duration 5 --reel-probability 0.35";
+    EXPECT_TRUE(r.passed()) << describe(c) << why << "\n  replay: " << replayCommand(c)
+                            << " --duration 5 --reel-probability 0.35";
     EXPECT_GT(r.simTimeS, 0.999 * c.durationS) << describe(c);
     EXPECT_LE(r.maxStrain, kStrainLimit) << describe(c);
   }

@@ -44,9 +44,11 @@ int coefficientTable(const std::uint8_t* data, std::size_t size) {
   const auto path = writeScratch("table.csv", data, size);
   auto lift = aero::loadLiftDragTable(path, 0.68);
   if (lift.ok()) {
-    TAKO_FUZZ_CHECK(lift->alphaRad.size() >= 2 && lift->cl.size() == lift->alphaRad.size() && lift->cd.size() == lift->alphaRad.size());
+    TAKO_FUZZ_CHECK(lift->alphaRad.size() >= 2 && lift->cl.size() == lift->alphaRad.size() &&
+                    lift->cd.size() == lift->alphaRad.size());
     TAKO_FUZZ_CHECK(strictlyIncreasing(lift->alphaRad));
-    for (std::size_t i = 0; i < lift->cl.size(); ++i) TAKO_FUZZ_CHECK(std::isfinite(lift->cl[i]) && std::isfinite(lift->cd[i]) && lift->cd[i] >= 0.0);
+    for (std::size_t i = 0; i < lift->cl.size(); ++i)
+      TAKO_FUZZ_CHECK(std::isfinite(lift->cl[i]) && std::isfinite(lift->cd[i]) && lift->cd[i] >= 0.0);
     aero::CoefficientTables t = shipped();
     t.lowAr = *lift;
     checkEvaluation(t);

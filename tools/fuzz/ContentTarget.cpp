@@ -69,12 +69,16 @@ int contentFile(const std::uint8_t* data, std::size_t size) {
   const auto path = writeScratch("content.json", data, size);
 
   auto kite = aero::loadKiteFile(path);
-  if (kite.ok()) checkKite(*kite);
-  else TAKO_FUZZ_CHECK(!kite.error().describe().empty());
+  if (kite.ok())
+    checkKite(*kite);
+  else
+    TAKO_FUZZ_CHECK(!kite.error().describe().empty());
 
   auto env = assets::loadEnvironmentFile(path);
-  if (env.ok()) checkEnvironment(*env);
-  else TAKO_FUZZ_CHECK(!env.error().describe().empty());
+  if (env.ok())
+    checkEnvironment(*env);
+  else
+    TAKO_FUZZ_CHECK(!env.error().describe().empty());
 
   auto scenario = sim::loadScenarioFile(path);
   if (!scenario.ok()) {

@@ -1,11 +1,11 @@
 #include "FuzzTargets.h"
 
+#include <unistd.h>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
 #include <system_error>
-#include <unistd.h>
 
 namespace tako::fuzz {
 

@@ -48,7 +48,7 @@ std::filesystem::path writeScratch(const char* name, const std::uint8_t* data, s
 }  // namespace tako::fuzz
 
 /// Checks an invariant of what a loader accepted; a violation aborts (a finding).
-#define TAKO_FUZZ_CHECK(cond) \
-  do {                        \
+#define TAKO_FUZZ_CHECK(cond)                                       \
+  do {                                                              \
     if (!(cond)) ::tako::fuzz::violated(#cond, __FILE__, __LINE__); \
   } while (false)

@@ -35,8 +35,9 @@ int heightmapImage(const std::uint8_t* data, std::size_t size) {
   writeScratch("heightmap.png", data, size);
   const auto [w, h] = declaredSize(data, size);
   const std::string env = R"({"name": "fuzz", "terrain": {"type": "heightmap", "base_height_m": -2,
-      "heightmap": {"image": "heightmap.png", "width_px": )" + std::to_string(w) + R"(, "height_px": )" +
-                          std::to_string(h) + R"(, "extent_x_m": 128, "vertical_scale_m": 6}},
+      "heightmap": {"image": "heightmap.png", "width_px": )" +
+                          std::to_string(w) + R"(, "height_px": )" + std::to_string(h) +
+                          R"(, "extent_x_m": 128, "vertical_scale_m": 6}},
       "wind": {"speed_mps": 6}})";
   const auto path = writeScratch("heightmap-env.json", reinterpret_cast<const std::uint8_t*>(env.data()), env.size());
   auto loaded = assets::loadEnvironmentFile(path);
@@ -47,7 +48,8 @@ int heightmapImage(const std::uint8_t* data, std::size_t size) {
   // Accepted: every height between the base and base + vertical scale, as the format says.
   const auto& heights = loaded->terrain.heightsM();
   TAKO_FUZZ_CHECK(heights.size() == static_cast<std::size_t>(w) * h);
-  TAKO_FUZZ_CHECK(std::all_of(heights.begin(), heights.end(), [](double y) { return std::isfinite(y) && y >= -2.0 && y <= 4.0; }));
+  TAKO_FUZZ_CHECK(
+      std::all_of(heights.begin(), heights.end(), [](double y) { return std::isfinite(y) && y >= -2.0 && y <= 4.0; }));
   return 0;
 }
 

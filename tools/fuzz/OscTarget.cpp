@@ -66,7 +66,8 @@ int oscMessages(const std::uint8_t* data, std::size_t size) {
     TAKO_FUZZ_CHECK(s.velocityMps.norm() <= l.def.maxSpeedMps && std::abs(s.reelRateMps) <= l.def.maxReelRateMps);
     const haptics::DeviceLimits lim = l.device.limits();
     TAKO_FUZZ_CHECK(std::isfinite(lim.maxForceN) && lim.maxForceN > 0.0 && lim.maxForceN <= l.def.limits.maxForceN);
-    TAKO_FUZZ_CHECK(std::isfinite(lim.workspaceRadiusM) && lim.workspaceRadiusM > 0.0 && std::isfinite(lim.stiffnessNpm));
+    TAKO_FUZZ_CHECK(std::isfinite(lim.workspaceRadiusM) && lim.workspaceRadiusM > 0.0 &&
+                    std::isfinite(lim.stiffnessNpm));
     // The device answers with a force; the force path must never choke on what it read.
     l.device.writeForce(Vec3(0.1, -0.2, 0.3), l.nowS);
   }

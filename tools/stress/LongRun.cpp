@@ -5,12 +5,12 @@
 #include "tako/sim/Scenario.h"
 #include "tako/sim/World.h"
 
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <memory>
-#include <unistd.h>
 
 namespace tako::stress {
 namespace {
@@ -28,20 +28,20 @@ Result<std::unique_ptr<sim::World>> buildWorld(const json::OrderedJson& scenario
   return sim::World::create(defOut);
 }
 
-json::OrderedJson scenarioJson(const std::string& name, double durationS, double dtS, std::uint64_t seed, double windMps,
-                               double gust, double lineM) {
+json::OrderedJson scenarioJson(const std::string& name, double durationS, double dtS, std::uint64_t seed,
+                               double windMps, double gust, double lineM) {
   using J = json::OrderedJson;
-  return J{{"name", name},
-           {"duration_s", durationS},
-           {"dt_s", dtS},
-           {"seed", seed},
-           {"environment", "flat-field"},
-           {"wind", {{"speed_mps", windMps}, {"direction_deg", 0.0}, {"gust_amplitude", gust}, {"gust_time_scale_s", 3.0}}},
-           {"kites",
-            J::array({{{"kite", "rectangle"},
-                       {"line_length_m", lineM},
-                       {"hand", J::array({0.0, 1.5, 0.0})},
-                       {"launch", {{"elevation_deg", 40.0}, {"azimuth_deg", 10.0}}}}})}};
+  return J{
+      {"name", name},
+      {"duration_s", durationS},
+      {"dt_s", dtS},
+      {"seed", seed},
+      {"environment", "flat-field"},
+      {"wind", {{"speed_mps", windMps}, {"direction_deg", 0.0}, {"gust_amplitude", gust}, {"gust_time_scale_s", 3.0}}},
+      {"kites", J::array({{{"kite", "rectangle"},
+                           {"line_length_m", lineM},
+                           {"hand", J::array({0.0, 1.5, 0.0})},
+                           {"launch", {{"elevation_deg", 40.0}, {"azimuth_deg", 10.0}}}}})}};
 }
 
 // Potential energy (from y = 0) of a chain of nodes carrying `kgPerM` along its length
@@ -90,13 +90,15 @@ double residentMb() {
 Result<LongRunResult> runLongFlight(const LongRunOptions& o) {
   const auto wallStart = std::chrono::steady_clock::now();
   sim::WorldDef def;
-  auto created = buildWorld(scenarioJson("long-run", o.durationS, 0.001, o.seed, o.windSpeedMps, o.gustAmplitude, o.lineLengthM), def);
+  auto created = buildWorld(
+      scenarioJson("long-run", o.durationS, 0.001, o.seed, o.windSpeedMps, o.gustAmplitude, o.lineLengthM), def);
   if (!created.ok()) return created.error();
   sim::World& world = **created;
   const double dt = world.scenario().dtS;
   const auto totalSteps = static_cast<std::uint64_t>(std::llround(o.durationS / dt));
   const auto sampleEvery = static_cast<std::uint64_t>(std::llround(kSampleIntervalS / dt));
-  const std::uint64_t windowSteps = std::max<std::uint64_t>(1, totalSteps / static_cast<std::uint64_t>(std::max(1, o.windows)));
+  const std::uint64_t windowSteps =
+      std::max<std::uint64_t>(1, totalSteps / static_cast<std::uint64_t>(std::max(1, o.windows)));
 
   LongRunResult r;
   const double restStartM = world.kiteSample(0).lineOutM;

@@ -59,12 +59,14 @@ Result<Catalog> listCatalog() {
   for (const auto& entry : std::filesystem::directory_iterator(kites, ec)) {
     const auto& p = entry.path();
     if (entry.is_regular_file() && p.extension() == ".json") c.kites.push_back(p.stem().string());
-    if (entry.is_directory() && std::filesystem::is_regular_file(p / "kite.json")) c.kites.push_back(p.filename().string());
+    if (entry.is_directory() && std::filesystem::is_regular_file(p / "kite.json"))
+      c.kites.push_back(p.filename().string());
   }
   if (ec) return makeError(kites.string(), "", "cannot list the kites: " + ec.message());
   const auto envs = paths::contentPath("environments");
   for (const auto& entry : std::filesystem::directory_iterator(envs, ec)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".json") c.environments.push_back(entry.path().stem().string());
+    if (entry.is_regular_file() && entry.path().extension() == ".json")
+      c.environments.push_back(entry.path().stem().string());
   }
   if (ec) return makeError(envs.string(), "", "cannot list the environments: " + ec.message());
   // Sorted, so that a seed names the same kite and environment on every machine.
@@ -135,8 +137,14 @@ json::OrderedJson toScenarioJson(const StressCase& c) {
   using J = json::OrderedJson;
   J controls = J::array();
   if (c.reelRateMps > 0.0) {
-    controls.push_back({{"type", "reel"}, {"rate_mps", c.reelRateMps}, {"start_s", c.reelOutStartS}, {"duration_s", c.reelOutDurationS}});
-    controls.push_back({{"type", "reel"}, {"rate_mps", -c.reelRateMps}, {"start_s", c.reelInStartS}, {"duration_s", c.reelInDurationS}});
+    controls.push_back({{"type", "reel"},
+                        {"rate_mps", c.reelRateMps},
+                        {"start_s", c.reelOutStartS},
+                        {"duration_s", c.reelOutDurationS}});
+    controls.push_back({{"type", "reel"},
+                        {"rate_mps", -c.reelRateMps},
+                        {"start_s", c.reelInStartS},
+                        {"duration_s", c.reelInDurationS}});
   }
   for (const Yank& y : c.yanks)
     controls.push_back({{"type", "pull"},
@@ -166,9 +174,8 @@ json::OrderedJson toScenarioJson(const StressCase& c) {
 std::string describe(const StressCase& c) {
   std::string s = "seed " + std::to_string(c.seed) + ": " + c.kite + " over " + c.environment + ", wind " +
                   fmt(1, c.windSpeedMps) + " m/s toward " + fmt(0, c.windDirectionDeg) + " deg, gusts " +
-                  fmt(2, c.gustAmplitude) + " over " + fmt(1, c.gustTimeScaleS) + " s, line " +
-                  fmt(1, c.lineLengthM) + " m, dt " + fmt(2, c.dtS * 1000.0) + " ms, " +
-                  std::to_string(c.yanks.size()) + " yank(s)";
+                  fmt(2, c.gustAmplitude) + " over " + fmt(1, c.gustTimeScaleS) + " s, line " + fmt(1, c.lineLengthM) +
+                  " m, dt " + fmt(2, c.dtS * 1000.0) + " ms, " + std::to_string(c.yanks.size()) + " yank(s)";
   double fastest = 0.0;
   for (const Yank& y : c.yanks) fastest = std::max(fastest, std::hypot(y.velocity[0], y.velocity[1], y.velocity[2]));
   if (!c.yanks.empty()) s += " up to " + fmt(1, fastest) + " m/s";
@@ -176,7 +183,9 @@ std::string describe(const StressCase& c) {
   return s + ", " + fmt(1, c.durationS) + " s";
 }
 
-std::string replayCommand(const StressCase& c) { return "./tako stress --seed " + std::to_string(c.seed) + " --runs 1"; }
+std::string replayCommand(const StressCase& c) {
+  return "./tako stress --seed " + std::to_string(c.seed) + " --runs 1";
+}
 
 CaseResult runCase(const StressCase& c) {
   const auto wallStart = std::chrono::steady_clock::now();
@@ -234,8 +243,9 @@ CaseResult runCase(const StressCase& c) {
       break;
     }
     const sim::KiteSample& s = world.kiteSample(0);
-    if (!finite(s.kitePositionM) || !finite(s.handPositionM) || !finite(s.windAtKiteMps) || !std::isfinite(s.tensionAtHandN) ||
-        !std::isfinite(s.tensionAtKiteN) || !std::isfinite(s.maxStrain) || !std::isfinite(s.lineOutM)) {
+    if (!finite(s.kitePositionM) || !finite(s.handPositionM) || !finite(s.windAtKiteMps) ||
+        !std::isfinite(s.tensionAtHandN) || !std::isfinite(s.tensionAtKiteN) || !std::isfinite(s.maxStrain) ||
+        !std::isfinite(s.lineOutM)) {
       fail("a sample is not finite");
       break;
     }
@@ -273,10 +283,12 @@ CaseResult runCase(const StressCase& c) {
   // reaches both limits (within a segment's play: the reel splits and merges segments
   // between 0.5 and 1.5 rest lengths, and stops at two segments).
   const double segM = segmentLengthM(c.lineLengthM);
-  if (r.maxLineOutM > c.lineLengthM + kReelCapacityM + 1e-6) fail("line out " + fmt(3, r.maxLineOutM) + " m beyond the reel");
+  if (r.maxLineOutM > c.lineLengthM + kReelCapacityM + 1e-6)
+    fail("line out " + fmt(3, r.maxLineOutM) + " m beyond the reel");
   if (!(r.minLineOutM > 0.0)) fail("line out " + fmt(3, r.minLineOutM) + " m is not positive");
   if (c.reelRateMps > 0.0 && r.simTimeS >= c.reelInStartS + c.reelInDurationS) {
-    if (r.maxLineOutM < c.lineLengthM + kReelCapacityM - 1e-6) fail("the reel never reached its capacity (" + fmt(3, r.maxLineOutM) + " m)");
+    if (r.maxLineOutM < c.lineLengthM + kReelCapacityM - 1e-6)
+      fail("the reel never reached its capacity (" + fmt(3, r.maxLineOutM) + " m)");
     if (r.minLineOutM > 2.5 * segM) fail("the reel never reached the shortest line (" + fmt(3, r.minLineOutM) + " m)");
   }
 

@@ -29,8 +29,8 @@ Result<Catalog> listCatalog();
 
 /// How cases are drawn.
 struct CaseOptions {
-  double holdDurationS = 15.0;  ///< length of a case without a reel phase (s)
-  double reelProbability = 0.5; ///< chance that a case reels out to the limit and back in (–)
+  double holdDurationS = 15.0;   ///< length of a case without a reel phase (s)
+  double reelProbability = 0.5;  ///< chance that a case reels out to the limit and back in (–)
 };
 
 /// One hand yank: the hand moves at `velocityMps` (world, m/s) from `startS` for `durationS`.
@@ -45,20 +45,20 @@ struct StressCase {
   std::uint64_t seed = 0;
   std::string kite;
   std::string environment;
-  double windSpeedMps = 0.0;       ///< mean speed at the reference height (m/s)
-  double windDirectionDeg = 0.0;   ///< direction the wind blows toward (deg)
-  double gustAmplitude = 0.0;      ///< gust standard deviation / mean speed (–)
-  double gustTimeScaleS = 3.0;     ///< gust correlation time (s)
-  double lineLengthM = 30.0;       ///< line at launch (m)
-  double dtS = 0.001;              ///< fixed step (s)
-  int windSubsteps = 10;           ///< physics steps per wind step (so the wind steps every ≈ 10 ms)
+  double windSpeedMps = 0.0;      ///< mean speed at the reference height (m/s)
+  double windDirectionDeg = 0.0;  ///< direction the wind blows toward (deg)
+  double gustAmplitude = 0.0;     ///< gust standard deviation / mean speed (–)
+  double gustTimeScaleS = 3.0;    ///< gust correlation time (s)
+  double lineLengthM = 30.0;      ///< line at launch (m)
+  double dtS = 0.001;             ///< fixed step (s)
+  int windSubsteps = 10;          ///< physics steps per wind step (so the wind steps every ≈ 10 ms)
   double launchElevationDeg = 40.0;
   double launchAzimuthDeg = 0.0;
   std::vector<Yank> yanks;
-  double reelRateMps = 0.0;        ///< 0: no reel phase; else the rate out and back in (m/s)
+  double reelRateMps = 0.0;                            ///< 0: no reel phase; else the rate out and back in (m/s)
   double reelOutStartS = 0.0, reelOutDurationS = 0.0;  ///< paying out, past the reel's limit (s)
   double reelInStartS = 0.0, reelInDurationS = 0.0;    ///< reeling in, past the shortest line (s)
-  double durationS = 15.0;         ///< simulated time (s)
+  double durationS = 15.0;                             ///< simulated time (s)
 };
 
 /// Draws the case of `seed`. The kite is catalog.kites[seed mod K] and the environment
@@ -70,18 +70,18 @@ json::OrderedJson toScenarioJson(const StressCase& c);
 
 /// What one run gave, and which checks failed.
 struct CaseResult {
-  bool built = false;              ///< the scenario resolved and the world was built
-  std::string status;              ///< the world's status name ("ok", "nan", "diverged") or the build error
+  bool built = false;                 ///< the scenario resolved and the world was built
+  std::string status;                 ///< the world's status name ("ok", "nan", "diverged") or the build error
   std::vector<std::string> failures;  ///< one line per failed check (empty: the run passed)
   double simTimeS = 0.0;
   std::uint64_t steps = 0;
-  double maxStrain = 0.0;          ///< worst segment strain over the run (–)
-  double maxTensionN = 0.0;        ///< worst filtered tension at hand or kite (N)
-  double tensionBoundN = 0.0;      ///< the bound it was held to (N)
-  double steadyBoundN = 0.0;       ///< that bound's aerodynamic, line-drag and weight part alone, doubled (N)
-  double maxAirspeedMps = 0.0;     ///< worst kite airspeed (m/s)
-  double airspeedBoundMps = 0.0;   ///< the bound that was held to (m/s)
-  double maxWindMps = 0.0;         ///< strongest wind met at the kite (m/s)
+  double maxStrain = 0.0;         ///< worst segment strain over the run (–)
+  double maxTensionN = 0.0;       ///< worst filtered tension at hand or kite (N)
+  double tensionBoundN = 0.0;     ///< the bound it was held to (N)
+  double steadyBoundN = 0.0;      ///< that bound's aerodynamic, line-drag and weight part alone, doubled (N)
+  double maxAirspeedMps = 0.0;    ///< worst kite airspeed (m/s)
+  double airspeedBoundMps = 0.0;  ///< the bound that was held to (m/s)
+  double maxWindMps = 0.0;        ///< strongest wind met at the kite (m/s)
   double minLineOutM = 0.0, maxLineOutM = 0.0;  ///< line paid out, extremes over the run (m)
   double wallTimeS = 0.0;
   bool passed() const { return built && failures.empty(); }

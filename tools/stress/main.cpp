@@ -55,9 +55,14 @@ int longRun(double hours, const std::filesystem::path& jsonPath) {
   for (const auto& w : r->windows) {
     std::printf("%10.0f %10.0f %12.3f %12.3f %12.6f %12.4f %10.1f\n", w.startS, w.endS, w.energyMeanJ, w.energyMaxJ,
                 w.restLengthM, w.chordLengthMeanM, w.residentMb);
-    windows.push_back({{"from_s", w.startS}, {"to_s", w.endS}, {"energy_mean_j", w.energyMeanJ}, {"energy_max_j", w.energyMaxJ},
-                       {"rest_length_m", w.restLengthM}, {"stretched_length_mean_m", w.chordLengthMeanM},
-                       {"tension_mean_n", w.tensionMeanN}, {"resident_mb", w.residentMb}});
+    windows.push_back({{"from_s", w.startS},
+                       {"to_s", w.endS},
+                       {"energy_mean_j", w.energyMeanJ},
+                       {"energy_max_j", w.energyMaxJ},
+                       {"rest_length_m", w.restLengthM},
+                       {"stretched_length_mean_m", w.chordLengthMeanM},
+                       {"tension_mean_n", w.tensionMeanN},
+                       {"resident_mb", w.residentMb}});
   }
   auto drop = tako::stress::runWindlessDrop(50.0, 60.0, 0.001);
   if (!drop.ok()) {
@@ -65,22 +70,31 @@ int longRun(double hours, const std::filesystem::path& jsonPath) {
     return 2;
   }
   const double trend = std::abs(r->energySlopeJPerH) * hours;
-  std::printf("rest length drift %.3g m; energy trend %.4f J/h (%.2f %% of the mean %.3f J over the run); "
-              "resident growth %.2f MB; max strain %.5f\n",
-              r->restLengthDriftM, r->energySlopeJPerH, 100.0 * trend / r->energyMeanJ, r->energyMeanJ, r->residentGrowthMb,
-              r->maxStrain);
-  std::printf("windless drop (50 m line, 60 s): energy at release %.3f J, largest after %.3f J, final %.3f J, status %s\n",
-              drop->initialEnergyJ, drop->maxEnergyJ, drop->finalEnergyJ, drop->status.c_str());
+  std::printf(
+      "rest length drift %.3g m; energy trend %.4f J/h (%.2f %% of the mean %.3f J over the run); "
+      "resident growth %.2f MB; max strain %.5f\n",
+      r->restLengthDriftM, r->energySlopeJPerH, 100.0 * trend / r->energyMeanJ, r->energyMeanJ, r->residentGrowthMb,
+      r->maxStrain);
+  std::printf(
+      "windless drop (50 m line, 60 s): energy at release %.3f J, largest after %.3f J, final %.3f J, status %s\n",
+      drop->initialEnergyJ, drop->maxEnergyJ, drop->finalEnergyJ, drop->status.c_str());
   const bool pass = r->status == "ok" && r->simTimeS >= o.durationS - 1e-6 && r->restLengthDriftM < 1e-9 &&
-                    trend < 0.1 * r->energyMeanJ && r->residentGrowthMb < 4.0 && r->maxStrain <= tako::stress::kStrainLimit &&
-                    drop->status == "ok" && drop->maxEnergyJ <= drop->initialEnergyJ;
+                    trend < 0.1 * r->energyMeanJ && r->residentGrowthMb < 4.0 &&
+                    r->maxStrain <= tako::stress::kStrainLimit && drop->status == "ok" &&
+                    drop->maxEnergyJ <= drop->initialEnergyJ;
   if (!jsonPath.empty()) {
-    tako::json::OrderedJson out = {{"simulated_h", r->simTimeS / 3600.0}, {"wall_s", r->wallTimeS}, {"status", r->status},
-                                   {"rest_length_drift_m", r->restLengthDriftM}, {"energy_slope_j_per_h", r->energySlopeJPerH},
-                                   {"energy_mean_j", r->energyMeanJ}, {"resident_growth_mb", r->residentGrowthMb},
-                                   {"max_strain", r->maxStrain}, {"windows", windows},
-                                   {"drop", {{"initial_j", drop->initialEnergyJ}, {"max_j", drop->maxEnergyJ}, {"final_j", drop->finalEnergyJ}}},
-                                   {"passed", pass}};
+    tako::json::OrderedJson out = {
+        {"simulated_h", r->simTimeS / 3600.0},
+        {"wall_s", r->wallTimeS},
+        {"status", r->status},
+        {"rest_length_drift_m", r->restLengthDriftM},
+        {"energy_slope_j_per_h", r->energySlopeJPerH},
+        {"energy_mean_j", r->energyMeanJ},
+        {"resident_growth_mb", r->residentGrowthMb},
+        {"max_strain", r->maxStrain},
+        {"windows", windows},
+        {"drop", {{"initial_j", drop->initialEnergyJ}, {"max_j", drop->maxEnergyJ}, {"final_j", drop->finalEnergyJ}}},
+        {"passed", pass}};
     std::ofstream(jsonPath) << out.dump(2) << "\n";
   }
   std::printf("long run: %s\n", pass ? "pass" : "FAIL");
@@ -99,15 +113,18 @@ int main(int argc, char** argv) {
     const std::string arg = argv[i];
     const bool hasValue = i + 1 < argc;
     if (arg == "--runs" && hasValue) {
-      if (!parseNumber(argv[++i], runs) || runs < 1 || runs != std::floor(runs)) return usage("--runs expects a whole number >= 1");
+      if (!parseNumber(argv[++i], runs) || runs < 1 || runs != std::floor(runs))
+        return usage("--runs expects a whole number >= 1");
     } else if (arg == "--seed" && hasValue) {
       if (!parseNumber(argv[++i], firstSeed) || firstSeed < 0 || firstSeed != std::floor(firstSeed) || firstSeed > 9e15)
         return usage("--seed expects a whole number >= 0");
     } else if (arg == "--duration" && hasValue) {
-      if (!parseNumber(argv[++i], options.holdDurationS) || !(options.holdDurationS >= 3.0 && options.holdDurationS <= 3600.0))
+      if (!parseNumber(argv[++i], options.holdDurationS) ||
+          !(options.holdDurationS >= 3.0 && options.holdDurationS <= 3600.0))
         return usage("--duration expects seconds in [3, 3600]");
     } else if (arg == "--reel-probability" && hasValue) {
-      if (!parseNumber(argv[++i], options.reelProbability) || !(options.reelProbability >= 0.0 && options.reelProbability <= 1.0))
+      if (!parseNumber(argv[++i], options.reelProbability) ||
+          !(options.reelProbability >= 0.0 && options.reelProbability <= 1.0))
         return usage("--reel-probability expects a number in [0, 1]");
     } else if (arg == "--out" && hasValue) {
       outDir = argv[++i];
@@ -138,7 +155,8 @@ int main(int argc, char** argv) {
   const auto count = static_cast<std::uint64_t>(runs);
   const auto seed0 = static_cast<std::uint64_t>(firstSeed);
   std::uint64_t failed = 0;
-  double simS = 0.0, worstStrain = 0.0, worstTensionRatio = 0.0, worstAirspeedRatio = 0.0, worstTensionN = 0.0, worstSteadyRatio = 0.0;
+  double simS = 0.0, worstStrain = 0.0, worstTensionRatio = 0.0, worstAirspeedRatio = 0.0, worstTensionN = 0.0,
+         worstSteadyRatio = 0.0;
   tako::json::OrderedJson failures = tako::json::OrderedJson::array();
   for (std::uint64_t k = 0; k < count; ++k) {
     const tako::stress::StressCase c = tako::stress::makeCase(seed0 + k, *catalog, options);
@@ -148,7 +166,8 @@ int main(int argc, char** argv) {
     worstTensionN = std::max(worstTensionN, r.maxTensionN);
     if (r.tensionBoundN > 0) worstTensionRatio = std::max(worstTensionRatio, r.maxTensionN / r.tensionBoundN);
     if (r.steadyBoundN > 0) worstSteadyRatio = std::max(worstSteadyRatio, r.maxTensionN / r.steadyBoundN);
-    if (r.airspeedBoundMps > 0) worstAirspeedRatio = std::max(worstAirspeedRatio, r.maxAirspeedMps / r.airspeedBoundMps);
+    if (r.airspeedBoundMps > 0)
+      worstAirspeedRatio = std::max(worstAirspeedRatio, r.maxAirspeedMps / r.airspeedBoundMps);
     const auto file = outDir / ("stress-" + std::to_string(c.seed) + ".json");
     if (saveAll || !r.passed()) {
       std::error_code ec;
@@ -157,9 +176,11 @@ int main(int argc, char** argv) {
     }
     if (r.passed()) {
       if (!quiet)
-        std::printf("pass  %s | strain %.5f, tension %.1f N (bound %.0f, steady part %.0f), airspeed %.1f m/s (bound %.0f), line %.1f-%.1f m, %.1f s wall\n",
-                    tako::stress::describe(c).c_str(), r.maxStrain, r.maxTensionN, r.tensionBoundN, r.steadyBoundN, r.maxAirspeedMps,
-                    r.airspeedBoundMps, r.minLineOutM, r.maxLineOutM, r.wallTimeS);
+        std::printf(
+            "pass  %s | strain %.5f, tension %.1f N (bound %.0f, steady part %.0f), airspeed %.1f m/s (bound %.0f), "
+            "line %.1f-%.1f m, %.1f s wall\n",
+            tako::stress::describe(c).c_str(), r.maxStrain, r.maxTensionN, r.tensionBoundN, r.steadyBoundN,
+            r.maxAirspeedMps, r.airspeedBoundMps, r.minLineOutM, r.maxLineOutM, r.wallTimeS);
       std::fflush(stdout);
       continue;
     }
@@ -169,17 +190,21 @@ int main(int argc, char** argv) {
     // The options that shape a case belong to its replay.
     std::string replay = tako::stress::replayCommand(c);
     const tako::stress::CaseOptions defaults;
-    if (options.holdDurationS != defaults.holdDurationS) replay += " --duration " + std::to_string(options.holdDurationS);
-    if (options.reelProbability != defaults.reelProbability) replay += " --reel-probability " + std::to_string(options.reelProbability);
+    if (options.holdDurationS != defaults.holdDurationS)
+      replay += " --duration " + std::to_string(options.holdDurationS);
+    if (options.reelProbability != defaults.reelProbability)
+      replay += " --reel-probability " + std::to_string(options.reelProbability);
     std::printf("      replay: %s   (or ./tako sim %s)\n", replay.c_str(), file.string().c_str());
     std::fflush(stdout);
-    failures.push_back({{"seed", c.seed}, {"case", tako::stress::describe(c)}, {"failures", r.failures}, {"scenario", file.string()}});
+    failures.push_back(
+        {{"seed", c.seed}, {"case", tako::stress::describe(c)}, {"failures", r.failures}, {"scenario", file.string()}});
   }
   const double wallS = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("stress: %llu run(s), %llu failed; %.3f h simulated in %.0f s wall; worst strain %.5f, worst tension %.1f N, "
-              "worst tension/bound %.3f (/steady part %.3f), worst airspeed/bound %.3f\n",
-              static_cast<unsigned long long>(count), static_cast<unsigned long long>(failed), simS / 3600.0, wallS, worstStrain,
-              worstTensionN, worstTensionRatio, worstSteadyRatio, worstAirspeedRatio);
+  std::printf(
+      "stress: %llu run(s), %llu failed; %.3f h simulated in %.0f s wall; worst strain %.5f, worst tension %.1f N, "
+      "worst tension/bound %.3f (/steady part %.3f), worst airspeed/bound %.3f\n",
+      static_cast<unsigned long long>(count), static_cast<unsigned long long>(failed), simS / 3600.0, wallS,
+      worstStrain, worstTensionN, worstTensionRatio, worstSteadyRatio, worstAirspeedRatio);
   if (!jsonPath.empty()) {
     tako::json::OrderedJson summary = {{"runs", count},
                                        {"first_seed", seed0},

@@ -12,8 +12,8 @@ namespace {
 constexpr double kEdgeToleranceM = 1e-9;
 
 // Why: the largest kites are tens of metres across; bounding every coordinate and size at
-// 100 m keeps areas, masses and inertias finite (an edge input to the content fuzz target: a 1e200 m sail loaded
-// with an infinite mass).
+// 100 m keeps areas, masses and inertias finite (an edge input to the content fuzz
+// target, a 1e200 m sail, loaded with an infinite mass).
 const json::Range kCoordinateM = json::Range::between(-100.0, 100.0);
 const json::Range kSizeM{0.0, 100.0, true, false};
 
@@ -128,7 +128,8 @@ void parseKiteDef(json::Object& o, KiteDef& def) {
 
   if (auto f = o.optObject("frame")) {
     // Why: from a 0.1 mm fibre to a 1 m beam, and from soft polymers (0.01 GPa) to steel and
-    // beyond; a vanishing stiffness (the content fuzz target: 1e-300 GPa) overflowed Eq. 6's bow to NaN.
+    // beyond; a vanishing stiffness (the content fuzz target: 1e-300 GPa) overflowed
+    // Eq. 6's bow to NaN.
     f->optNumber("section_width_m", def.frame.sectionWidthM, json::Range::between(1e-4, 1.0));
     f->optNumber("section_height_m", def.frame.sectionHeightM, json::Range::between(1e-4, 1.0));
     f->optNumber("youngs_modulus_gpa", def.frame.youngsModulusGpa, json::Range::between(0.01, 1000.0));

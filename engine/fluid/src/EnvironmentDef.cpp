@@ -25,8 +25,8 @@ void parseShape(json::Object o, TerrainShapeDef& s) {
   o.enumeration("type", s.kind, {{"gaussian_hill", ShapeKind::GaussianHill}, {"ridge", ShapeKind::Ridge}});
   o.number("x_m", s.xM);
   o.number("z_m", s.zM);
-  // Why: within Earth's relief (±10 km), so heights summed over shapes stay finite (an edge input to the content fuzz target
-  // loaded 1e308 + 1e308 as an infinite terrain).
+  // Why: within Earth's relief (±10 km), so heights summed over shapes stay finite (an
+  // edge input to the content fuzz target loaded 1e308 + 1e308 as an infinite terrain).
   o.number("height_m", s.heightM, json::Range::between(-1e4, 1e4));
   o.number("width_m", s.widthM, json::Range::above(0.0));
   if (s.kind == ShapeKind::Ridge) o.optNumber("crest_direction_deg", s.crestDirectionDeg, json::Range::between(-360.0, 360.0));
