@@ -233,7 +233,7 @@ CaseResult runCase(const StressCase& c) {
   const auto totalSteps = static_cast<std::uint64_t>(std::llround(c.durationS / c.dtS));
   sim::KiteSample prev = world.kiteSample(0);
   r.minLineOutM = r.maxLineOutM = prev.lineOutM;
-  double maxKiteSpeed = 0.0, maxHandSpeed = 0.0;
+  double maxKiteSpeed = 0.0, maxHandSpeed = 0.0, maxKiteHeightM = prev.kitePositionM.y();
   auto fail = [&](const std::string& what) {
     if (r.failures.size() < 8) r.failures.push_back(what + " at t = " + fmt(3, world.timeS()) + " s");
   };
@@ -258,6 +258,7 @@ CaseResult runCase(const StressCase& c) {
     maxKiteSpeed = std::max(maxKiteSpeed, kiteVelocity.norm());
     maxHandSpeed = std::max(maxHandSpeed, (s.handPositionM - prev.handPositionM).norm() / c.dtS);
     r.maxAirspeedMps = std::max(r.maxAirspeedMps, (s.windAtKiteMps - kiteVelocity).norm());
+    maxKiteHeightM = std::max(maxKiteHeightM, s.kitePositionM.y());
     prev = s;
   }
   r.simTimeS = world.timeS();
@@ -295,9 +296,11 @@ CaseResult runCase(const StressCase& c) {
   // Airspeed: a kite crossing the wind flies at most at its lift/drag ratio times the
   // wind (Loyd's crosswind limit), so its airspeed stays below (1 + (L/D)max)·U; a moving
   // hand can add up to twice its own speed (a taut line snapping the kite after it,
-  // as in an elastic collision); the reel adds its rate; with no wind the kite may
-  // dive edge-on at its terminal speed √(2mg / (ρ S CD,min)). The wind is the
-  // strongest met at the kite, +10 % for the elements a half span away.
+  // as in an elastic collision); the reel adds its rate; and with no wind the kite can
+  // gain no more than its fall: an edge-on dive at its terminal speed √(2mg / (ρ S CD,min))
+  // or, swinging down its line like a pendulum, √(2g·h) from its greatest height above
+  // the lowest ground. The wind is the strongest met at the kite, +10 % for the elements
+  // a half span away.
   const double mKite = kiteAero->massProperties().massKg;
   double mTails = 0.0;
   for (const aero::TailDef& t : def->kites[0].tails) mTails += t.massKg;
@@ -305,7 +308,8 @@ CaseResult runCase(const StressCase& c) {
   const double area = kiteAero->sailAreaM2();
   const double windMax = 1.1 * r.maxWindMps;
   const double dive = std::sqrt(2.0 * (mKite + mTails) * g / (rho * area * cdMin));
-  r.airspeedBoundMps = (1.0 + liftOverDragMax) * windMax + 2.0 * maxHandSpeed + c.reelRateMps + dive;
+  const double swing = std::sqrt(2.0 * g * std::max(0.0, maxKiteHeightM - def->terrain.minHeightM()));
+  r.airspeedBoundMps = (1.0 + liftOverDragMax) * windMax + 2.0 * maxHandSpeed + c.reelRateMps + std::max(dive, swing);
   if (r.maxAirspeedMps > r.airspeedBoundMps)
     fail("airspeed " + fmt(2, r.maxAirspeedMps) + " m/s above the bound " + fmt(2, r.airspeedBoundMps) + " m/s");
 
