@@ -37,7 +37,8 @@ void checkDecoded(const std::uint8_t* data, std::size_t size) {
   // One argument per type tag, each typed as its tag says.
   TAKO_FUZZ_CHECK(m.args.size() == m.types.size());
   for (std::size_t i = 0; i < m.args.size(); ++i) TAKO_FUZZ_CHECK(m.args[i].type == m.types[i]);
-  TAKO_FUZZ_CHECK(!m.path.empty() && m.path.size() <= size);
+  // An address is a '/'-led string inside the datagram.
+  TAKO_FUZZ_CHECK(!m.path.empty() && m.path.front() == '/' && m.path.size() <= size);
 }
 
 }  // namespace
@@ -65,7 +66,8 @@ int oscMessages(const std::uint8_t* data, std::size_t size) {
     TAKO_FUZZ_CHECK(s.velocityMps.norm() <= l.def.maxSpeedMps && std::abs(s.reelRateMps) <= l.def.maxReelRateMps);
     const haptics::DeviceLimits lim = l.device.limits();
     TAKO_FUZZ_CHECK(std::isfinite(lim.maxForceN) && lim.maxForceN > 0.0 && lim.maxForceN <= l.def.limits.maxForceN);
-    TAKO_FUZZ_CHECK(std::isfinite(lim.workspaceRadiusM) && lim.workspaceRadiusM > 0.0 && std::isfinite(lim.stiffnessNpm));
+    TAKO_FUZZ_CHECK(std::isfinite(lim.workspaceRadiusM) && lim.workspaceRadiusM > 0.0 &&
+                    std::isfinite(lim.stiffnessNpm));
     // The device answers with a force; the force path must never choke on what it read.
     l.device.writeForce(Vec3(0.1, -0.2, 0.3), l.nowS);
   }
