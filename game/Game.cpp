@@ -403,6 +403,11 @@ void Game::runLockstep(int frames) {
   }
 }
 
+void Game::drawFrame() {
+  frame(nowS(), true);
+  m_renderer->finish();
+}
+
 PlayStats Game::runRealtime(double seconds) {
   m_realtime = true;
   if (m_servo) (void)m_servo->start();

@@ -780,6 +780,8 @@ void Renderer::present(int windowWidthPx, int windowHeightPx) {
   checkGl("present");
 }
 
+void Renderer::finish() { glFinish(); }
+
 Image Renderer::readPixels() const {
   Image image = Image::filled(m_def.widthPx, m_def.heightPx, {0, 0, 0, 0});
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m_gpu->resolveFbo);

@@ -73,6 +73,8 @@ class Renderer {
   void bindOutput();
   /// Copies the last frame to the current default framebuffer of size (w, h) px.
   void present(int windowWidthPx, int windowHeightPx);
+  /// Waits until the GPU (llvmpipe's threads) has finished every command (for timing).
+  void finish();
   /// Reads the last frame back (row 0 at the top).
   Image readPixels() const;
 
