@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -87,6 +88,9 @@ Status Game::init() {
   render::RendererDef rd;
   rd.widthPx = m_options.widthPx;
   rd.heightPx = m_options.heightPx;
+  // Overrides for measuring what each feature costs (docs/render.md, "Measured").
+  if (const char* v = std::getenv("TAKO_MSAA")) rd.samples = std::atoi(v);
+  if (const char* v = std::getenv("TAKO_SHADOW_PX")) rd.shadowMapPx = std::atoi(v);
   auto renderer = render::Renderer::create(rd);
   if (!renderer) return renderer.error();
   m_renderer = std::move(*renderer);
@@ -403,6 +407,8 @@ void Game::runLockstep(int frames) {
   }
 }
 
+void Game::advanceSimulation(double seconds) { m_sim->advance(static_cast<int>(std::lround(seconds / m_sim->dtS()))); }
+
 void Game::drawFrame() {
   frame(nowS(), true);
   m_renderer->finish();
@@ -453,7 +459,7 @@ PlayStats Game::runRealtime(double seconds) {
 int Game::run() {
   if (!m_options.screenshot.empty()) {
     // The kite climbs first, as fast as the machine can step, then the frames are drawn.
-    m_sim->advance(static_cast<int>(std::lround(m_options.warmupS / m_sim->dtS())));
+    advanceSimulation(m_options.warmupS);
     runLockstep(m_options.frames);
     const render::Image image = capture();
     if (auto s = render::writePng(m_options.screenshot, image); !s.ok()) {

@@ -52,6 +52,8 @@ class Game {
 
   /// Lockstep: renders `frames` frames, advancing the simulation 1/60 s per frame.
   void runLockstep(int frames);
+  /// Steps the simulation `seconds` of simulated time at once (no frames; captures, benches).
+  void advanceSimulation(double seconds);
   /// Draws one frame of the current state (no simulation step) and waits for the GPU.
   void drawFrame();
   /// Real time with threads, headless, for `seconds` of wall time.

@@ -40,7 +40,8 @@ TEST(KitePaint, RectangleIsVermilionAndIndigoOnPaper) {
   // The border is indigo (blue-dominant), a point in the red sun away from the ink is vermilion.
   const Rgba8 border = image.at(1, image.height / 2);
   EXPECT_GT(border[2], border[0] + 40);
-  const Rgba8 sun = image.at(image.width / 2 - 14, image.height / 2 - 14);
+  // u = -0.15, v = 0.05 of the half-span and half-chord: inside the sun, between the strokes.
+  const Rgba8 sun = image.at(static_cast<int>(0.425 * image.width), static_cast<int>(0.475 * image.height));
   EXPECT_GT(sun[0], sun[1] + 80) << int(sun[0]) << "," << int(sun[1]) << "," << int(sun[2]);
 }
 

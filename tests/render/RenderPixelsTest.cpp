@@ -106,9 +106,9 @@ TEST_F(RenderPixels, SkyAtTheTopTerrainAtTheBottom) {
 TEST_F(RenderPixels, KiteShowsItsPaintingWhereItProjects) {
   m_renderer->render(m_snap, makeCamera(CameraMode::Chase, m_snap, 0));
   const Image image = m_renderer->readPixels();
-  // The rectangle (file frame x ±0.4, y ±0.6): the red sun is centred at v = 0.15 of the
-  // half-chord, clear of the ink strokes at u = -0.35; the indigo border is |u| > 0.86.
-  const Rgba8 sun = pixelAt(image, onKite(-0.14, 0.09));
+  // The rectangle (file frame x ±0.4, y ±0.6): (u, v) = (-0.15, 0.05) of the half-span and
+  // half-chord is inside the red sun and between the ink strokes; the indigo border is |u| > 0.86.
+  const Rgba8 sun = pixelAt(image, onKite(-0.06, 0.03));
   EXPECT_GT(sun[0], sun[1] + 50) << int(sun[0]) << " " << int(sun[1]) << " " << int(sun[2]);
   EXPECT_GT(sun[0], sun[2] + 50);
   const Rgba8 border = pixelAt(image, onKite(-0.38, -0.2));

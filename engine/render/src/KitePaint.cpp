@@ -37,15 +37,22 @@ double segmentDistance(const Vec2& a, const Vec2& b, double x, double y) {
 
 // The picture itself, in outline-relative coordinates: u across [−1, 1] of the span,
 // v up [−1, 1] of the chord, (x, y) the file-frame point (m).
-Rgba8 edoDako(double u, double v) {
+Rgba8 edoDako(double u, double v, double aspect) {
   if (std::abs(u) > 0.86 || std::abs(v) > 0.9) return kIndigo;  // the indigo border
-  const double r = std::hypot(u, (v - 0.15) * 0.68);
-  // Thick ink strokes of a stylised character over the sun.
-  const bool stroke = (std::abs(v - 0.45) < 0.07 && std::abs(u) < 0.5) || (std::abs(u + 0.05) < 0.08 && v > -0.55 && v < 0.45) ||
-                      (std::abs((u - 0.05) + (v + 0.05) * 0.8) < 0.07 && v < 0.1 && v > -0.5) ||
-                      (std::abs(v + 0.62) < 0.06 && std::abs(u) < 0.6);
-  if (stroke) return kInk;
-  if (r < 0.62) return kVermilion;
+  // The red sun: a true circle on the sail (v scaled by the chord / span ratio).
+  const double r = std::hypot(u, (v - 0.12) * aspect);
+  // Thick ink brush strokes of a stylised 凧 (kite) over the sun: the frame 几 and the
+  // cloth 巾 inside it.
+  const double vv = v - 0.05;
+  const bool frameTop = std::abs(vv - 0.55) < 0.07 && u > -0.55 && u < 0.5;
+  const bool frameLeft = std::abs(u + 0.5 + 0.25 * (vv - 0.55)) < 0.08 && vv < 0.6 && vv > -0.7;
+  const bool frameRight = std::abs(u - 0.48) < 0.08 && vv < 0.6 && vv > -0.55;
+  const bool hook = std::abs(vv + 0.6 + 0.5 * (u - 0.55)) < 0.07 && u > 0.4 && u < 0.72;
+  const bool clothBar = std::abs(vv - 0.22) < 0.06 && std::abs(u) < 0.3;
+  const bool clothStem = std::abs(u) < 0.06 && vv < 0.3 && vv > -0.5;
+  const bool clothSides = (std::abs(u + 0.27) < 0.055 || std::abs(u - 0.27) < 0.055) && vv < 0.22 && vv > -0.2;
+  if (frameTop || frameLeft || frameRight || hook || clothBar || clothStem || clothSides) return kInk;
+  if (r < 0.6) return kVermilion;
   return kPaperWhite;
 }
 
@@ -108,7 +115,7 @@ Image paintKite(const aero::KiteDef& def, const std::string& name, int sizePx) {
       const double y = outline.maxM.y() - (py + 0.5) / height * h;
       if (!onSail(def, name, x, y)) continue;
       const double u = 2.0 * (x - outline.minM.x()) / w - 1.0, v = 2.0 * (y - outline.minM.y()) / h - 1.0;
-      Rgba8 c = name == "rectangle" ? edoDako(u, v) : name == "diamond" ? diamondPaint(u, v) : name == "yakko" ? yakkoPaint(x, y) : bands(v);
+      Rgba8 c = name == "rectangle" ? edoDako(u, v, h / w) : name == "diamond" ? diamondPaint(u, v) : name == "yakko" ? yakkoPaint(x, y) : bands(v);
       // The bamboo spars show through the paper as thin darker lines.
       for (const auto& spar : def.frame.spars)
         if (segmentDistance(spar.fromM, spar.toM, x, y) < sparHalfWidthM) c = shade(c, 0.7);

@@ -370,8 +370,8 @@ void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style)
   std::vector<LitVertex> verts;
   std::vector<std::uint32_t> indices;
   if (!terrain.empty() && terrain.countX() >= 2 && terrain.countZ() >= 2) {
-    // At most ~256 samples a side: llvmpipe draws every triangle on the CPU.
-    const std::size_t stride = std::max<std::size_t>(1, (std::max(terrain.countX(), terrain.countZ()) + 255) / 256);
+    // At most ~160 samples a side: llvmpipe sets up every triangle on the CPU.
+    const std::size_t stride = std::max<std::size_t>(1, (std::max(terrain.countX(), terrain.countZ()) + 159) / 160);
     const std::size_t nx = (terrain.countX() - 1) / stride + 1, nz = (terrain.countZ() - 1) / stride + 1;
     const double minH = terrain.minHeightM();
     verts.reserve(nx * nz);
@@ -675,19 +675,6 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   glViewport(0, 0, w, h);
   glClearColor(static_cast<float>(kHazeColour.x()), static_cast<float>(kHazeColour.y()), static_cast<float>(kHazeColour.z()), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  // Sky: a full-screen triangle behind everything.
-  glDisable(GL_DEPTH_TEST);
-  glDepthMask(GL_FALSE);
-  glUseProgram(g.skyProgram);
-  setMat4(g.skyProgram, "uInvViewProj", m_viewProj.inverse().cast<float>());
-  setVec3(g.skyProgram, "uEye", eye);
-  setVec3(g.skyProgram, "uSunDir", m_sunDir);
-  setVec3(g.skyProgram, "uHaze", kHazeColour);
-  glBindVertexArray(g.emptyVao);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  ++info.drawCalls;
-  checkGl("sky");
-
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
@@ -731,6 +718,22 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
     info.triangles += static_cast<std::size_t>(d.count / 3);
   }
   checkGl("kites");
+
+  // Sky: a full-screen triangle at the far plane, after the opaque scene, so llvmpipe
+  // shades it only where no terrain, figure or kite is (depth test, no depth write).
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
+  glUseProgram(g.skyProgram);
+  setMat4(g.skyProgram, "uInvViewProj", m_viewProj.inverse().cast<float>());
+  setVec3(g.skyProgram, "uEye", eye);
+  setVec3(g.skyProgram, "uSunDir", m_sunDir);
+  setVec3(g.skyProgram, "uHaze", kHazeColour);
+  glBindVertexArray(g.emptyVao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  ++info.drawCalls;
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  checkGl("sky");
 
   glUseProgram(g.colourProgram);
   setMat4(g.colourProgram, "uViewProj", viewProj);

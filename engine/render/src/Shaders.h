@@ -5,7 +5,9 @@
 
 namespace tako::render::shaders {
 
-// Shared by every lit pass: the sun, the haze and the shadow lookup (3×3 PCF).
+// Shared by every lit pass: the sun, the haze and the shadow lookup (one bilinear compare
+// tap, i.e. 2×2 texels of PCF: llvmpipe shades every pixel on the CPU, so each tap counts).
+// The haze is d/(d + 700 m), close to 1 − exp(−d/700 m) and cheaper.
 #define TAKO_LIGHTING_GLSL                                                              \
   "uniform vec3 uSunDir;\n"                                                             \
   "uniform vec3 uEye;\n"                                                                \
@@ -17,13 +19,12 @@ namespace tako::render::shaders {
   "  if (uShadowOn < 0.5) return 1.0;\n"                                                \
   "  vec3 p = lc.xyz / lc.w * 0.5 + 0.5;\n"                                             \
   "  if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;\n"  \
-  "  float s = 0.0;\n"                                                                  \
-  "  for (int i = -1; i <= 1; ++i) for (int j = -1; j <= 1; ++j)\n"                     \
-  "    s += texture(uShadow, vec3(p.xy + vec2(i, j) * uShadowTexel, p.z - 0.0015));\n"  \
-  "  return s / 9.0;\n"                                                                 \
+  "  float s = texture(uShadow, vec3(p.xy, p.z - 0.0015));\n"                           \
+  "  return s;\n"                                                                           \
   "}\n"                                                                                 \
   "vec3 haze(vec3 c, vec3 world) {\n"                                                   \
-  "  float f = 1.0 - exp(-length(world - uEye) / 700.0);\n"                             \
+  "  float d = length(world - uEye);\n"                                                  \
+  "  float f = d / (d + 700.0);\n"                                                      \
   "  return mix(c, uHaze, 0.9 * f);\n"                                                  \
   "}\n"
 
@@ -32,7 +33,8 @@ out vec2 vNdc;
 void main() {
   vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2)) * 2.0 - 1.0;
   vNdc = p;
-  gl_Position = vec4(p, 0.0, 1.0);
+  // At the far plane: drawn after the opaque scene, only where nothing else is.
+  gl_Position = vec4(p, 1.0, 1.0);
 }
 )";
 
@@ -48,9 +50,13 @@ void main() {
   vec3 dir = normalize(p.xyz / p.w - uEye);
   vec3 zenith = vec3(0.16, 0.36, 0.78);
   float up = max(dir.y, 0.0);
-  vec3 c = mix(uHaze, zenith, pow(up, 0.55));
+  vec3 c = mix(uHaze, zenith, sqrt(up));
+  // The sun's glow by repeated squaring (d^12 and a tight d^256 halo), no pow().
   float d = max(dot(dir, uSunDir), 0.0);
-  c += vec3(1.0, 0.9, 0.7) * (0.35 * pow(d, 12.0) + 0.5 * pow(d, 200.0));
+  float d4 = d * d; d4 *= d4;
+  float d8 = d4 * d4;
+  float d256 = d8 * d8; d256 *= d256; d256 *= d256; d256 *= d256;
+  c += vec3(1.0, 0.9, 0.7) * (0.35 * d8 * d4 + 0.5 * d256);
   c = mix(c, vec3(1.0, 0.98, 0.9), smoothstep(0.99975, 0.99985, d));
   if (dir.y < 0.0) c = mix(uHaze, vec3(0.55, 0.6, 0.55), min(-dir.y * 4.0, 1.0));
   fragColour = vec4(c, 1.0);
@@ -152,7 +158,8 @@ uniform vec3 uEye;
 uniform vec3 uHaze;
 uniform float uHazeOn;
 void main() {
-  float f = uHazeOn * (1.0 - exp(-length(vWorld - uEye) / 700.0));
+  float d = length(vWorld - uEye);
+  float f = uHazeOn * d / (d + 700.0);
   fragColour = vec4(mix(vColour.rgb, uHaze, 0.9 * f), vColour.a);
 }
 )";
