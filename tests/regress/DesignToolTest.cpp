@@ -51,17 +51,13 @@ void dampedSine(double frequencyHz, double zeta, double amplitude, std::vector<d
   }
 }
 
-// One sweep shared by the tests below (each flight costs seconds): the rectangle at
-// 6 m/s with its bridle at 0.14, 0.24 (its own) and 0.34 m along the chord.
-const Json& bridleSweep() {
-  static Json result = [] {
-    const fs::path out = fs::temp_directory_path() / ("tako-design-test-" + std::to_string(::getpid()) + ".json");
-    Output o = runDesign("rectangle --wind 6 --vary bridle_y_m=0.14:0.34:0.1 -j 2 --json " + out.string());
-    auto doc = json::parseFile(out);
-    fs::remove(out);
-    return o.exitCode == 0 && doc.ok() ? *doc : Json();
-  }();
-  return result;
+// Runs tako-design and reads its --json result (null when it failed).
+Json designJson(const std::string& args) {
+  const fs::path out = fs::temp_directory_path() / ("tako-design-test-" + std::to_string(::getpid()) + ".json");
+  Output o = runDesign(args + " --json " + out.string());
+  auto doc = json::parseFile(out);
+  fs::remove(out);
+  return o.exitCode == 0 && doc.ok() ? *doc : Json();
 }
 
 }  // namespace
@@ -118,20 +114,18 @@ TEST(DesignTool, RectangleAt6MpsAgreesWithTheSteadyFlightScenario) {
   // over its second half (std 0.001° and 0.005 N, tests/golden/steady-flight.json), so a
   // settled kite must give the same values to far better than 0.5° and 2 %; those
   // bounds only leave room for a slower settling after a future physics change.
-  const Json& sweep = bridleSweep();
-  ASSERT_TRUE(sweep.is_object()) << "tako-design failed";
+  const Json design = designJson("rectangle --wind 6");
+  ASSERT_TRUE(design.is_object()) << "tako-design failed";
   auto golden = json::parseFile(fs::path(TAKO_SOURCE_DIR) / "tests" / "golden" / "steady-flight.json");
   ASSERT_TRUE(golden.ok()) << golden.error().describe();
   const double goldenElevation = (*golden)["metrics"]["kites[0].elevation_mean_deg"].get<double>();
   const double goldenTension = (*golden)["metrics"]["kites[0].tension_mean_N"].get<double>();
-  const Json* own = nullptr;
-  for (const Json& r : sweep["runs"])
-    if (std::abs(r["value"].get<double>() - 0.24) < 1e-9) own = &r;
-  ASSERT_NE(own, nullptr);
-  EXPECT_TRUE((*own)["flies"].get<bool>());
-  EXPECT_NEAR((*own)["elevation_deg"].get<double>(), goldenElevation, 0.5);
-  EXPECT_NEAR((*own)["tension_N"].get<double>(), goldenTension, 0.02 * goldenTension);
-  EXPECT_DOUBLE_EQ(sweep["baseline"].get<double>(), 0.24);
+  ASSERT_EQ(design["runs"].size(), 1u);
+  const Json& run = design["runs"][0];
+  EXPECT_TRUE(run["flies"].get<bool>());
+  EXPECT_NEAR(run["elevation_deg"].get<double>(), goldenElevation, 0.5);
+  EXPECT_NEAR(run["tension_N"].get<double>(), goldenTension, 0.02 * goldenTension);
+  EXPECT_DOUBLE_EQ(design["flyable"][0]["min_wind_mps"].get<double>(), 6.0);
 }
 
 TEST(DesignTool, BridleTowardTheLeadingEdgeLowersAlphaAndRaisesTheKite) {
@@ -144,8 +138,10 @@ TEST(DesignTool, BridleTowardTheLeadingEdgeLowersAlphaAndRaisesTheKite) {
   // matched by a working point further forward, i.e. a smaller α. For this flat
   // rectangle at these angles (20°–35°, above the lift-to-drag optimum) a smaller α
   // means a higher lift-to-drag ratio, so the line stands more upright: higher elevation.
-  const Json& sweep = bridleSweep();
+  // The rectangle's own bridle is at 0.24 m; the sweep puts it 10 cm either side.
+  const Json sweep = designJson("rectangle --wind 6 --vary bridle_y_m=0.14:0.34:0.1 -j 2");
   ASSERT_TRUE(sweep.is_object()) << "tako-design failed";
+  EXPECT_DOUBLE_EQ(sweep["baseline"].get<double>(), 0.24);
   ASSERT_EQ(sweep["runs"].size(), 3u);
   double lastAlpha = 1e9, lastElevation = -1e9;
   for (const Json& r : sweep["runs"]) {
