@@ -106,7 +106,13 @@ int localCores() {
 // ---- progress ----
 
 Progress::Progress(std::string what, std::size_t total)
-    : m_what(std::move(what)), m_total(total), m_tty(::isatty(2) != 0) {}
+    : m_what(std::move(what)), m_total(total), m_tty(::isatty(2) != 0) {
+  // On a terminal the empty bar shows at once, so a long first run does not look hung.
+  if (m_tty) {
+    std::fprintf(stderr, "\r\033[K%s [%s] 0/%zu  started", m_what.c_str(), std::string(30, '.').c_str(), m_total);
+    std::fflush(stderr);
+  }
+}
 
 void Progress::step(const std::string& line) {
   ++m_done;
