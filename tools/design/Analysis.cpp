@@ -108,13 +108,21 @@ Result<double> fieldValue(const aero::KiteDef& kite, const std::string& field) {
 }
 
 Status applyField(aero::KiteDef& kite, const std::string& field, double value) {
-  auto bad = [&](const std::string& why) { return makeError("", "--vary", field + " = " + std::to_string(value) + ": " + why); };
+  auto bad = [&](const std::string& why) {
+    char v[32];
+    std::snprintf(v, sizeof v, "%.6g", value);
+    return makeError("", "--vary", field + " = " + v + ": " + why);
+  };
   if (!std::isfinite(value)) return bad("not a finite number");
   if (field == "bridle_y_m") {
     // The bridle must stay over the sail, as the kite loader requires.
     const aero::Outline o = aero::outlineOf(kite);
     if (value < o.minM.y() || value > o.maxM.y())
-      return bad("off the sail (the outline spans y " + std::to_string(o.minM.y()) + " to " + std::to_string(o.maxM.y()) + " m)");
+    {
+      char span[96];
+      std::snprintf(span, sizeof span, "off the sail (the outline spans y %.3g to %.3g m)", o.minM.y(), o.maxM.y());
+      return bad(span);
+    }
     kite.bridleM.y() = value;
   } else if (field == "bridle_z_m") {
     if (value < 0.0) return bad("must be ≥ 0 (the bridle is on the windward face)");
