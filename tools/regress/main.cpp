@@ -253,7 +253,9 @@ Status writeReport(const std::vector<Entry>& entries, const Options& opt, const 
       if (auto t = readTrace(e.goldenTracePath); t.ok()) golden = std::move(*t);
     if (!e.runs[0].trace.empty() && fs::exists(e.runs[0].trace))
       if (auto t = readTrace(e.runs[0].trace); t.ok()) got = std::move(*t);
-    if (golden || got) {
+    const int kites = std::max(golden ? golden->kiteCount() : 0, got ? got->kiteCount() : 0);
+    if (kites == 0) md << "(no kite to plot)\n\n";
+    if (kites > 0) {
       for (const auto& [column, label, file] : {std::tuple{"altitude_m", "altitude (m)", "altitude"},
                                                  std::tuple{"tension_hand_N", "tension at the hand (N)", "tension"},
                                                  std::tuple{"elevation_deg", "elevation (deg)", "elevation"}}) {
