@@ -156,6 +156,24 @@ TEST(DesignTool, BridleTowardTheLeadingEdgeLowersAlphaAndRaisesTheKite) {
   }
 }
 
+TEST(DesignTool, LowestFlyableWindIsWhereTheKiteStopsFalling) {
+  // At 1 m/s the rectangle's weight (0.2 kg/m² × 0.96 m² ≈ 1.9 N) exceeds what the wind
+  // can hold up: ½ρU²·S·C_L ≈ ½·1.225·1·0.96·1.38 ≈ 0.81 N even at the tables' peak lift
+  // coefficient (1.383 at AR 0.68), so it must come down; at 2 m/s (4× that, ≈ 3.2 N) it
+  // can fly. So the
+  // lowest flyable wind of 1:3:1 is 2 m/s, and 3 m/s, the sweep's top, is only a lower
+  // bound of the highest. 20 s flights are enough to land or climb.
+  const Json d = designJson("rectangle --wind 1:3:1 --duration 20 -j 2");
+  ASSERT_TRUE(d.is_object()) << "tako-design failed";
+  ASSERT_EQ(d["runs"].size(), 3u);
+  EXPECT_FALSE(d["runs"][0]["flies"].get<bool>());
+  EXPECT_NE(d["runs"][0]["reason"].get<std::string>().find("grounded"), std::string::npos) << d["runs"][0].dump();
+  EXPECT_DOUBLE_EQ(d["flyable"][0]["min_wind_mps"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(d["flyable"][0]["max_wind_mps"].get<double>(), 3.0);
+  EXPECT_TRUE(d["flyable"][0]["max_at_sweep_edge"].get<bool>());
+  EXPECT_FALSE(d["flyable"][0]["min_at_sweep_edge"].get<bool>());
+}
+
 TEST(DesignTool, BadInputNamesTheOptionOrTheFile) {
   Output o = runDesign("rectangle --wind 15:2:1");
   EXPECT_EQ(o.exitCode, 2);
