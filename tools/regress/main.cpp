@@ -249,8 +249,15 @@ Status writeReport(const std::vector<Entry>& entries, const Options& opt, const 
     md << "\n\n";
     for (const std::string& p : e.problems) md << "- **" << p << "**\n";
     std::optional<Trace> golden, got;
-    if (fs::exists(e.goldenTracePath))
-      if (auto t = readTrace(e.goldenTracePath); t.ok()) golden = std::move(*t);
+    // The golden trace only draws the dashed line: a missing or unreadable one is said
+    // here, not counted as a regression (the metrics are the golden).
+    if (!fs::exists(e.goldenTracePath)) {
+      md << "- no golden trace (" << e.goldenTracePath.string() << "): plots show this run only\n";
+    } else if (auto t = readTrace(e.goldenTracePath); t.ok()) {
+      golden = std::move(*t);
+    } else {
+      md << "- golden trace unreadable: " << t.error().describe() << "\n";
+    }
     if (!e.runs[0].trace.empty() && fs::exists(e.runs[0].trace))
       if (auto t = readTrace(e.runs[0].trace); t.ok()) got = std::move(*t);
     const int kites = std::max(golden ? golden->kiteCount() : 0, got ? got->kiteCount() : 0);
