@@ -1,4 +1,5 @@
 #include "Game.h"
+#include "KiteLooks.h"
 
 #include "tako/assets/ScenarioLoader.h"
 #include "tako/core/Log.h"
@@ -163,6 +164,17 @@ void Game::applyKiteLooks() {
   m_renderer->clearKiteMeshes();
   for (std::size_t i = 0; i < m_flight.def.kites.size(); ++i) {
     const std::string& name = m_flight.def.kiteNames[i];
+    // A painted mesh next to the kite's definition is its look (the shipped kites have
+    // one; so does every imported kite); a kite without one gets the built-in painting.
+    if (i != 0 || m_options.kiteTexture.empty()) {
+      auto painted = loadPaintedKite(name, m_flight.def.kites[i]);
+      if (!painted.ok()) {
+        warn(painted.error().describe() + " — drawing the built-in painting");
+      } else if (painted->has_value()) {
+        if (auto s = m_renderer->setKiteMesh(i, std::move(**painted), name); s.ok()) continue;
+        else warn(s.error().describe() + " — drawing the built-in painting");
+      }
+    }
     render::Image texture = render::paintKite(m_flight.def.kites[i], name);
     if (i == 0 && !m_options.kiteTexture.empty()) {
       auto image = render::readImage(m_options.kiteTexture);
