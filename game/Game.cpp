@@ -56,6 +56,8 @@ Game::~Game() {
   m_window.reset();
 }
 
+int Game::scaled(int px) const { return std::max(16, static_cast<int>(std::lround(px * m_options.renderScale))); }
+
 double Game::nowS() const { return haptics::ServoLoop::steadyNowS(); }
 
 void Game::warn(const std::string& message) {
@@ -72,6 +74,8 @@ Result<std::unique_ptr<Game>> Game::create(const GameOptions& options) {
 
 Status Game::init() {
   const bool capture = !m_options.screenshot.empty() || m_options.headlessS > 0.0;
+  // Captures are always at full resolution.
+  if (!m_options.screenshot.empty()) m_options.renderScale = 1.0;
   if (!render::displayAvailable())
     return makeError("", "display",
                      "no display: set DISPLAY (or WAYLAND_DISPLAY) to play, or capture headless with "
@@ -86,8 +90,8 @@ Status Game::init() {
   m_window = std::move(*window);
   log::info("tako-game: ", m_window->glDescription(), " via ", m_window->videoDriver());
   render::RendererDef rd;
-  rd.widthPx = m_options.widthPx;
-  rd.heightPx = m_options.heightPx;
+  rd.widthPx = scaled(m_options.widthPx);
+  rd.heightPx = scaled(m_options.heightPx);
   // Overrides for measuring what each feature costs (docs/render.md, "Measured").
   if (const char* v = std::getenv("TAKO_MSAA")) rd.samples = std::atoi(v);
   if (const char* v = std::getenv("TAKO_SHADOW_PX")) rd.shadowMapPx = std::atoi(v);
@@ -133,6 +137,7 @@ Status Game::startFlight(const GameOptions& options) {
   const Vec3 handStart = m_flight.def.scenario.kites.empty() ? Vec3(0.0, 1.5, 0.0) : m_flight.def.scenario.kites[0].handM;
   m_servoDef = haptics::ServoDef{};
   m_servoDef.mapping.originWorldM = handStart - flyer;
+  m_servoDef.realtimePriority = m_options.realtimePriority > 0 ? m_options.realtimePriority + 1 : 0;
   const bool running = m_sim != nullptr;
   if (running) {
     m_sim->replaceWorld(std::move(*world));
@@ -304,7 +309,7 @@ void Game::frame(double now, bool lockstep) {
   }
   int w = 0, h = 0;
   m_window->drawableSize(w, h);
-  if (!lockstep && w > 0 && h > 0) m_renderer->resize(w, h);
+  if (!lockstep && w > 0 && h > 0) m_renderer->resize(scaled(w), scaled(h));
   m_camera = render::makeCamera(m_cameraMode, m_view, 0, m_orbit);
   m_renderer->render(m_view, m_camera, debugFrame);
 
@@ -316,8 +321,12 @@ void Game::frame(double now, bool lockstep) {
     m_altitude.add(s.kitePositionM.y() - ground);
     m_alpha.add(s.angleOfAttackDeg);
   }
+  // At full scale the UI is drawn into the frame itself (so captures include the HUD);
+  // scaled down, the 3D frame is stretched to the window first and the UI drawn sharp on top.
+  const bool scaledDown = m_options.renderScale < 1.0 && !lockstep;
+  if (scaledDown) m_renderer->present(w, h);
   if (m_ui) {
-    m_renderer->bindOutput();
+    if (!scaledDown) m_renderer->bindOutput();
     m_ui->beginFrame();
     if (!m_view.kites.empty()) {
       const sim::KiteView& k = m_view.kites[0];
@@ -386,7 +395,7 @@ void Game::frame(double now, bool lockstep) {
     m_ui->endFrame(now);
   }
   if (!lockstep) {
-    m_renderer->present(w, h);
+    if (!scaledDown) m_renderer->present(w, h);
     m_window->swap();
   }
   ++m_frames;
@@ -418,7 +427,9 @@ PlayStats Game::runRealtime(double seconds) {
   m_realtime = true;
   if (m_servo) (void)m_servo->start();
   const SimStats before = m_sim->stats();
-  m_sim->start();
+  // Real-time priority for the simulation (above) and the servo loop (set in its def)
+  // when the system grants it; both fall back to normal scheduling.
+  m_sim->start(m_options.realtimePriority);
   const double start = nowS();
   const std::uint64_t framesBefore = m_frames;
   double frameSum = 0.0;
@@ -453,6 +464,7 @@ PlayStats Game::runRealtime(double seconds) {
   p.simUsPerStep = st.stepUs;
   p.hapticHz = m_hapticHz;
   p.glErrors = m_renderer->glErrorCount();
+  p.simRealtime = st.realtime;
   return p;
 }
 
@@ -475,10 +487,11 @@ int Game::run() {
     char json[768];
     std::snprintf(json, sizeof json,
                   "{\"wall_s\": %.3f, \"frames\": %llu, \"mean_frame_ms\": %.3f, \"sim_steps\": %llu, \"expected_steps\": %llu, "
-                  "\"doubled_steps\": %llu, \"dropped_steps\": %llu, \"sim_us_per_step\": %.2f, \"haptic_hz\": %.1f, \"gl_errors\": %llu}\n",
+                  "\"doubled_steps\": %llu, \"dropped_steps\": %llu, \"sim_us_per_step\": %.2f, \"haptic_hz\": %.1f, \"gl_errors\": %llu, "
+                  "\"sim_realtime\": %s}\n",
                   p.wallS, static_cast<unsigned long long>(p.frames), p.meanFrameMs, static_cast<unsigned long long>(p.simSteps),
                   static_cast<unsigned long long>(p.expectedSteps), static_cast<unsigned long long>(p.doubledSteps),
-                  static_cast<unsigned long long>(p.droppedSteps), p.simUsPerStep, p.hapticHz, static_cast<unsigned long long>(p.glErrors));
+                  static_cast<unsigned long long>(p.droppedSteps), p.simUsPerStep, p.hapticHz, static_cast<unsigned long long>(p.glErrors), p.simRealtime ? "true" : "false");
     std::fputs(json, stdout);
     if (!m_options.statsJson.empty()) {
       std::ofstream out(m_options.statsJson);

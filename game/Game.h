@@ -34,6 +34,7 @@ struct PlayStats {
   double simUsPerStep = 0.0;
   double hapticHz = 0.0;
   std::uint64_t glErrors = 0;
+  bool simRealtime = false;       ///< the sim thread ran with SCHED_FIFO
 };
 
 class Game {
@@ -85,6 +86,8 @@ class Game {
   void checkDevice(double nowS);
   void warn(const std::string& message);
   double nowS() const;
+  /// A window size (px) at the 3D render scale.
+  int scaled(int px) const;
 
   GameOptions m_options;
   std::vector<std::string> m_warnings;

@@ -18,7 +18,7 @@ const char* usageText() {
   return "usage: tako-game [--kite NAME ...] [--environment NAME] [--wind MPS] [--wind-direction DEG]\n"
          "                 [--gust FRACTION] [--line M] [--device mouse|controller|osc] [--osc-port N]\n"
          "                 [--camera flyer|chase|orbit] [--overlay NAME ...] [--scenario FILE.json]\n"
-         "                 [--kite-texture FILE.png] [--size W H] [--no-vsync]\n"
+         "                 [--kite-texture FILE.png] [--size W H] [--render-scale S] [--realtime-priority P] [--no-vsync]\n"
          "                 [--screenshot OUT.png [--frames N] [--warmup S]] [--headless S [--stats FILE.json]]\n"
          "kites: rectangle diamond yakko (or any in content/kites); environments: flat-field hill coast\n"
          "overlays: forces elements wind terrain-cells plots curves timings (or 'all')\n";
@@ -98,6 +98,12 @@ Result<GameOptions> parseOptions(const std::vector<std::string>& args) {
       o.headlessS = x;
     } else if (a == "--stats") {
       if (!value(o.statsJson)) return fail(a, "needs a .json file");
+    } else if (a == "--render-scale") {
+      if (!number(x) || x < 0.25 || x > 1.0) return fail(a, "needs a scale between 0.25 and 1");
+      o.renderScale = x;
+    } else if (a == "--realtime-priority") {
+      if (!number(x) || x < 0 || x > 98) return fail(a, "needs a SCHED_FIFO priority 1-98, or 0 for normal scheduling");
+      o.realtimePriority = static_cast<int>(x);
     } else if (a == "--no-vsync") {
       o.vsync = false;
     } else {

@@ -32,6 +32,8 @@ struct GameOptions {
   double headlessS = 0.0;                       ///< > 0: play in real time headless this long, print stats, exit
   std::string statsJson;                        ///< with headlessS: write the stats here too
   bool vsync = true;
+  int realtimePriority = 20;                    ///< SCHED_FIFO priority for the sim thread (servo +1); 0 = normal scheduling
+  double renderScale = 1.0;                     ///< 3D resolution / window resolution (0.25–1); the HUD stays sharp at 1
 };
 
 /// Parses argv (without argv[0]); the error names the option and what it needs.

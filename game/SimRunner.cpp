@@ -3,6 +3,9 @@
 #include "tako/core/Log.h"
 
 #include <chrono>
+
+#include <pthread.h>
+#include <sched.h>
 #include <cmath>
 
 namespace tako::game {
@@ -51,8 +54,9 @@ SimRunner::SimRunner(std::unique_ptr<sim::World> world, haptics::HandExchange* e
 
 SimRunner::~SimRunner() { stop(); }
 
-void SimRunner::start() {
+void SimRunner::start(int realtimePriority) {
   if (m_running.exchange(true)) return;
+  m_realtimePriority = realtimePriority;
   m_stop = false;
   m_thread = std::thread([this] { run(); });
 }
@@ -144,6 +148,13 @@ void SimRunner::advance(int steps) {
 }
 
 void SimRunner::run() {
+  // Ask for real-time scheduling (Linux SCHED_FIFO): a 1 ms deadline loses to a busy
+  // machine's time slices otherwise. Refusal is not an error; stats() says which it got.
+  if (m_realtimePriority > 0) {
+    sched_param param{};
+    param.sched_priority = m_realtimePriority;
+    m_realtime = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
+  }
   StepPacer pacer(m_dtS);
   pacer.rebase(nowS());
   bool wasPaused = false;
@@ -184,6 +195,7 @@ SimStats SimRunner::stats() const {
   s.stepUs = m_stepUs.load();
   s.simTimeS = m_simTimeS.load();
   s.paused = m_paused.load();
+  s.realtime = m_realtime.load();
   s.status = static_cast<sim::RunStatus>(m_status.load());
   return s;
 }

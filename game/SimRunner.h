@@ -50,6 +50,7 @@ struct SimStats {
   double stepUs = 0.0;           ///< mean wall time of one step over the last ~1000 (µs)
   double simTimeS = 0.0;
   bool paused = false;
+  bool realtime = false;         ///< the thread got real-time (SCHED_FIFO) scheduling
   sim::RunStatus status = sim::RunStatus::Ok;
 };
 
@@ -62,7 +63,8 @@ class SimRunner {
   SimRunner& operator=(const SimRunner&) = delete;
 
   /// Runs the thread (real time). Without start(), advance() steps on the caller's thread.
-  void start();
+  /// `realtimePriority` 1–99 asks for SCHED_FIFO (needs CAP_SYS_NICE); 0 = normal.
+  void start(int realtimePriority = 0);
   void stop();
   /// Lockstep mode (no thread): `steps` steps now, each with input and a snapshot.
   void advance(int steps);
@@ -104,6 +106,8 @@ class SimRunner {
   std::atomic<std::uint64_t> m_steps{0}, m_doubled{0}, m_dropped{0};
   std::atomic<double> m_stepUs{0.0}, m_simTimeS{0.0};
   std::atomic<int> m_status{0};
+  int m_realtimePriority = 0;
+  std::atomic<bool> m_realtime{false};
   std::thread m_thread;
 };
 

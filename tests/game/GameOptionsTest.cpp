@@ -31,7 +31,7 @@ TEST(GameOptions, ListsAndCapture) {
 
 TEST(GameOptions, BadInputNamesTheOption) {
   for (const std::vector<std::string>& args : {std::vector<std::string>{"--camera", "drone"}, {"--wind", "fast"}, {"--frames"},
-                                               {"--device", "joystick"}, {"--fly"}}) {
+                                               {"--device", "joystick"}, {"--render-scale", "3"}, {"--realtime-priority", "-1"}, {"--fly"}}) {
     auto o = parseOptions(args);
     ASSERT_FALSE(o.ok()) << args[0];
     EXPECT_NE(o.error().describe().find(args[0]), std::string::npos) << o.error().describe();

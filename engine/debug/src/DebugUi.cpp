@@ -79,7 +79,13 @@ Result<CoefficientCurves> makeCurves(const aero::KiteDef& def, const aero::Coeff
   return c;
 }
 
+namespace {
+// Dear ImGui's SDL and OpenGL backends keep one global state: one live DebugUi at a time.
+bool gLive = false;
+}  // namespace
+
 Result<std::unique_ptr<DebugUi>> DebugUi::create(SDL_Window* window, void* glContext) {
+  if (gLive) return makeError("", "imgui", "another DebugUi is live (ImGui's backends allow one per process)");
   std::unique_ptr<DebugUi> ui(new DebugUi());
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -99,6 +105,7 @@ Result<std::unique_ptr<DebugUi>> DebugUi::create(SDL_Window* window, void* glCon
     return makeError("", "imgui", "the OpenGL 3 backend did not start (GL 3.3 core needed)");
   }
   ui->m_started = true;
+  gLive = true;
   return ui;
 }
 
@@ -107,6 +114,7 @@ DebugUi::~DebugUi() {
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplSDL2_Shutdown();
   ImGui::DestroyContext();
+  gLive = false;
 }
 
 bool DebugUi::processEvent(const SDL_Event& event) {
