@@ -76,10 +76,12 @@ Status Game::init() {
   const bool capture = !m_options.screenshot.empty() || m_options.headlessS > 0.0;
   // Captures are always at full resolution.
   if (!m_options.screenshot.empty()) m_options.renderScale = 1.0;
+  // A capture needs no display: SDL's offscreen driver renders on llvmpipe.
+  if (capture && !render::displayAvailable()) ::setenv("SDL_VIDEODRIVER", "offscreen", 1);
   if (!render::displayAvailable())
     return makeError("", "display",
-                     "no display: set DISPLAY (or WAYLAND_DISPLAY) to play, or capture headless with "
-                     "--screenshot OUT.png (SDL_VIDEODRIVER=offscreen is set for you by ./tako play --screenshot)");
+                     "no display: set DISPLAY (or WAYLAND_DISPLAY) to play, or capture a frame headless with "
+                     "--screenshot OUT.png (rendered offscreen on llvmpipe)");
   render::WindowDef wd;
   wd.widthPx = m_options.widthPx;
   wd.heightPx = m_options.heightPx;
