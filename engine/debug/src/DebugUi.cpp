@@ -157,7 +157,9 @@ bool DebugUi::overlayPanel(OverlaySet& overlays, OverlayContext& context) {
   const ImGuiViewport* vp = ImGui::GetMainViewport();
   ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + vp->WorkSize.x - 10.0f, vp->WorkPos.y + 10.0f), ImGuiCond_FirstUseEver, ImVec2(1.0f, 0.0f));
   ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
-  ImGui::Begin("Overlays", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  // A fixed width (height fitted on first use): collapsed, the title bar stays short.
+  ImGui::SetNextWindowSize(ImVec2(200.0f, 0.0f), ImGuiCond_FirstUseEver);
+  ImGui::Begin("Overlays", nullptr);
   for (std::size_t i = 0; i < kOverlayNames.size(); ++i) {
     const std::string name(kOverlayNames[i]);
     changed |= ImGui::Checkbox(name.c_str(), overlays.flag(i));
@@ -173,7 +175,8 @@ MenuActions DebugUi::menu(MenuState& s, const std::vector<std::string>& kites, c
   MenuActions a;
   ImGui::SetNextWindowPos(ImVec2(10.0f, 10.0f), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
-  ImGui::Begin("Free flight", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  ImGui::SetNextWindowSize(ImVec2(300.0f, 0.0f), ImGuiCond_FirstUseEver);
+  ImGui::Begin("Free flight", nullptr);
   combo("kite", s.kite, kites);
   combo("environment", s.environment, environments);
   ImGui::SliderFloat("wind (m/s)", &s.windSpeedMps, 0.0f, 20.0f, "%.1f");
@@ -187,7 +190,9 @@ MenuActions DebugUi::menu(MenuState& s, const std::vector<std::string>& kites, c
   if (ImGui::Checkbox("paused [P]", &s.paused)) a.pauseChanged = true;
   ImGui::SameLine();
   if (ImGui::Button("step [N]")) a.step = true;
-  ImGui::TextDisabled("drag: move hand  wheel: in/out  W/S: reel out/in  Space: clutch");
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]);
+  ImGui::TextWrapped("drag: move hand  wheel: in/out  W/S: reel out/in  Space: clutch");
+  ImGui::PopStyleColor();
   ImGui::End();
   return a;
 }
