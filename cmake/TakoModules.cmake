@@ -55,7 +55,14 @@ function(tako_add_test module)
   target_link_libraries(${exe} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${exe} PRIVATE TAKO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   tako_set_flags(${exe})
-  set(props ENVIRONMENT "TAKO_CONTENT_DIR=${PROJECT_SOURCE_DIR}/content;${ARG_ENVIRONMENT}")
+  # Extra environment goes through `cmake -E env` in front of the test program (for
+  # discovery and for every test): an ENVIRONMENT list passed through
+  # gtest_discover_tests' PROPERTIES is split into separate arguments and only its first
+  # entry survived.
+  if(ARG_ENVIRONMENT)
+    set_property(TARGET ${exe} PROPERTY CROSSCOMPILING_EMULATOR ${CMAKE_COMMAND} -E env ${ARG_ENVIRONMENT})
+  endif()
+  set(props ENVIRONMENT "TAKO_CONTENT_DIR=${PROJECT_SOURCE_DIR}/content")
   if(ARG_LABELS)
     list(APPEND props LABELS "${ARG_LABELS}")
   else()
