@@ -39,6 +39,8 @@ constexpr double kContactDistanceM = 0.005;  // a manifold point this close coun
 // How far beyond touching a string pair is kept as a candidate for the step's contact
 // rounds (m): what the rest of the step may still move a node (≤ 5 cm at 1 kHz and 50 m/s).
 constexpr double kContactPairMarginM = 0.05;
+// Segments per chunk of the broad phase's coarse level: a 0.5 m segment's chunk is 4 m.
+constexpr std::uint32_t kContactChunk = 8;
 // Time constant of each of the two low-passes on the rate at which a string's material
 // passes a contact, which gives the sliding speed for wear (s). A line pressed over
 // another jitters along itself by about a centimetre a step (the contact and the links'
@@ -164,8 +166,11 @@ struct PhysicsWorld::Impl {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   std::vector<double> pairLambda;  // per pair: the normal impulse of this step's rounds so far (kg m)
   bool pairsFound = false;         // this step's pairs were found before the step
-  std::vector<BroadPhaseBox> candidateBoxes, groupBoxes;  // every box; per kite, the bounds of its boxes
-  std::vector<std::uint32_t> candidateRope, candidateSegment;
+  std::vector<BroadPhaseBox> candidateBoxes, chunkBoxes;  // every box; chunks of them
+  std::vector<std::uint32_t> candidateRope, candidateSegment, chunkFirst;
+  std::vector<unsigned char> chunkNear;
+  SegmentGrid chunkGrid;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> chunkPairs;
   // Per pair of strings in contact: where the contact is along each (m from the kite
   // end) and the filtered rates at which that changes (m/s), for the sliding speed.
   struct SlideTrack {
@@ -1113,17 +1118,12 @@ void PhysicsWorld::Impl::findContactPairs(double dtS) {
   candidateBoxes.clear();
   candidateRope.clear();
   candidateSegment.clear();
-  groupBoxes.assign(kites.size(), BroadPhaseBox{Vec3::Constant(std::numeric_limits<double>::infinity()),
-                                                Vec3::Constant(-std::numeric_limits<double>::infinity()), 0});
   const Vec3 grow = Vec3::Constant(radiusM + kContactPairMarginM);
   const btScalar dt = static_cast<btScalar>(dtS);
   auto add = [&](const BroadPhaseBox& box, std::uint32_t rope, std::uint32_t segment) {
     candidateBoxes.push_back(box);
     candidateRope.push_back(rope);
     candidateSegment.push_back(segment);
-    BroadPhaseBox& g = groupBoxes[box.group];
-    g.minM = g.minM.cwiseMin(box.minM);
-    g.maxM = g.maxM.cwiseMax(box.maxM);
   };
   for (std::size_t r = 0; r < ropes.size(); ++r) {
     const Rope& rope = *ropes[r];
@@ -1151,28 +1151,46 @@ void PhysicsWorld::Impl::findContactPairs(double dtS) {
     box.group = static_cast<std::uint32_t>(k);
     add(box, UINT32_MAX, static_cast<std::uint32_t>(k));
   }
-  // Only boxes that reach into another kite's region (its strings' and body's bounds)
-  // go into the grid: lines flying apart cost one box test per segment and kite.
+  // Two levels: boxes are grouped in chunks (kContactChunk consecutive segments of a
+  // string, or one kite), the chunks go through the grid first, and only the boxes of
+  // chunks that meet another kite's chunk go through it again. Lines flying apart, or
+  // crossing at one place, put a handful of segments into the fine grid.
+  chunkBoxes.clear();
+  chunkFirst.clear();
+  for (std::size_t i = 0; i < candidateBoxes.size(); ++i) {
+    const bool startsChunk = i == 0 || candidateRope[i] != candidateRope[i - 1] || candidateRope[i] == UINT32_MAX ||
+                             candidateSegment[i] % kContactChunk == 0;
+    if (startsChunk) {
+      chunkBoxes.push_back(candidateBoxes[i]);
+      chunkFirst.push_back(static_cast<std::uint32_t>(i));
+    } else {
+      chunkBoxes.back().minM = chunkBoxes.back().minM.cwiseMin(candidateBoxes[i].minM);
+      chunkBoxes.back().maxM = chunkBoxes.back().maxM.cwiseMax(candidateBoxes[i].maxM);
+    }
+  }
+  chunkFirst.push_back(static_cast<std::uint32_t>(candidateBoxes.size()));
+  double largestChunkM = 0.0;
+  for (const BroadPhaseBox& c : chunkBoxes) largestChunkM = std::max(largestChunkM, (c.maxM - c.minM).maxCoeff());
+  chunkGrid.findPairs(chunkBoxes, std::max(largestChunkM, 0.1), chunkPairs);
+  chunkNear.assign(chunkBoxes.size(), 0);
+  for (const auto& [a, b] : chunkPairs) chunkNear[a] = chunkNear[b] = 1;
   boxes.clear();
   boxRope.clear();
   boxSegment.clear();
   double largestM = 0.0;
-  const auto overlaps = [](const BroadPhaseBox& a, const BroadPhaseBox& b) {
-    return (a.minM.array() <= b.maxM.array()).all() && (b.minM.array() <= a.maxM.array()).all();
-  };
-  for (std::size_t i = 0; i < candidateBoxes.size(); ++i) {
-    const BroadPhaseBox& box = candidateBoxes[i];
-    bool near = false;
-    for (std::size_t g = 0; g < groupBoxes.size() && !near; ++g) near = g != box.group && overlaps(box, groupBoxes[g]);
-    if (!near) continue;
-    boxes.push_back(box);
-    boxRope.push_back(candidateRope[i]);
-    boxSegment.push_back(candidateSegment[i]);
-    if (candidateRope[i] != UINT32_MAX) largestM = std::max(largestM, (box.maxM - box.minM).maxCoeff());
+  for (std::size_t c = 0; c < chunkBoxes.size(); ++c) {
+    if (!chunkNear[c]) continue;
+    for (std::uint32_t i = chunkFirst[c]; i < chunkFirst[c + 1]; ++i) {
+      boxes.push_back(candidateBoxes[i]);
+      boxRope.push_back(candidateRope[i]);
+      boxSegment.push_back(candidateSegment[i]);
+      if (candidateRope[i] != UINT32_MAX)
+        largestM = std::max(largestM, (candidateBoxes[i].maxM - candidateBoxes[i].minM).maxCoeff());
+    }
   }
-  // Cells about a segment's box: a segment enters ≤ 8 cells, a kite a few dozen.
+  // Cells twice a segment's box: a segment enters 1 to 8 cells (3.4 on average), a kite a few.
   if (boxes.empty()) pairs.clear();
-  else grid.findPairs(boxes, std::max(largestM, 0.1), pairs);
+  else grid.findPairs(boxes, std::max(2.0 * largestM, 0.1), pairs);
   pairLambda.assign(pairs.size(), 0.0);
 }
 
