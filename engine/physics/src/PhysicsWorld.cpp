@@ -38,9 +38,9 @@ constexpr double kSensorRadiusM = 0.01;
 constexpr double kContactDistanceM = 0.005;  // a manifold point this close counts as touching
 // How far beyond touching a string pair is kept as a candidate for the step's contact
 // rounds (m): what the rest of the step may still move a node (≤ 5 cm at 1 kHz and 50 m/s).
-constexpr double kContactPairMarginM = 0.05;
+constexpr double kContactPairMarginM = 0.02;
 // Segments per chunk of the broad phase's coarse level: a 0.5 m segment's chunk is 4 m.
-constexpr std::uint32_t kContactChunk = 8;
+constexpr std::uint32_t kContactChunk = 4;
 // Time constant of each of the two low-passes on the rate at which a string's material
 // passes a contact, which gives the sliding speed for wear (s). A line pressed over
 // another jitters along itself by about a centimetre a step (the contact and the links'
@@ -165,6 +165,7 @@ struct PhysicsWorld::Impl {
   std::vector<std::uint32_t> boxRope, boxSegment;  // per box: rope and segment, or kite (rope = UINT32_MAX)
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   std::vector<double> pairLambda;  // per pair: the normal impulse of this step's rounds so far (kg m)
+  std::vector<const btSoftBody*> contactBodies;  // the soft bodies of this step's string pairs, sorted
   bool pairsFound = false;         // this step's pairs were found before the step
   std::vector<BroadPhaseBox> candidateBoxes, chunkBoxes;  // every box; chunks of them
   std::vector<std::uint32_t> candidateRope, candidateSegment, chunkFirst;
@@ -185,7 +186,10 @@ struct PhysicsWorld::Impl {
   // The hook that runs contact rounds inside the rope solve.
   struct RoundHook final : PositionRoundHook {
     Impl* impl = nullptr;
-    bool active() const override { return impl->pairsFound && !impl->pairs.empty(); }
+    bool active() const override { return impl->pairsFound && !impl->contactBodies.empty(); }
+    bool involves(const btSoftBody& body) const override {
+      return std::binary_search(impl->contactBodies.begin(), impl->contactBodies.end(), &body);
+    }
     void afterRound(int /*round*/, int /*rounds*/) override { impl->contactRound(); }
   } roundHook;
   struct PendingCut {
@@ -1192,6 +1196,14 @@ void PhysicsWorld::Impl::findContactPairs(double dtS) {
   if (boxes.empty()) pairs.clear();
   else grid.findPairs(boxes, std::max(2.0 * largestM, 0.1), pairs);
   pairLambda.assign(pairs.size(), 0.0);
+  contactBodies.clear();
+  for (const auto& [i, j] : pairs)
+    if (boxRope[i] != UINT32_MAX && boxRope[j] != UINT32_MAX) {
+      contactBodies.push_back(ropes[boxRope[i]]->body);
+      contactBodies.push_back(ropes[boxRope[j]]->body);
+    }
+  std::sort(contactBodies.begin(), contactBodies.end());
+  contactBodies.erase(std::unique(contactBodies.begin(), contactBodies.end()), contactBodies.end());
 }
 
 void PhysicsWorld::Impl::contactRound() {

@@ -115,13 +115,18 @@ void RopeSoftBodySolver::solveConstraints(btScalar /*solverdt: Bullet's body sol
     }
     return;
   }
-  // With contact: every body's iterations in rounds, the hook between them.
-  for (int b = 0; b < m_softBodySet.size(); ++b)
-    if (m_softBodySet[b]->isActive()) prepareConstraints(*m_softBodySet[b]);
+  // With contact: the bodies in contact have their iterations in rounds, the hook
+  // between them; the others are solved as without a hook.
+  for (int b = 0; b < m_softBodySet.size(); ++b) {
+    btSoftBody& sb = *m_softBodySet[b];
+    if (!sb.isActive()) continue;
+    prepareConstraints(sb);
+    if (!m_hook->involves(sb)) solvePositions(sb, 0, sb.m_cfg.piterations);
+  }
   for (int round = 0; round < kHookRounds; ++round) {
     for (int b = 0; b < m_softBodySet.size(); ++b) {
       btSoftBody& sb = *m_softBodySet[b];
-      if (!sb.isActive()) continue;
+      if (!sb.isActive() || !m_hook->involves(sb)) continue;
       const int total = sb.m_cfg.piterations;
       const int first = total * round / kHookRounds, last = total * (round + 1) / kHookRounds;
       solvePositions(sb, first, last - first);

@@ -36,7 +36,9 @@ class PositionRoundHook {
   virtual ~PositionRoundHook() = default;
   /// Whether the hook has work this step (if not, the bodies are solved as without one).
   virtual bool active() const = 0;
-  /// After round `round` of `rounds` of every body's position iterations (all but the last).
+  /// Whether a body takes part in this step's contact (the others are solved in one go).
+  virtual bool involves(const btSoftBody& body) const = 0;
+  /// After round `round` of `rounds` of the involved bodies' position iterations (all but the last).
   virtual void afterRound(int round, int rounds) = 0;
 };
 
