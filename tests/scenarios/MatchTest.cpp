@@ -95,9 +95,9 @@ TEST(Match, SameSeedSameEventsAndStateBitForBit) {
 
 TEST(Match, AiDuelsEndWithAWinnerWithinTheTimeLimitForMostSeeds) {
   // content/matches/duel.json (red: bidoro, difficulty 0.7; blue: cotton, 0.5; 120 s)
-  // for seeds 1–20. Measured when written: 20 of 20 decided, every one by red cutting
-  // blue's line (docs/kenka.md). The bound, 15 of 20, leaves room for a retuned pilot or
-  // wind model without letting "most" slip.
+  // for seeds 1–20. Measured when written: 20 of 20 decided, 17 by red cutting blue's
+  // line, 3 by red's kite touching the ground (docs/kenka.md). The bounds, 15 decided and
+  // 10 cuts of 20, leave room for a retuned pilot or wind model without letting "most" slip.
   const assets::LoadedMatch loaded = loadMatch("duel");
   int decided = 0, byCut = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
