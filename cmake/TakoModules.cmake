@@ -54,6 +54,8 @@ function(tako_add_test module)
   add_executable(${exe} ${ARG_SOURCES})
   target_link_libraries(${exe} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${exe} PRIVATE TAKO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Shared test helpers: #include "support/…" (tests/support).
+  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   tako_set_flags(${exe})
   # Extra environment goes through `cmake -E env` in front of the test program (for
   # discovery and for every test): an ENVIRONMENT list passed through

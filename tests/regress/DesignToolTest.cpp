@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/RunProgram.h"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -24,23 +26,9 @@ using tako::json::Json;
 
 namespace {
 
-struct Output {
-  int exitCode = -1;
-  std::string text;
-};
+using Output = tako::test::ProgramOutput;
 
-Output runDesign(const std::string& args) {
-  const std::string command = std::string(TAKO_DESIGN_EXE) + " " + args + " 2>&1";
-  Output out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return out;
-  std::array<char, 4096> buffer{};
-  std::size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.text.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  out.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
+Output runDesign(const std::string& args) { return tako::test::runProgram(TAKO_DESIGN_EXE, args); }
 
 // A damped oscillation x(t) = 1 + A e^(−ζωt) sin(ω_d t), sampled like a design run's trace.
 void dampedSine(double frequencyHz, double zeta, double amplitude, std::vector<double>& t, std::vector<double>& x) {

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/RunProgram.h"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -21,23 +23,9 @@ using tako::json::Json;
 
 namespace {
 
-struct Output {
-  int exitCode = -1;
-  std::string text;  // stdout and stderr together
-};
+using Output = tako::test::ProgramOutput;
 
-Output run(const std::string& args) {
-  const std::string command = std::string(TAKO_REGRESS_EXE) + " " + args + " 2>&1";
-  Output out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return out;
-  std::array<char, 4096> buffer{};
-  std::size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.text.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  out.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
+Output run(const std::string& args) { return tako::test::runProgram(TAKO_REGRESS_EXE, args); }
 
 fs::path tempDir(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("tako-regress-tool-" + std::to_string(::getpid()) + "-" + name);

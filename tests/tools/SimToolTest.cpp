@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/RunProgram.h"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -15,23 +17,9 @@
 
 namespace {
 
-struct Output {
-  int exitCode = -1;
-  std::string text;  // stdout and stderr together when mergeStderr
-};
+using Output = tako::test::ProgramOutput;
 
-Output runSim(const std::string& args, bool mergeStderr) {
-  const std::string command = std::string(TAKO_SIM_EXE) + " " + args + (mergeStderr ? " 2>&1" : " 2>/dev/null");
-  Output out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return out;
-  std::array<char, 4096> buffer{};
-  std::size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.text.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  out.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
+Output runSim(const std::string& args, bool mergeStderr) { return tako::test::runProgram(TAKO_SIM_EXE, args, mergeStderr); }
 
 std::filesystem::path writeTemp(const std::string& name, const std::string& text) {
   const auto path = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "-" + name);
