@@ -37,7 +37,13 @@ TEST(StressCases, CoverTheRangesAndEveryKiteAndEnvironment) {
     lineHi = std::max(lineHi, c.lineLengthM);
     dtLo = std::min(dtLo, c.dtS);
     dtHi = std::max(dtHi, c.dtS);
-    for (const Yank& y : c.yanks) yankHi = std::max(yankHi, std::hypot(y.velocity[0], y.velocity[1], y.velocity[2]));
+    double handLowestY = 1.5;
+    for (const Yank& y : c.yanks) {
+      yankHi = std::max(yankHi, std::hypot(y.velocity[0], y.velocity[1], y.velocity[2]));
+      handLowestY += std::min(0.0, y.velocity[1] * y.durationS);
+    }
+    // The hand never goes below 0.3 m, whatever order the yanks come in.
+    EXPECT_GE(handLowestY, 0.3 - 1e-9) << seed;
     if (c.reelRateMps > 0.0) ++reels;
     // The same seed gives the same case.
     const StressCase again = makeCase(seed, cat);

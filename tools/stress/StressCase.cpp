@@ -113,9 +113,10 @@ StressCase makeCase(std::uint64_t seed, const Catalog& catalog, const CaseOption
   }
 
   // Up to three yanks anywhere after the launch, up to 20 m/s in any direction that
-  // keeps the hand above the ground (it starts 1.5 m up).
+  // keeps the hand above the ground (it starts 1.5 m up). Yanks may overlap and come in
+  // any order, so the hand's lowest point is taken as if every downward one added up.
   const auto yanks = rng.below(4);
-  double handY = 1.5;
+  double handLowestY = 1.5;
   for (std::uint64_t i = 0; i < yanks; ++i) {
     Yank y;
     y.startS = rng.uniform(2.0, c.durationS - 1.0);
@@ -124,8 +125,8 @@ StressCase makeCase(std::uint64_t seed, const Catalog& catalog, const CaseOption
     Vec3 dir(rng.normal(), rng.normal(), rng.normal());
     if (dir.norm() < 1e-6) dir = Vec3::UnitY();
     dir.normalize();
-    if (handY + dir.y() * speed * y.durationS < 0.3) dir.y() = -dir.y();
-    handY += dir.y() * speed * y.durationS;
+    if (handLowestY + dir.y() * speed * y.durationS < 0.3) dir.y() = -dir.y();
+    handLowestY += std::min(0.0, dir.y() * speed * y.durationS);
     for (int k = 0; k < 3; ++k) y.velocity[k] = speed * dir[k];
     c.yanks.push_back(y);
   }
