@@ -27,6 +27,13 @@ const std::filesystem::path& scratchDir() {
     std::filesystem::create_directories(p, ec);
     return p;
   }();
+  // Removed at a normal exit, so test runs do not leave one folder per process behind.
+  // Registered after `dir` is built, so it runs before `dir` is destroyed.
+  static const bool removeAtExit = std::atexit([] {
+    std::error_code ignored;
+    std::filesystem::remove_all(scratchDir(), ignored);
+  }) == 0;
+  (void)removeAtExit;
   return dir;
 }
 
