@@ -30,9 +30,9 @@ const std::filesystem::path& scratchDir() {
   // Removed at a normal exit, so test runs do not leave one folder per process behind.
   // Registered after `dir` is built, so it runs before `dir` is destroyed.
   static const bool removeAtExit = std::atexit([] {
-    std::error_code ignored;
-    std::filesystem::remove_all(scratchDir(), ignored);
-  }) == 0;
+                                     std::error_code ignored;
+                                     std::filesystem::remove_all(scratchDir(), ignored);
+                                   }) == 0;
   (void)removeAtExit;
   return dir;
 }
