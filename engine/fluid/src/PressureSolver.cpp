@@ -249,6 +249,9 @@ void PressureSolver::computeDivergence(const MacVelocity& g, std::vector<double>
 
 void PressureSolver::applyA(const std::vector<double>& s, std::vector<double>& out) const {
   const double* sp = s.data();
+  // Signed strides: `i - m_sy` in size_t would wrap to a huge offset (undefined pointer
+  // arithmetic, found by clang's UBSan), even though the cell it names is in range.
+  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
       const std::size_t c0 = padded(0, j, k);
@@ -261,8 +264,8 @@ void PressureSolver::applyA(const std::vector<double>& s, std::vector<double>& o
       const double* sc = sp + c0;
       double* o = out.data() + c0;
       for (int i = 0; i < m_nx; ++i)
-        o[i] = d[i] * sc[i] - ox[i] * sc[i + 1] - ox[i - 1] * sc[i - 1] - oy[i] * sc[i + m_sy] - oyb[i] * sc[i - m_sy] -
-               oz[i] * sc[i + m_sz] - ozb[i] * sc[i - m_sz];
+        o[i] = d[i] * sc[i] - ox[i] * sc[i + 1] - ox[i - 1] * sc[i - 1] - oy[i] * sc[i + sy] - oyb[i] * sc[i - sy] -
+               oz[i] * sc[i + sz] - ozb[i] * sc[i - sz];
     }
 }
 
