@@ -1,4 +1,5 @@
-// The content-file target: the same bytes as a kite, an environment and a scenario.
+// The content-file target: the same bytes as a kite, an environment, a scenario and a
+// kenka-dako match.
 
 #include "FuzzTargets.h"
 
@@ -6,6 +7,7 @@
 #include "tako/aero/KiteAero.h"
 #include "tako/aero/KiteDef.h"
 #include "tako/assets/EnvironmentLoader.h"
+#include "tako/assets/MatchLoader.h"
 #include "tako/assets/ScenarioLoader.h"
 #include "tako/core/Math.h"
 #include "tako/sim/Scenario.h"
@@ -63,10 +65,28 @@ void checkEnvironment(const assets::Environment& env) {
   TAKO_FUZZ_CHECK(finiteVec(d.sizeM) && finiteVec(d.originM) && (d.sizeM.array() > 0.0).all());
 }
 
+// An accepted match has one match entry per kite, a finite positive time limit and
+// finite rules, and resolves into a world with those kites (the same checks as any kite).
+void checkMatch(const std::filesystem::path& path) {
+  auto match = assets::loadMatchFile(path);
+  if (!match.ok()) {
+    TAKO_FUZZ_CHECK(!match.error().describe().empty());
+    return;
+  }
+  TAKO_FUZZ_CHECK(match->match.kites.size() == match->match.scenario.kites.size());
+  TAKO_FUZZ_CHECK(std::isfinite(match->match.scenario.durationS) && match->match.scenario.durationS > 0.0);
+  const sim::MatchRulesDef& rules = match->match.rules;
+  TAKO_FUZZ_CHECK(std::isfinite(rules.graceS) && std::isfinite(rules.pointsPerCut) && std::isfinite(rules.pointsPerS));
+  TAKO_FUZZ_CHECK(match->world.kites.size() == match->match.kites.size());
+  TAKO_FUZZ_CHECK(!match->world.terrain.empty());
+  for (const aero::KiteDef& k : match->world.kites) checkKite(k);
+}
+
 }  // namespace
 
 int contentFile(const std::uint8_t* data, std::size_t size) {
   const auto path = writeScratch("content.json", data, size);
+  checkMatch(path);
 
   auto kite = aero::loadKiteFile(path);
   if (kite.ok())
