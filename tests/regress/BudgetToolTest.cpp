@@ -42,11 +42,18 @@ std::string verdictOf(const Json& all, const std::string& id) {
 TEST(BudgetTool, ChecksCommittedResultsAndSaysWhatIsNotMeasured) {
   const fs::path dir = tempDir("committed");
   const fs::path docs = fs::path(TAKO_SOURCE_DIR) / "docs" / "bench";
-  fs::copy_file(docs / "sim.json", dir / "sim.json");
   fs::copy_file(docs / "haptics.json", dir / "haptics.json");
-  // A result whose numbers are known: a kenka run at 4x real time misses its 5x target.
-  std::ofstream(dir / "fake.json") << R"({"benchmarks": [{"name": "BM_KenkaSixKites", "run_name": "BM_KenkaSixKites",
-      "real_time": 2.0, "time_unit": "ms", "real_time_factor": 4.0}]})";
+  // A result whose numbers are known, added to the committed sim results where the real
+  // melee benchmark writes it: a kenka run at 4x real time misses its 5x target.
+  auto sim = tako::json::parseFile(docs / "sim.json");
+  ASSERT_TRUE(sim.ok()) << sim.error().describe();
+  (*sim)["benchmarks"].push_back(Json{{"name", "BM_MeleeMatchStep/iterations:5000"}, {"run_name", "BM_MeleeMatchStep/iterations:5000"},
+                                      {"real_time", 250.0}, {"time_unit", "us"}, {"real_time_factor", 4.0}});
+  std::ofstream(dir / "sim.json") << sim->dump(2);
+  // Google Benchmark writes a bare NaN for an aggregate it cannot form (the CV of a
+  // counter whose mean is 0); such a file still counts: 100 ms a frame misses 60 fps.
+  std::ofstream(dir / "render.json") << R"({"benchmarks": [{"name": "BM_Frame_OneKite/min_time:2.000/real_time",
+      "run_name": "BM_Frame_OneKite/min_time:2.000/real_time", "real_time": 100.0, "time_unit": "ms", "gl_errors": NaN}]})";
   Output out = runBudget("--results " + dir.string());
   ASSERT_EQ(out.exitCode, 0) << out.text;
   auto all = tako::json::parseFile(dir / "all.json");
@@ -55,6 +62,7 @@ TEST(BudgetTool, ChecksCommittedResultsAndSaysWhatIsNotMeasured) {
   EXPECT_EQ(verdictOf(*all, "flight-rtf"), "met") << out.text;
   EXPECT_EQ(verdictOf(*all, "haptic-servo-p99"), "met") << out.text;
   EXPECT_EQ(verdictOf(*all, "kenka-rtf"), "NOT MET") << out.text;
+  EXPECT_EQ(verdictOf(*all, "render-fps"), "NOT MET") << out.text;
   EXPECT_EQ(verdictOf(*all, "wind-16"), "not measured") << out.text;
   for (const char* key : {"cpu", "cores", "kernel", "compiler", "build_type"}) EXPECT_TRUE((*all)["machine"].contains(key)) << key;
   EXPECT_TRUE((*all)["results"].contains("sim"));

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <regex>
@@ -125,6 +126,22 @@ std::optional<double> benchmarkField(const json::Json& b, const std::string& fie
   return v;
 }
 
+// Google Benchmark writes a bare NaN for an aggregate it cannot form (the coefficient of
+// variation of a counter whose mean is 0, such as gl_errors), which is not JSON. Those
+// values are read as null, so the file's measurements still count; nothing else changes.
+Result<json::Json> readBenchResults(const fs::path& path) {
+  std::error_code ec;
+  const auto bytes = fs::file_size(path, ec);
+  std::ifstream in(path, std::ios::binary);
+  if (ec || !in) return makeError(path.string(), "", "cannot be opened");
+  std::string text(static_cast<std::size_t>(bytes), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (!in) return makeError(path.string(), "", "cannot be read");
+  static const std::regex bareNaN(R"((:\s*)-?(nan|NaN|inf|Infinity)(\s*[,}\]]))");
+  text = std::regex_replace(text, bareNaN, "$1null$3");
+  return json::parseText(text, path.string());
+}
+
 Measured measure(const Target& t, const std::map<std::string, json::Json>& results) {
   Measured m;
   std::vector<std::pair<std::string, const json::Json*>> docs;
@@ -198,7 +215,7 @@ int main(int argc, char** argv) {
   if (fs::is_directory(resultsDir, ec))
     for (const auto& f : fs::directory_iterator(resultsDir)) {
       if (f.path().extension() != ".json" || f.path() == outPath) continue;
-      auto doc = json::parseFile(f.path());
+      auto doc = readBenchResults(f.path());
       if (!doc.ok()) {
         std::fprintf(stderr, "tako bench: %s (skipped)\n", doc.error().describe().c_str());
         continue;
