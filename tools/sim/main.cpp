@@ -39,6 +39,47 @@ double peakResidentMb() {
   return -1.0;
 }
 
+// The trace goes to a temporary name and is renamed at the end, so an existing trace is
+// never half-overwritten by a run that fails.
+class TraceFile {
+ public:
+  // Opens OUT.partial when a trace was asked for; false (after saying why) if it cannot.
+  bool open(const std::string& outPath, double traceIntervalS, tako::sim::RunOptions& options) {
+    m_outPath = outPath;
+    if (outPath.empty()) return true;
+    m_stream.open(partialPath(), std::ios::trunc);
+    if (!m_stream) {
+      std::fprintf(stderr, "tako sim: %s: cannot open the trace file for writing\n", outPath.c_str());
+      return false;
+    }
+    options.trace = &m_stream;
+    options.traceIntervalS = traceIntervalS;
+    return true;
+  }
+  // Moves the finished trace into place; false (after saying why) if it cannot.
+  bool commit() {
+    if (!m_stream.is_open()) return true;
+    m_stream.close();
+    std::error_code ec;
+    std::filesystem::rename(partialPath(), m_outPath, ec);
+    if (ec) {
+      std::fprintf(stderr, "tako sim: %s: cannot write the trace: %s\n", m_outPath.c_str(), ec.message().c_str());
+      return false;
+    }
+    return true;
+  }
+
+ private:
+  std::string partialPath() const { return m_outPath + ".partial"; }
+  std::string m_outPath;
+  std::ofstream m_stream;
+};
+
+void printSummary(tako::json::OrderedJson out) {
+  out["peak_rss_mb"] = peakResidentMb();
+  std::cout << out.dump(2) << '\n';
+}
+
 // Plays a match to its end and prints the summary with events and winner.
 int runMatchFile(const std::string& path, const std::string& outPath, double traceIntervalS) {
   auto loaded = tako::assets::loadMatchFile(path);
@@ -52,30 +93,11 @@ int runMatchFile(const std::string& path, const std::string& outPath, double tra
     return 2;
   }
   tako::sim::RunOptions options;
-  std::ofstream trace;
-  const std::string partial = outPath + ".partial";
-  if (!outPath.empty()) {
-    trace.open(partial, std::ios::trunc);
-    if (!trace) {
-      std::fprintf(stderr, "tako sim: %s: cannot open the trace file for writing\n", outPath.c_str());
-      return 2;
-    }
-    options.trace = &trace;
-    options.traceIntervalS = traceIntervalS;
-  }
+  TraceFile trace;
+  if (!trace.open(outPath, traceIntervalS, options)) return 2;
   const tako::sim::MatchSummary summary = tako::sim::runMatch(**match, options);
-  if (trace.is_open()) {
-    trace.close();
-    std::error_code ec;
-    std::filesystem::rename(partial, outPath, ec);
-    if (ec) {
-      std::fprintf(stderr, "tako sim: %s: cannot write the trace: %s\n", outPath.c_str(), ec.message().c_str());
-      return 2;
-    }
-  }
-  tako::json::OrderedJson out = summary.toJson();
-  out["peak_rss_mb"] = peakResidentMb();
-  std::cout << out.dump(2) << '\n';
+  if (!trace.commit()) return 2;
+  printSummary(summary.toJson());
   return summary.run.status == tako::sim::RunStatus::Ok ? 0 : 1;
 }
 
@@ -118,33 +140,10 @@ int main(int argc, char** argv) {
   }
 
   tako::sim::RunOptions options;
-  std::ofstream trace;
-  std::string tracePartial;
-  if (!outPath.empty()) {
-    // Write to a temporary name and rename at the end, so an existing trace is never
-    // half-overwritten by a run that fails.
-    tracePartial = outPath + ".partial";
-    trace.open(tracePartial, std::ios::trunc);
-    if (!trace) {
-      std::fprintf(stderr, "tako sim: %s: cannot open the trace file for writing\n", outPath.c_str());
-      return 2;
-    }
-    options.trace = &trace;
-    options.traceIntervalS = traceIntervalS;
-  }
-
+  TraceFile trace;
+  if (!trace.open(outPath, traceIntervalS, options)) return 2;
   const tako::sim::RunSummary summary = tako::sim::run(**world, options);
-  if (trace.is_open()) {
-    trace.close();
-    std::error_code ec;
-    std::filesystem::rename(tracePartial, outPath, ec);
-    if (ec) {
-      std::fprintf(stderr, "tako sim: %s: cannot write the trace: %s\n", outPath.c_str(), ec.message().c_str());
-      return 2;
-    }
-  }
-  tako::json::OrderedJson out = summary.toJson();
-  out["peak_rss_mb"] = peakResidentMb();
-  std::cout << out.dump(2) << '\n';
+  if (!trace.commit()) return 2;
+  printSummary(summary.toJson());
   return summary.status == tako::sim::RunStatus::Ok ? 0 : 1;
 }
