@@ -34,7 +34,22 @@ std::vector<std::string> contentNames(const std::string& folder, bool withKiteFo
 }
 
 const std::vector<std::string> kDevices{"mouse", "controller", "osc"};
-const std::vector<std::string> kCameras{"flyer", "chase", "orbit"};
+const std::vector<std::string> kCameras{"flyer", "chase", "orbit", "match"};
+constexpr int kCameraCount = 4;
+
+// Tints a kite's look with its team colour: vertex colours multiply the texture, so the
+// painting still shows, in the colour of the flyer's name.
+void tint(render::MeshData& mesh, const Color& colour) {
+  const auto channel = [](std::uint8_t v, float c) {
+    return static_cast<std::uint8_t>(std::lround(static_cast<float>(v) * (0.3f + 0.7f * c)));
+  };
+  if (mesh.colours.size() != mesh.positionsBodyM.size()) mesh.colours.assign(mesh.positionsBodyM.size(), render::Rgba8{255, 255, 255, 255});
+  for (render::Rgba8& c : mesh.colours) {
+    c[0] = channel(c[0], colour.r);
+    c[1] = channel(c[1], colour.g);
+    c[2] = channel(c[2], colour.b);
+  }
+}
 
 int indexIn(const std::vector<std::string>& list, const std::string& name) {
   const auto it = std::find(list.begin(), list.end(), name);
@@ -47,7 +62,17 @@ Game::Game(const GameOptions& options) : m_options(options), m_tension(600), m_a
 
 Game::~Game() {
   if (m_servo) m_servo->stop();
+  for (Human& h : m_humans)
+    if (h.servo) h.servo->stop();
   if (m_sim) m_sim->stop();
+  // The runner reads the humans' exchanges: it goes first.
+  m_sim.reset();
+  for (Human& h : m_humans) {
+    h.servo.reset();
+    if (h.owned) h.owned->close();
+  }
+  m_humans.clear();
+  if (m_sdlControllers) SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER);
   m_servo.reset();
   if (m_otherDevice) m_otherDevice->close();
   m_mouse.close();
@@ -109,6 +134,10 @@ Status Game::init() {
   m_cameraMode = m_options.camera;
   TAKO_TRY(m_mouse.open());
   m_device = &m_mouse;
+  if (!m_options.match.empty()) {
+    if (!m_options.cameraGiven) m_cameraMode = render::CameraMode::Match;
+    return startMatch();
+  }
   TAKO_TRY(startFlight(m_options));
   // The servo loop starts on the chosen device (the mouse when it cannot be opened).
   if (auto s = useDevice(m_options.device); !s.ok()) warn(s.error().describe());
@@ -173,11 +202,15 @@ void Game::applyKiteLooks() {
     const std::string& name = m_flight.def.kiteNames[i];
     // A painted mesh next to the kite's definition is its look (the shipped kites have
     // one; so does every imported kite); a kite without one gets the built-in painting.
+    // In a match each kite wears its flyer's colour.
+    const bool tinted = m_matchMode && i < m_match.match.kites.size();
+    const Color team = tinted ? teamColour(m_match.match.kites[i].name, i) : Color{};
     if (i != 0 || m_options.kiteTexture.empty()) {
       auto painted = loadPaintedKite(name, m_flight.def.kites[i]);
       if (!painted.ok()) {
         warn(painted.error().describe() + " — drawing the built-in painting");
       } else if (painted->has_value()) {
+        if (tinted) tint(**painted, team);
         if (auto s = m_renderer->setKiteMesh(i, std::move(**painted), name); s.ok()) continue;
         else warn(s.error().describe() + " — drawing the built-in painting");
       }
@@ -190,7 +223,163 @@ void Game::applyKiteLooks() {
     }
     // 24 × 24 vertices: finer than the 16 × 16 sail grid, so the bow reads as a smooth curve.
     render::MeshData mesh = render::makeSailMesh(m_flight.def.kites[i], 24, std::move(texture));
+    if (tinted) tint(mesh, team);
     if (auto s = m_renderer->setKiteMesh(i, std::move(mesh), name); !s.ok()) warn(s.error().describe() + " — drawing the plain fallback colour");
+  }
+}
+
+Result<std::unique_ptr<sim::Match>> Game::buildMatch() const { return sim::Match::create(m_match.match, m_match.world); }
+
+std::vector<std::size_t> Game::humanKites() const {
+  std::vector<std::size_t> out;
+  for (const Human& h : m_humans) out.push_back(h.kite);
+  return out;
+}
+
+void Game::openHumanDevices() {
+  // Game controllers in order of connection (SDL's joystick order), for players 2 on.
+  std::vector<int> controllers;
+  if (!m_sdlControllers && SDL_InitSubSystem(SDL_INIT_GAMECONTROLLER) == 0) m_sdlControllers = true;
+  if (m_sdlControllers)
+    for (int j = 0; j < SDL_NumJoysticks(); ++j)
+      if (SDL_IsGameController(j) == SDL_TRUE) controllers.push_back(j);
+  std::size_t nextController = 0;
+  int oscCount = 0;
+  const std::vector<std::size_t> people = game::humanKites(m_match.match);
+  const std::vector<std::string> kinds = deviceKinds(people.size(), m_options.device, m_options.devices);
+  bool mouseTaken = false;
+  for (std::size_t h = 0; h < people.size(); ++h) {
+    Human human;
+    human.kite = people[h];
+    human.player = static_cast<int>(h) + 1;
+    const std::string& kind = kinds[h];
+    std::string why;
+    if (kind == "mouse") {
+      if (mouseTaken) why = "the mouse is player 1's";
+      else {
+        human.device = &m_mouse;
+        mouseTaken = true;
+      }
+    } else if (kind == "controller") {
+      if (nextController >= controllers.size()) {
+        why = "no game controller for them (" + std::to_string(controllers.size()) + " connected, " + std::to_string(nextController) +
+              " already taken)";
+      } else {
+        haptics::ControllerDef def;
+        def.joystickIndex = controllers[nextController++];
+        auto device = std::make_unique<haptics::ControllerDevice>(def);
+        if (auto s = device->open(); s.ok()) human.owned = std::move(device);
+        else why = "the controller would not open (" + s.error().describe() + ")";
+      }
+    } else {
+      haptics::OscDeviceDef def;
+      def.port = static_cast<std::uint16_t>(m_options.oscPort > 0 ? m_options.oscPort + oscCount : 0);
+      ++oscCount;
+      auto device = std::make_unique<haptics::OscDevice>(def);
+      if (auto s = device->open(); s.ok()) {
+        std::fprintf(stderr, "tako-game: player %d's OSC device listening on 127.0.0.1:%u\n", human.player, device->port());
+        human.owned = std::move(device);
+      } else {
+        why = "the OSC device would not open (" + s.error().describe() + ")";
+      }
+    }
+    const std::string kiteName = m_match.match.kites[human.kite].name;
+    if (human.owned) human.device = human.owned.get();
+    if (human.device == nullptr) {
+      // More people than devices: that kite is flown by an AI pilot instead.
+      sim::PilotDef& pilot = m_match.match.kites[human.kite].pilot;
+      pilot.kind = sim::PilotDef::Kind::Ai;
+      warn("player " + std::to_string(human.player) + " (" + kiteName + ") has no " + kind + ": " + why + " — an AI pilot (difficulty " +
+           std::to_string(pilot.difficulty).substr(0, 3) + ") flies " + kiteName);
+      continue;
+    }
+    human.exchange = std::make_unique<haptics::HandExchange>();
+    m_humans.push_back(std::move(human));
+  }
+}
+
+Status Game::startMatch() {
+  auto loaded = assets::loadMatchFile(m_options.match);
+  if (!loaded) return loaded.error();
+  m_match = std::move(*loaded);
+  m_matchMode = true;
+  applyPlayerCount(m_match.match, m_options.players);
+  openHumanDevices();
+  auto match = buildMatch();
+  if (!match) return match.error();
+  m_flight = FreeFlightWorld{};
+  m_flight.def = m_match.world;
+  m_renderer->setTerrain(m_flight.def.terrain, [&] {
+    render::TerrainStyle style;
+    if (m_flight.def.scenario.environment.name == "coast") style.waterLevelM = m_flight.def.terrain.minHeightM() + 0.05;
+    return style;
+  }());
+  applyKiteLooks();
+  m_overlayContext.kites = m_flight.def.kites;
+  m_curves.clear();
+  for (const auto& kite : m_flight.def.kites) {
+    auto curves = debug::makeCurves(kite, m_flight.def.tables);
+    m_curves.push_back(curves ? *curves : debug::CoefficientCurves{});
+  }
+  // Each person's servo loop: its mapping centred on their own flyer's hand.
+  const Vec3 flyer = (*match)->world().flyerPositionM();
+  std::vector<HandLink> links;
+  for (Human& h : m_humans) {
+    haptics::ServoDef def;
+    def.mapping.originWorldM = m_match.match.scenario.kites[h.kite].handM - flyer;
+    def.realtimePriority = m_options.realtimePriority > 0 ? m_options.realtimePriority + 1 : 0;
+    h.servo = std::make_unique<haptics::ServoLoop>(*h.device, *h.exchange, def);
+    links.push_back(HandLink{h.kite, h.exchange.get()});
+  }
+  m_pilotLabels.assign(m_match.match.kites.size(), "");
+  for (std::size_t i = 0; i < m_match.match.kites.size(); ++i) {
+    char text[48];
+    std::snprintf(text, sizeof text, "AI %.1f", m_match.match.kites[i].pilot.difficulty);
+    m_pilotLabels[i] = text;
+  }
+  for (const Human& h : m_humans) m_pilotLabels[h.kite] = "player " + std::to_string(h.player) + " - " + h.device->name();
+  m_focusKite = m_humans.empty() ? 0 : m_humans.front().kite;
+  if (m_humans.empty()) warn("every kite is flown by an AI pilot: --players 1 to fly " + m_match.match.kites[0].name + " yourself");
+  m_sim = std::make_unique<SimRunner>(Simulation(std::move(*match)), std::move(links));
+  m_sim->latest(m_cur);
+  m_sim->latestMatch(m_matchState);
+  m_prev = m_cur;
+  m_view = m_cur;
+  m_eventsAnnounced = 0;
+  m_matchCamera.reset();
+  m_menu.camera = static_cast<int>(m_cameraMode);
+  return Status::success();
+}
+
+Status Game::replayMatch() {
+  if (!m_matchMode) return makeError("", "match", "not playing a match");
+  auto match = buildMatch();
+  if (!match) return match.error();
+  m_sim->replace(Simulation(std::move(*match)));
+  m_eventsAnnounced = 0;
+  m_matchCamera.reset();
+  return Status::success();
+}
+
+void Game::checkHumanDevices() {
+  // A person's device that disappears mid-match: their kite holds its line where it was
+  // (a match's pilots are fixed when it starts); the others play on.
+  for (Human& h : m_humans) {
+    if (h.device == &m_mouse || h.device == nullptr || h.lost) continue;
+    if (h.device->connected()) h.seenConnected = true;
+    else if (h.seenConnected) {
+      h.lost = true;
+      warn("player " + std::to_string(h.player) + "'s " + h.device->name() + " disconnected: " + m_match.match.kites[h.kite].name +
+           " holds its line (R restarts the match)");
+    }
+  }
+  // The timings view's haptic rate: player 1's servo loop.
+  const double now = nowS();
+  if (!m_humans.empty() && m_humans.front().servo && now - m_lastServoSampleS >= 1.0) {
+    const std::uint64_t ticks = m_humans.front().servo->stats().ticks;
+    if (m_lastServoSampleS > 0.0) m_hapticHz = static_cast<double>(ticks - m_lastServoTicks) / (now - m_lastServoSampleS);
+    m_lastServoTicks = ticks;
+    m_lastServoSampleS = now;
   }
 }
 
@@ -287,9 +476,14 @@ void Game::handleEvents(bool& quit) {
         }
         if (k == SDLK_n) m_sim->requestSingleStep();
         if (k == SDLK_r) {
-          if (auto w = sim::World::create(m_flight.def); w) m_sim->replaceWorld(std::move(*w));
+          if (m_matchMode) {
+            if (auto s = replayMatch(); !s.ok()) warn(s.error().describe());
+          } else if (auto w = sim::World::create(m_flight.def); w) {
+            m_sim->replaceWorld(std::move(*w));
+          }
         }
-        if (k == SDLK_c) m_cameraMode = static_cast<render::CameraMode>((static_cast<int>(m_cameraMode) + 1) % 3);
+        if (k == SDLK_q && m_matchMode) quit = true;
+        if (k == SDLK_c) m_cameraMode = static_cast<render::CameraMode>((static_cast<int>(m_cameraMode) + 1) % kCameraCount);
         if (k >= SDLK_1 && k <= SDLK_7) {
           const auto i = static_cast<std::size_t>(k - SDLK_1);
           *m_overlays.flag(i) = !*m_overlays.flag(i);
@@ -309,6 +503,17 @@ void Game::frame(double now, bool lockstep) {
     std::swap(m_cur, m_fresh);
     m_curArrivalS = now;
   }
+  if (m_matchMode && m_sim->latestMatch(m_matchState)) {
+    // Each new event is announced at the top of the screen as well as in the log.
+    if (m_matchState.events.size() < m_eventsAnnounced) m_eventsAnnounced = 0;
+    std::vector<std::string> names;
+    for (const auto& k : m_match.match.kites) names.push_back(k.name);
+    for (; m_eventsAnnounced < m_matchState.events.size(); ++m_eventsAnnounced) {
+      const std::string text = describeEvent(m_matchState.events[m_eventsAnnounced], names);
+      std::fprintf(stderr, "tako-game: %s\n", text.c_str());
+      if (m_ui) m_ui->notify(text, now);
+    }
+  }
   if (m_cur.wind) m_lastWind = m_cur.wind;
   const double span = std::max(m_cur.timeS - m_prev.timeS, 1e-6);
   const double alpha = lockstep ? 1.0 : (now - m_curArrivalS) / span;
@@ -324,9 +529,24 @@ void Game::frame(double now, bool lockstep) {
   int w = 0, h = 0;
   m_window->drawableSize(w, h);
   if (!lockstep && w > 0 && h > 0) m_renderer->resize(scaled(w), scaled(h));
-  m_camera = render::makeCamera(m_cameraMode, m_view, 0, m_orbit);
+  if (m_cameraMode == render::CameraMode::Match) {
+    const double aspect = static_cast<double>(m_renderer->widthPx()) / std::max(1, m_renderer->heightPx());
+    const double dt = lockstep ? kFrameDtS : std::clamp(now - m_lastFrameS, 0.0, 0.25);
+    m_camera = m_matchCamera.update(m_view, aspect, dt);
+  } else {
+    m_camera = render::makeCamera(m_cameraMode, m_view, m_focusKite, m_orbit);
+  }
   m_renderer->render(m_view, m_camera, debugFrame);
 
+  if (m_matchMode) {
+    m_matchHud = makeMatchHud(m_matchState, m_match.match, m_pilotLabels);
+    const SimStats st = m_sim->stats();
+    if (st.paused) m_matchHud.status = "paused (P to resume, N to step)";
+    else if (st.status != sim::RunStatus::Ok) m_matchHud.status = std::string("simulation stopped: ") + sim::runStatusName(st.status) + " (R to restart)";
+    else if (m_matchState.finished) m_matchHud.status = "R replay   Q quit";
+    else m_matchHud.status = "P pause  N step  R restart  C camera  Esc quit";
+    m_results = m_matchState.finished ? makeResults(m_matchState, m_match.match) : debug::MatchResultsData{};
+  }
   // Plots follow the kite in hand.
   if (!m_view.kites.empty()) {
     const sim::KiteSample& s = m_view.kites[0].sample;
@@ -342,7 +562,9 @@ void Game::frame(double now, bool lockstep) {
   if (m_ui) {
     if (!scaledDown) m_renderer->bindOutput();
     m_ui->beginFrame();
-    if (!m_view.kites.empty()) {
+    if (m_matchMode) {
+      matchUi(now);
+    } else if (!m_view.kites.empty()) {
       const sim::KiteView& k = m_view.kites[0];
       const sim::KiteSample& s = k.sample;
       debug::HudData hud;
@@ -363,7 +585,7 @@ void Game::frame(double now, bool lockstep) {
       m_ui->hud(hud);
     }
     m_ui->overlayPanel(m_overlays, m_overlayContext);
-    const debug::MenuActions actions = m_ui->menu(m_menu, contentNames("kites", true), contentNames("environments", false), kDevices, kCameras);
+    const debug::MenuActions actions = m_matchMode ? debug::MenuActions{} : m_ui->menu(m_menu, contentNames("kites", true), contentNames("environments", false), kDevices, kCameras);
     if (actions.cameraChanged) m_cameraMode = static_cast<render::CameraMode>(m_menu.camera);
     if (actions.pauseChanged) m_sim->setPaused(m_menu.paused);
     if (actions.step) m_sim->requestSingleStep();
@@ -418,14 +640,27 @@ void Game::frame(double now, bool lockstep) {
   m_lastFrameS = now;
 }
 
+void Game::matchUi(double now) {
+  (void)now;
+  m_ui->matchHud(m_matchHud);
+  if (!m_matchState.finished) return;
+  const debug::MatchResultsActions a = m_ui->matchResults(m_results);
+  if (a.replay)
+    if (auto s = replayMatch(); !s.ok()) warn(s.error().describe());
+  if (a.quit) m_quitRequested = true;
+}
+
 void Game::runLockstep(int frames) {
   const int perFrame = std::max(1, static_cast<int>(std::lround(kFrameDtS / m_sim->dtS())));
   for (int f = 0; f < frames; ++f) {
     // The servo loop ticks once per frame on this thread (no servo thread in lockstep).
     if (m_servo && !m_servo->running()) m_servo->tick(m_sim->stats().simTimeS);
+    for (Human& h : m_humans)
+      if (h.servo && !h.servo->running()) h.servo->tick(m_sim->stats().simTimeS);
     m_sim->setSnapshotOptions(m_overlays.needsElements(), m_overlays.needsWind());
     m_sim->advance(perFrame);
-    checkDevice(nowS());
+    if (m_matchMode) checkHumanDevices();
+    else checkDevice(nowS());
     frame(nowS(), true);
   }
 }
@@ -440,6 +675,8 @@ void Game::drawFrame() {
 PlayStats Game::runRealtime(double seconds) {
   m_realtime = true;
   if (m_servo) (void)m_servo->start();
+  for (Human& h : m_humans)
+    if (auto s = h.servo->start(); !s.ok()) warn("player " + std::to_string(h.player) + "'s servo loop: " + s.error().describe());
   const SimStats before = m_sim->stats();
   // Real-time priority for the simulation (above) and the servo loop (set in its def)
   // when the system grants it; both fall back to normal scheduling.
@@ -449,10 +686,11 @@ PlayStats Game::runRealtime(double seconds) {
   double frameSum = 0.0;
   bool quit = false;
   double last = start;
-  while (!quit && nowS() - start < seconds) {
+  while (!quit && !m_quitRequested && nowS() - start < seconds) {
     handleEvents(quit);
     const double now = nowS();
-    checkDevice(now);
+    if (m_matchMode) checkHumanDevices();
+    else checkDevice(now);
     frame(now, false);
     const double after = nowS();
     frameSum += after - now;
@@ -466,6 +704,7 @@ PlayStats Game::runRealtime(double seconds) {
   const double wall = nowS() - start;
   m_sim->stop();
   if (m_servo) m_servo->stop();
+  for (Human& h : m_humans) h.servo->stop();
   const SimStats st = m_sim->stats();
   PlayStats p;
   p.wallS = wall;

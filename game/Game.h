@@ -7,11 +7,18 @@
 // buffer and draws the blend of the two newest.
 // With --screenshot the same loop runs in lockstep (the simulation advanced on the
 // main thread by one frame's worth of steps per frame) so a capture is repeatable.
+// With --match it plays kenka-dako: the runner steps a sim::Match, each person at the
+// machine has their own device, servo loop and HandExchange (player 1 the mouse and
+// keyboard, further players game controllers in order of connection, or OSC devices),
+// the AI kites fly themselves, the match camera keeps every kite in frame, a HUD card
+// per flyer and a results screen at the end (MatchMode.h).
 
 #include "FreeFlight.h"
 #include "GameOptions.h"
+#include "MatchMode.h"
 #include "SimRunner.h"
 
+#include "tako/assets/MatchLoader.h"
 #include "tako/debug/DebugUi.h"
 #include "tako/debug/Overlays.h"
 #include "tako/haptics/Haptics.h"
@@ -76,7 +83,38 @@ class Game {
   /// mouse and says why in the returned error.
   Status useDevice(const std::string& name);
 
+  // ---- kenka-dako (--match) ----
+  bool matchMode() const { return m_matchMode; }
+  /// The match as played: the file's, with the pilots the game settled on (a person
+  /// without a device is flown by an AI). Null in free flight.
+  const sim::MatchDef* matchDef() const { return m_matchMode ? &m_match.match : nullptr; }
+  /// The kites people fly (each has a device), in player order.
+  std::vector<std::size_t> humanKites() const;
+  /// The match state of the last frame (inactive in free flight).
+  const MatchState& matchState() const { return m_matchState; }
+  /// The HUD and the results the last frame showed (or would show without ImGui).
+  const debug::MatchHudData& shownMatchHud() const { return m_matchHud; }
+  const debug::MatchResultsData& shownResults() const { return m_results; }
+  /// Starts the match again from the launch, same pilots and devices (R).
+  Status replayMatch();
+
  private:
+  /// One person's kite in a match: their device and its servo loop.
+  struct Human {
+    std::size_t kite = 0;
+    int player = 1;                                 // 1-based
+    std::unique_ptr<haptics::Device> owned;         // null for the mouse (m_mouse)
+    haptics::Device* device = nullptr;
+    std::unique_ptr<haptics::HandExchange> exchange;
+    std::unique_ptr<haptics::ServoLoop> servo;
+    bool seenConnected = false;
+    bool lost = false;
+  };
+  Status startMatch();
+  Result<std::unique_ptr<sim::Match>> buildMatch() const;
+  void openHumanDevices();
+  void checkHumanDevices();
+  void matchUi(double now);
   explicit Game(const GameOptions& options);
   Status init();
   Status startFlight(const GameOptions& options);
@@ -125,6 +163,19 @@ class Game {
   std::uint64_t m_lastServoTicks = 0;
   double m_lastServoSampleS = 0.0;
   std::uint64_t m_frames = 0;
+
+  bool m_matchMode = false;
+  assets::LoadedMatch m_match;
+  std::vector<Human> m_humans;
+  std::vector<std::string> m_pilotLabels;  // per kite
+  MatchState m_matchState;
+  std::size_t m_eventsAnnounced = 0;
+  render::MatchCamera m_matchCamera;
+  debug::MatchHudData m_matchHud;
+  debug::MatchResultsData m_results;
+  std::size_t m_focusKite = 0;             // the flyer and chase cameras follow this kite (player 1's)
+  bool m_quitRequested = false;
+  bool m_sdlControllers = false;
 };
 
 }  // namespace tako::game

@@ -17,7 +17,8 @@ bool toNumber(const std::string& text, double& out) {
 const char* usageText() {
   return "usage: tako-game [--kite NAME ...] [--environment NAME] [--wind MPS] [--wind-direction DEG]\n"
          "                 [--gust FRACTION] [--line M] [--device mouse|controller|osc] [--osc-port N]\n"
-         "                 [--camera flyer|chase|orbit] [--overlay NAME ...] [--scenario FILE.json]\n"
+         "                 [--camera flyer|chase|orbit|match] [--overlay NAME ...] [--scenario FILE.json]\n"
+         "                 [--match FILE.json [--players N] [--devices mouse|controller|osc ...]]\n"
          "                 [--kite-texture FILE.png] [--size W H] [--render-scale S] [--realtime-priority P] [--no-vsync]\n"
          "                 [--screenshot OUT.png [--frames N] [--warmup S]] [--headless S [--stats FILE.json]]\n"
          "kites: rectangle diamond yakko (or any in content/kites); environments: flat-field hill coast\n"
@@ -72,12 +73,27 @@ Result<GameOptions> parseOptions(const std::vector<std::string>& args) {
       o.oscPort = static_cast<int>(x);
     } else if (a == "--camera") {
       std::string name;
-      if (!value(name) || !render::parseCameraMode(name)) return fail(a, "needs flyer, chase or orbit");
+      if (!value(name) || !render::parseCameraMode(name)) return fail(a, "needs flyer, chase, orbit or match");
       o.camera = *render::parseCameraMode(name);
+      o.cameraGiven = true;
     } else if (a == "--overlay" || a == "--overlays") {
       if (!list(o.overlays)) return fail(a, "needs an overlay name");
     } else if (a == "--scenario") {
       if (!value(o.scenario)) return fail(a, "needs a scenario file");
+    } else if (a == "--match") {
+      if (!value(o.match)) return fail(a, "needs a match file (content/matches/duel.json)");
+    } else if (a == "--players") {
+      if (!number(x) || x < 0 || x > 6 || x != std::floor(x)) return fail(a, "needs a number of players (0-6)");
+      o.players = static_cast<int>(x);
+    } else if (a == "--devices") {
+      o.devices.clear();
+      if (!list(o.devices)) return fail(a, "needs a device per player (mouse, controller or osc)");
+      int mice = 0;
+      for (const auto& d : o.devices) {
+        if (d != "mouse" && d != "controller" && d != "osc") return fail(a, "'" + d + "' is not a device (mouse, controller or osc)");
+        mice += d == "mouse" ? 1 : 0;
+      }
+      if (mice > 1) return fail(a, "there is one mouse: at most one player can have it");
     } else if (a == "--kite-texture") {
       if (!value(o.kiteTexture)) return fail(a, "needs a PNG file");
     } else if (a == "--size") {
@@ -110,6 +126,8 @@ Result<GameOptions> parseOptions(const std::vector<std::string>& args) {
       return fail(a, "unknown option");
     }
   }
+  if (!o.match.empty() && !o.scenario.empty()) return fail("--match", "a match and a scenario cannot be flown at once");
+  if (o.match.empty() && (o.players >= 0 || !o.devices.empty())) return fail(o.players >= 0 ? "--players" : "--devices", "only applies with --match");
   return o;
 }
 

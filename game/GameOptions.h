@@ -21,8 +21,12 @@ struct GameOptions {
   std::string device = "mouse";                 ///< mouse | controller | osc
   int oscPort = 0;                              ///< osc: UDP port (0 = any free one, printed)
   render::CameraMode camera = render::CameraMode::Flyer;
+  bool cameraGiven = false;                     ///< --camera was given (else a match starts in the match view)
   std::vector<std::string> overlays;            ///< overlay names to switch on
   std::string scenario;                         ///< a scenario file instead of free flight
+  std::string match;                            ///< a kenka-dako match file (content/matches) instead of free flight
+  int players = -1;                             ///< match: the first N kites flown by people, the rest by AI (−1: as the file says)
+  std::vector<std::string> devices;             ///< match: each person's device in order (mouse|controller|osc); default --device, then controllers
   std::string kiteTexture;                      ///< a PNG painted on kite 0 instead of its built-in painting
   int widthPx = 1280, heightPx = 720;
   // Headless capture.

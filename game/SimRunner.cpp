@@ -46,10 +46,34 @@ int StepPacer::due(double nowS) {
   return static_cast<int>(n);
 }
 
+Simulation::Simulation(std::unique_ptr<sim::World> world) : m_world(std::move(world)) {}
+Simulation::Simulation(std::unique_ptr<sim::Match> match) : m_match(std::move(match)) {}
+
+sim::RunStatus Simulation::step() {
+  if (!m_match) return m_world->step();
+  // Once the match is decided it no longer steps: the world goes on alone, every hand
+  // held at its last target, so the view stays alive behind the results.
+  if (!m_match->finished()) return m_match->step();
+  return m_match->world().step();
+}
+
+void Simulation::setHandInput(std::size_t kite, const Vec3& handFromFlyerM, double reelRateMps) {
+  if (m_match) {
+    if (!m_match->finished()) m_match->setPlayerInput(kite, handFromFlyerM, reelRateMps);
+  } else if (kite < m_world->kiteCount()) {
+    m_world->setHandInput(kite, handFromFlyerM, reelRateMps);
+  }
+}
+
 SimRunner::SimRunner(std::unique_ptr<sim::World> world, haptics::HandExchange* exchange)
-    : m_world(std::move(world)), m_exchange(exchange), m_dtS(m_world->scenario().dtS) {
-  m_world->snapshot(m_scratch);
-  m_snapshots.write(m_scratch);
+    : SimRunner(Simulation(std::move(world)), exchange != nullptr ? std::vector<HandLink>{HandLink{0, exchange}} : std::vector<HandLink>{}) {}
+
+SimRunner::SimRunner(Simulation simulation, std::vector<HandLink> links)
+    : m_sim(std::make_unique<Simulation>(std::move(simulation))),
+      m_links(std::move(links)),
+      m_feedbackSequences(m_links.size(), 0),
+      m_dtS(m_sim->world().scenario().dtS) {
+  publish();
 }
 
 SimRunner::~SimRunner() { stop(); }
@@ -69,10 +93,12 @@ void SimRunner::stop() {
 
 void SimRunner::setPaused(bool paused) { m_paused = paused; }
 
-void SimRunner::replaceWorld(std::unique_ptr<sim::World> world) {
+void SimRunner::replaceWorld(std::unique_ptr<sim::World> world) { replace(Simulation(std::move(world))); }
+
+void SimRunner::replace(Simulation simulation) {
   {
     std::lock_guard lock(m_pendingMutex);
-    m_pending = std::move(world);
+    m_pending = std::make_unique<Simulation>(std::move(simulation));
   }
   m_hasPending = true;
   // In lockstep mode there is no thread to pick it up.
@@ -86,45 +112,85 @@ void SimRunner::setSnapshotOptions(bool elements, bool wind) {
 
 void SimRunner::takePendingWorld() {
   if (!m_hasPending.exchange(false)) return;
-  std::unique_ptr<sim::World> next;
+  std::unique_ptr<Simulation> next;
   {
     std::lock_guard lock(m_pendingMutex);
     next = std::move(m_pending);
   }
   if (!next) return;
-  // The old world is destroyed here, on the simulation thread, between two steps.
-  m_world = std::move(next);
+  // The old simulation is destroyed here, on the simulation thread, between two steps.
+  m_sim = std::move(next);
   m_lastWind.reset();
-  m_dtS = m_world->scenario().dtS;
-  m_lastCommandSequence = 0;
-  m_world->snapshot(m_scratch);
+  m_dtS = m_sim->world().scenario().dtS;
+  publish();
+}
+
+void SimRunner::publish() {
+  m_sim->world().snapshot(m_scratch);
   m_snapshots.write(m_scratch);
+  publishMatch();
+}
+
+void SimRunner::publishMatch() {
+  MatchState& m = m_matchScratch;
+  const sim::Match* match = m_sim->match();
+  m.active = match != nullptr;
+  m.steps = m_sim->world().steps();
+  m.timeS = m_sim->world().timeS();
+  if (match == nullptr) {
+    m.kites.clear();
+    m.events.clear();
+    m.finished = false;
+    m.winner = -1;
+    m.finishStateHash = 0;
+  } else {
+    m.kites.resize(match->kiteCount());
+    for (std::size_t i = 0; i < match->kiteCount(); ++i) m.kites[i] = match->kiteStatus(i);
+    m.events.assign(match->events().begin(), match->events().end());
+    m.timeLimitS = match->def().scenario.durationS;
+    m.winner = match->winner();
+    // The hash is taken once, at the step that decided the match (it walks the whole state).
+    if (match->finished() && !m.finished) {
+      m.finishStateHash = match->world().stateHash();
+      m.finishTimeS = match->world().timeS();
+    } else if (!match->finished()) {
+      m.finishStateHash = 0;
+      m.finishTimeS = 0.0;
+    }
+    m.finished = match->finished();
+  }
+  m_matchStates.write(m);
 }
 
 void SimRunner::stepOnce() {
-  sim::World& world = *m_world;
-  // The device's hand (servo loop) moves the first kite's hand; the others hold.
-  if (m_exchange != nullptr && world.kiteCount() > 0) {
+  Simulation& simulation = *m_sim;
+  sim::World& world = simulation.world();
+  // Each device's hand (its servo loop) moves its own kite's hand; the others hold or fly themselves.
+  for (const HandLink& link : m_links) {
+    if (link.exchange == nullptr || link.kite >= world.kiteCount()) continue;
     haptics::HandCommand command;
-    m_exchange->latestCommand(command);
-    if (command.sequence != 0 && allFinite(command.targetWorldM)) world.setHandInput(0, command.targetWorldM, command.reelRateMps);
+    link.exchange->latestCommand(command);
+    if (command.sequence != 0 && allFinite(command.targetWorldM))
+      simulation.setHandInput(link.kite, command.targetWorldM, command.reelRateMps);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const sim::RunStatus status = world.step();
+  const sim::RunStatus status = simulation.step();
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   // A running mean over about the last thousand steps.
   m_stepUs = m_stepUs.load(std::memory_order_relaxed) * 0.999 + 0.001 * us;
   m_status = static_cast<int>(status);
   m_steps.fetch_add(1, std::memory_order_relaxed);
   m_simTimeS = world.timeS();
-  if (m_exchange != nullptr && world.kiteCount() > 0) {
-    const sim::KiteSample& s = world.kiteSample(0);
+  for (std::size_t l = 0; l < m_links.size(); ++l) {
+    const HandLink& link = m_links[l];
+    if (link.exchange == nullptr || link.kite >= world.kiteCount()) continue;
+    const sim::KiteSample& s = world.kiteSample(link.kite);
     haptics::HandFeedback feedback;
     feedback.tensionN = std::isfinite(s.tensionAtHandN) ? std::max(0.0, s.tensionAtHandN) : 0.0;
     feedback.directionWorld = allFinite(s.lineDirectionAtHand) ? s.lineDirectionAtHand : Vec3::UnitY();
     feedback.simTimeS = world.timeS();
-    feedback.sequence = ++m_feedbackSequence;
-    m_exchange->publishFeedback(feedback);
+    feedback.sequence = ++m_feedbackSequences[l];
+    link.exchange->publishFeedback(feedback);
   }
   sim::SnapshotOptions options;
   options.elements = m_wantElements.load(std::memory_order_relaxed);
@@ -137,12 +203,13 @@ void SimRunner::stepOnce() {
   else if (wantWind) m_scratch.wind = m_lastWind;
   else m_lastWind.reset();
   m_snapshots.write(m_scratch);
+  publishMatch();
 }
 
 void SimRunner::advance(int steps) {
   takePendingWorld();
   for (int i = 0; i < steps; ++i) {
-    if (m_world->status() != sim::RunStatus::Ok) break;
+    if (m_sim->world().status() != sim::RunStatus::Ok) break;
     stepOnce();
   }
 }
@@ -167,7 +234,7 @@ void SimRunner::run() {
       wasPaused = true;
       if (m_singleSteps.load() > 0) {
         m_singleSteps.fetch_sub(1);
-        if (m_world->status() == sim::RunStatus::Ok) stepOnce();
+        if (m_sim->world().status() == sim::RunStatus::Ok) stepOnce();
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
       continue;
@@ -178,7 +245,7 @@ void SimRunner::run() {
       wasPaused = false;
     }
     const int n = pacer.due(nowS());
-    for (int i = 0; i < n && m_world->status() == sim::RunStatus::Ok; ++i) stepOnce();
+    for (int i = 0; i < n && m_sim->world().status() == sim::RunStatus::Ok; ++i) stepOnce();
     m_doubled = pacer.doubled();
     m_dropped = pacer.dropped();
     // Sleep to the next deadline; the OS wakes us a little after it.

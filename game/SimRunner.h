@@ -1,12 +1,18 @@
 #pragma once
 // game/SimRunner: the simulation on its own thread at its fixed step, paced to real
-// time and never blocked by the renderer or the servo loop. Each step it takes the
-// latest hand command from the servo loop, steps the world, sends the tension back
-// and publishes a snapshot through a triple buffer for the renderer.
+// time and never blocked by the renderer or the servo loops. Each step it takes the
+// latest hand command from each servo loop, steps the simulation, sends each hand its
+// kite's tension back and publishes a snapshot through a triple buffer for the renderer.
+// What it steps is a Simulation: a bare World (free flight) or a kenka-dako Match,
+// behind one interface, so pacing, buffers, pause and reset are the same code for both;
+// a match also publishes its state (statuses, events, winner) for the HUD.
 // StepPacer is its clock logic, apart so tests can drive it with made-up times.
 
 #include "tako/haptics/Exchange.h"
+#include "tako/sim/Match.h"
 #include "tako/sim/World.h"
+
+#include <vector>
 
 #include <atomic>
 #include <cstdint>
@@ -54,10 +60,60 @@ struct SimStats {
   sim::RunStatus status = sim::RunStatus::Ok;
 };
 
+/// What the runner steps: a bare World or a Match (which steps its own World, flies its
+/// AI kites and applies the rules). A finished match's world keeps stepping with every
+/// hand held where it was, so the kites fly on (and a cut one sails away) behind the
+/// results; the match itself, its events and its winner no longer change.
+class Simulation {
+ public:
+  explicit Simulation(std::unique_ptr<sim::World> world);
+  explicit Simulation(std::unique_ptr<sim::Match> match);
+  sim::World& world() { return m_match ? m_match->world() : *m_world; }
+  const sim::World& world() const { return m_match ? m_match->world() : *m_world; }
+  /// Null in free flight.
+  sim::Match* match() { return m_match.get(); }
+  const sim::Match* match() const { return m_match.get(); }
+  /// One fixed step (the match's while it plays, then the world's).
+  sim::RunStatus step();
+  /// A live hand for kite i: relative to the flyer's standing point (m, world axes) and a
+  /// reel rate (m/s). In a match only player kites take it (AI kites fly themselves).
+  void setHandInput(std::size_t kite, const Vec3& handFromFlyerM, double reelRateMps);
+
+ private:
+  std::unique_ptr<sim::World> m_world;
+  std::unique_ptr<sim::Match> m_match;
+};
+
+/// A servo loop's link to one kite: its commands move that kite's hand, and it gets that
+/// kite's tension back.
+struct HandLink {
+  std::size_t kite = 0;
+  haptics::HandExchange* exchange = nullptr;
+};
+
+/// A match as the HUD sees it, published after each step (active = false in free flight).
+struct MatchState {
+  bool active = false;
+  std::vector<sim::MatchKiteStatus> kites;  ///< per kite, in match order
+  std::vector<sim::MatchEvent> events;      ///< every event so far, oldest first
+  bool finished = false;
+  int winner = -1;                          ///< kite index, −1 while playing or for a draw
+  double timeS = 0.0;                       ///< simulated time of the step (s)
+  double timeLimitS = 0.0;                  ///< the match's time limit (s)
+  std::uint64_t steps = 0;                  ///< world steps taken
+  /// World::stateHash() at the step the match finished (0 before): the same number
+  /// sim::runMatch reports for the same match and inputs.
+  std::uint64_t finishStateHash = 0;
+  double finishTimeS = 0.0;                 ///< when it finished (s)
+};
+
 class SimRunner {
  public:
   /// `exchange` (may be null) connects the servo loop: its commands move kite 0's hand.
   SimRunner(std::unique_ptr<sim::World> world, haptics::HandExchange* exchange);
+  /// Steps `simulation` (a world or a match); each link connects one servo loop to one
+  /// kite's hand. The exchanges must outlive the runner.
+  SimRunner(Simulation simulation, std::vector<HandLink> links);
   ~SimRunner();
   SimRunner(const SimRunner&) = delete;
   SimRunner& operator=(const SimRunner&) = delete;
@@ -75,11 +131,15 @@ class SimRunner {
   void requestSingleStep() { m_singleSteps.fetch_add(1); }
   /// Replaces the world at the next step boundary (reset, a new kite or environment).
   void replaceWorld(std::unique_ptr<sim::World> world);
+  /// Replaces what is stepped (a new match, a replay) the same way; the links stay.
+  void replace(Simulation simulation);
   /// Per-element aero and the wind grid in the snapshots (the overlays that need them).
   void setSnapshotOptions(bool elements, bool wind);
 
   /// The latest snapshot; true when it is newer than the last one read.
   bool latest(sim::WorldSnapshot& out) { return m_snapshots.read(out); }
+  /// The latest match state (inactive in free flight); true when newer than the last read.
+  bool latestMatch(MatchState& out) { return m_matchStates.read(out); }
   SimStats stats() const;
   /// The simulation step (s).
   double dtS() const { return m_dtS; }
@@ -88,17 +148,20 @@ class SimRunner {
   void run();
   void stepOnce();
   void takePendingWorld();
+  void publish();
+  void publishMatch();
 
-  std::unique_ptr<sim::World> m_world;
-  haptics::HandExchange* m_exchange;
+  std::unique_ptr<Simulation> m_sim;
+  std::vector<HandLink> m_links;
+  std::vector<std::uint64_t> m_feedbackSequences;  // per link
   double m_dtS;
   haptics::TripleBuffer<sim::WorldSnapshot> m_snapshots;
+  haptics::TripleBuffer<MatchState> m_matchStates;
   sim::WorldSnapshot m_scratch;
+  MatchState m_matchScratch;
   std::shared_ptr<const fluid::WindSnapshot> m_lastWind;
-  std::uint64_t m_feedbackSequence = 0;
-  std::uint64_t m_lastCommandSequence = 0;
   std::mutex m_pendingMutex;  // guards m_pending only; held for a pointer swap
-  std::unique_ptr<sim::World> m_pending;
+  std::unique_ptr<Simulation> m_pending;
   std::atomic<bool> m_hasPending{false};
   std::atomic<bool> m_running{false}, m_stop{false}, m_paused{false};
   std::atomic<int> m_singleSteps{0};

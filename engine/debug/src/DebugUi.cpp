@@ -152,6 +152,115 @@ void DebugUi::hud(const HudData& d) {
   ImGui::End();
 }
 
+namespace {
+
+ImVec4 toImVec4(const Color& c, float alpha = 1.0f) { return ImVec4(c.r, c.g, c.b, c.a * alpha); }
+
+// The tension gauge's colour: green, amber near the line's working range, red beyond.
+ImVec4 gaugeColour(double fraction) {
+  return fraction < 0.6 ? ImVec4(0.3f, 0.75f, 0.3f, 1) : fraction < 0.85 ? ImVec4(0.9f, 0.65f, 0.1f, 1) : ImVec4(0.9f, 0.2f, 0.15f, 1);
+}
+
+}  // namespace
+
+void DebugUi::matchHud(const MatchHudData& d) {
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoFocusOnAppearing |
+                                 ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoInputs;
+  // The clock and the event log, top left under the menu's title bar.
+  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + 10.0f, vp->WorkPos.y + 40.0f), ImGuiCond_Always);
+  ImGui::SetNextWindowBgAlpha(0.55f);
+  ImGui::Begin("##match-clock", nullptr, fixed);
+  const int left = static_cast<int>(std::ceil(std::max(0.0, d.timeLeftS)));
+  ImGui::Text("%s   %d:%02d left", d.matchName.c_str(), left / 60, left % 60);
+  for (const std::string& e : d.events) ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "%s", e.c_str());
+  if (!d.status.empty()) ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.3f, 1.0f), "%s", d.status.c_str());
+  ImGui::End();
+  // One card per flyer, side by side along the bottom, in match order.
+  const std::size_t n = d.players.size();
+  if (n == 0) return;
+  const float gap = 8.0f;
+  const float width = std::min(230.0f, (vp->WorkSize.x - gap * static_cast<float>(n + 1)) / static_cast<float>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const MatchPlayerHud& p = d.players[i];
+    char id[32];
+    std::snprintf(id, sizeof id, "##player%zu", i);
+    ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + gap + static_cast<float>(i) * (width + gap), vp->WorkPos.y + vp->WorkSize.y - gap),
+                            ImGuiCond_Always, ImVec2(0.0f, 1.0f));
+    ImGui::SetNextWindowSize(ImVec2(width, 0.0f), ImGuiCond_Always);
+    ImGui::SetNextWindowBgAlpha(p.out ? 0.35f : 0.6f);
+    ImGui::Begin(id, nullptr, fixed & ~ImGuiWindowFlags_AlwaysAutoResize);
+    const float dim = p.out ? 0.55f : 1.0f;
+    // A swatch of the kite's colour, then the name in it.
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    const float h = ImGui::GetTextLineHeight();
+    ImGui::GetWindowDrawList()->AddRectFilled(at, ImVec2(at.x + h, at.y + h), toImColour(p.colour));
+    ImGui::Dummy(ImVec2(h, h));
+    ImGui::SameLine();
+    ImGui::TextColored(toImVec4(p.colour, dim), "%s", p.name.c_str());
+    ImGui::SameLine();
+    const bool shout = p.status == "CUT" || p.status == "WINNER";
+    ImGui::TextColored(shout ? ImVec4(1.0f, 0.9f, 0.3f, 1.0f) : ImVec4(0.85f, 0.85f, 0.85f, dim), "%s%s", p.status.c_str(),
+                       p.inContact ? "  (crossed!)" : "");
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]);
+    ImGui::TextUnformatted(p.pilot.c_str());
+    ImGui::PopStyleColor();
+    const double frac = std::clamp(p.tensionN / std::max(p.tensionFullScaleN, 1e-6), 0.0, 1.0);
+    ImGui::PushStyleColor(ImGuiCol_PlotHistogram, gaugeColour(frac));
+    char text[48];
+    std::snprintf(text, sizeof text, "tension %.1f N", p.tensionN);
+    ImGui::ProgressBar(static_cast<float>(frac), ImVec2(-1.0f, 0.0f), text);
+    ImGui::PopStyleColor();
+    // Line wear: how close the worst segment is to parting (amber, red near the end).
+    const double wear = std::clamp(p.lineWearFraction, 0.0, 1.0);
+    ImGui::PushStyleColor(ImGuiCol_PlotHistogram, wear < 0.5 ? ImVec4(0.55f, 0.55f, 0.6f, 1) : wear < 0.8 ? ImVec4(0.9f, 0.65f, 0.1f, 1) : ImVec4(0.9f, 0.2f, 0.15f, 1));
+    std::snprintf(text, sizeof text, "line wear %.0f %%", 100.0 * wear);
+    ImGui::ProgressBar(static_cast<float>(wear), ImVec2(-1.0f, 0.0f), text);
+    ImGui::PopStyleColor();
+    ImGui::End();
+  }
+}
+
+MatchResultsActions DebugUi::matchResults(const MatchResultsData& d) {
+  MatchResultsActions a;
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + 0.5f * vp->WorkSize.x, vp->WorkPos.y + 0.22f * vp->WorkSize.y), ImGuiCond_Always, ImVec2(0.5f, 0.0f));
+  ImGui::SetNextWindowBgAlpha(0.8f);
+  ImGui::Begin("Results", nullptr, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove);
+  ImGui::SetWindowFontScale(1.6f);
+  ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.3f, 1.0f), "%s", d.title.c_str());
+  ImGui::SetWindowFontScale(1.0f);
+  if (!d.subtitle.empty()) ImGui::TextUnformatted(d.subtitle.c_str());
+  ImGui::Separator();
+  if (ImGui::BeginTable("##results", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
+    for (const char* head : {"flyer", "state", "out at", "cuts", "flown", "score"}) ImGui::TableSetupColumn(head);
+    ImGui::TableHeadersRow();
+    for (const MatchResultRow& r : d.rows) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextColored(toImVec4(r.colour), "%s%s", r.name.c_str(), r.winner ? "  *" : "");
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(r.state.c_str());
+      ImGui::TableNextColumn();
+      if (r.outAtS >= 0.0) ImGui::Text("%.1f s", r.outAtS);
+      else ImGui::TextUnformatted("-");
+      ImGui::TableNextColumn();
+      ImGui::Text("%d", r.cuts);
+      ImGui::TableNextColumn();
+      ImGui::Text("%.1f s", r.flownS);
+      ImGui::TableNextColumn();
+      ImGui::Text("%.0f", r.score);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::Separator();
+  if (ImGui::Button("Replay [R]")) a.replay = true;
+  ImGui::SameLine();
+  if (ImGui::Button("Quit [Q]")) a.quit = true;
+  ImGui::End();
+  return a;
+}
+
 bool DebugUi::overlayPanel(OverlaySet& overlays, OverlayContext& context) {
   bool changed = false;
   const ImGuiViewport* vp = ImGui::GetMainViewport();

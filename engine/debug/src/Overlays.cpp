@@ -56,6 +56,16 @@ void drawRectangles(const sim::KiteView& k, const aero::KiteDef& def, const std:
 
 }  // namespace
 
+Vec3 tailPullAtKiteN(const sim::RopeView& tail, double tailMassKg, double gravityMps2) {
+  if (tail.nodesWorldM.size() < 2 || !(tailMassKg > 0.0)) return Vec3::Zero();
+  const Vec3 link = tail.nodesWorldM[1] - tail.nodesWorldM[0];
+  if (!allFinite(link) || link.norm() < 1e-9) return Vec3::Zero();
+  const Vec3 down = link.normalized();
+  // Tension along the link whose vertical component is the weight W: T = W / (−d_y) · d.
+  const double weightN = tailMassKg * gravityMps2;
+  return weightN / std::max(-down.y(), 0.1) * down;
+}
+
 Status OverlaySet::set(std::string_view name, bool on) {
   if (name == "all") {
     m_on.fill(on);
@@ -104,6 +114,20 @@ std::size_t buildOverlays(const OverlaySet& overlays, const sim::WorldSnapshot& 
       queue.arrow(k.positionWorldM, s * k.gravityForceWorldN, Color{0.7f, 0.3f, 1, 1}, "debug.forces");
       queue.arrow(toWorld(k, k.bridleBodyM), s * k.stringForceAtKiteWorldN, Color{1, 0.65f, 0, 1}, "debug.forces");
       added += 3;
+    }
+    // Each tail's pull (green) at its attachment, on its own, larger scale.
+    for (std::size_t i = 0; i < snapshot.kites.size() && i < context.kites.size(); ++i) {
+      const sim::KiteView& k = snapshot.kites[i];
+      for (std::size_t t = 0; t < k.tails.size() && t < context.kites[i].tails.size(); ++t) {
+        const Vec3 pull = tailPullAtKiteN(k.tails[t], context.kites[i].tails[t].massKg, context.gravityMps2);
+        if (pull.isZero()) continue;
+        const Vec3 at = k.tails[t].nodesWorldM.front();
+        queue.arrow(at, context.tailMetresPerNewton * pull, Color{0.3f, 1.0f, 0.4f, 1}, "debug.forces");
+        char text[32];
+        std::snprintf(text, sizeof text, "tail %.3f N", pull.norm());
+        queue.label(at + context.tailMetresPerNewton * pull, text, Color{0.3f, 1.0f, 0.4f, 1}, "debug.forces");
+        added += 2;
+      }
     }
   }
   if (overlays.enabled("elements")) {

@@ -1,6 +1,8 @@
 #pragma once
 /// debug/DebugUi: the Dear ImGui layer over the 3D view — the game's HUD (tension
-/// gauge, line out, altitude, wind, β_F), the overlay panel with a toggle per view,
+/// gauge, line out, altitude, wind, β_F), the kenka-dako HUD (one card per flyer: name
+/// in its colour, tension, line wear, status; time left; the match's events) and its
+/// results screen, the overlay panel with a toggle per view,
 /// the live plots, the coefficient curves with the operating point, the timings and
 /// the 3D views' text labels. ImGui draws into whatever framebuffer is bound when
 /// endFrame() runs. One instance per window; not thread-safe (the render thread).
@@ -86,6 +88,54 @@ struct MenuActions {
   bool deviceChanged = false;
 };
 
+/// One flyer's card on the match HUD.
+struct MatchPlayerHud {
+  std::string name;                  ///< the flyer's name ("red")
+  Color colour{1, 1, 1, 1};          ///< its kite's colour
+  std::string pilot;                 ///< who flies it ("player 1 · mouse+keyboard", "AI 0.7")
+  double tensionN = 0.0;             ///< tension at the hand (N)
+  double tensionFullScaleN = 40.0;   ///< the gauge's full scale (N)
+  double lineWearFraction = 0.0;     ///< the most worn segment's wear / strength (–, 0–1)
+  std::string status;                ///< "flying", "CUT", "grounded", "WINNER"
+  bool out = false;                  ///< cut or grounded: the card is dimmed
+  bool inContact = false;            ///< its line touches another right now
+};
+
+/// The whole match HUD.
+struct MatchHudData {
+  std::string matchName;
+  std::vector<MatchPlayerHud> players;
+  double timeLeftS = 0.0;            ///< until the time limit (s)
+  double simTimeS = 0.0;
+  std::vector<std::string> events;   ///< the latest events, oldest first ("blue cut red at 42 s")
+  std::string status;                ///< "" or what is wrong (paused, simulation stopped)
+};
+
+/// One row of the results table.
+struct MatchResultRow {
+  std::string name;
+  Color colour{1, 1, 1, 1};
+  std::string state;                 ///< "flying", "cut", "grounded"
+  double outAtS = -1.0;              ///< when it went out (s), −1 if it never did
+  int cuts = 0;                      ///< opponents' strings it cut
+  double flownS = 0.0;               ///< survival time (s)
+  double score = 0.0;
+  bool winner = false;
+};
+
+/// The results screen.
+struct MatchResultsData {
+  std::string title;                 ///< "red wins" or "a draw"
+  std::string subtitle;              ///< how it ended ("blue's line cut at 82.2 s")
+  std::vector<MatchResultRow> rows;  ///< in match order
+};
+
+/// What the player chose on the results screen this frame.
+struct MatchResultsActions {
+  bool replay = false;
+  bool quit = false;
+};
+
 class DebugUi {
  public:
   /// Starts ImGui on the window's GL context (current on this thread).
@@ -98,6 +148,10 @@ class DebugUi {
   bool processEvent(const SDL_Event& event);
   void beginFrame();
   void hud(const HudData& data);
+  /// The kenka-dako HUD: a card per flyer along the bottom, time left and events at the top left.
+  void matchHud(const MatchHudData& data);
+  /// The results screen in the middle of the view (the match goes on behind it).
+  MatchResultsActions matchResults(const MatchResultsData& data);
   /// The overlay toggles and the wind slice height; returns true when a toggle changed.
   bool overlayPanel(OverlaySet& overlays, OverlayContext& context);
   MenuActions menu(MenuState& state, const std::vector<std::string>& kites, const std::vector<std::string>& environments,

@@ -5,7 +5,8 @@
 /// lines, arrows and labels into core's DebugDrawQueue.
 ///
 /// Views: "forces" (lift + drag per element at its working point, and the kite's total
-/// aero, gravity and string pull), "elements" (the pitch and roll rectangles on the
+/// aero, gravity and string pull, and each tail's pull at its attachment point),
+/// "elements" (the pitch and roll rectangles on the
 /// kite with α, CL, CD per cell), "wind" (arrows on a horizontal slice at a movable
 /// height), "terrain-cells" (the wind grid's solid cells), and the panel views "plots"
 /// (tension, altitude, α over time), "curves" (CL and CD against α with the operating
@@ -52,7 +53,19 @@ struct OverlayContext {
   int windArrowsPerSide = 14;        ///< arrows along each horizontal axis of the slice
   double windArrowSeconds = 0.4;     ///< arrow length per m/s (s)
   double metresPerNewton = 0.08;     ///< force arrow length (m/N)
+  /// Tails pull with a few hundredths of a newton: their arrows are drawn at this
+  /// scale (m/N, 25× the others) so they show, and labelled with their size.
+  double tailMetresPerNewton = 2.0;
+  double gravityMps2 = 9.81;         ///< for the tails' weight (m/s²)
 };
+
+/// A tail's pull on the kite at its attachment point (N, world), estimated from the
+/// snapshot quasi-statically: the pull runs along the tail's first link, and its
+/// vertical part carries the tail's weight (the wind's drag on a ribbon is mostly
+/// horizontal, so it adds only to the horizontal part). The first link's slope is
+/// floored at 0.1 (a tail streaming level would otherwise read as infinite); a tail
+/// with fewer than two nodes or no mass pulls nothing.
+Vec3 tailPullAtKiteN(const sim::RopeView& tail, double tailMassKg, double gravityMps2);
 
 /// Adds the geometry of the enabled 3D views to `queue` (nothing when none is on).
 /// Returns the number of items added.
