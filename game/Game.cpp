@@ -36,6 +36,9 @@ std::vector<std::string> contentNames(const std::string& folder, bool withKiteFo
 const std::vector<std::string> kDevices{"mouse", "controller", "osc"};
 const std::vector<std::string> kCameras{"flyer", "chase", "orbit", "match"};
 constexpr int kCameraCount = 4;
+// The results wait this long (simulated s) after the deciding step, so the players see
+// the cut kite sail off (or the grounded one lie) first.
+constexpr double kResultsDelayS = 3.0;
 
 // Tints a kite's look with its team colour: vertex colours multiply the texture, so the
 // painting still shows, in the colour of the flyer's name.
@@ -351,6 +354,8 @@ Status Game::startMatch() {
   return Status::success();
 }
 
+bool Game::resultsShown() const { return m_matchState.finished && m_matchState.timeS - m_matchState.finishTimeS >= kResultsDelayS; }
+
 Status Game::replayMatch() {
   if (!m_matchMode) return makeError("", "match", "not playing a match");
   auto match = buildMatch();
@@ -539,13 +544,13 @@ void Game::frame(double now, bool lockstep) {
   m_renderer->render(m_view, m_camera, debugFrame);
 
   if (m_matchMode) {
-    m_matchHud = makeMatchHud(m_matchState, m_match.match, m_pilotLabels);
+    m_matchHud = makeMatchHud(m_matchState, m_match.match, m_pilotLabels, &m_view);
     const SimStats st = m_sim->stats();
     if (st.paused) m_matchHud.status = "paused (P to resume, N to step)";
     else if (st.status != sim::RunStatus::Ok) m_matchHud.status = std::string("simulation stopped: ") + sim::runStatusName(st.status) + " (R to restart)";
     else if (m_matchState.finished) m_matchHud.status = "R replay   Q quit";
     else m_matchHud.status = "P pause  N step  R restart  C camera  Esc quit";
-    m_results = m_matchState.finished ? makeResults(m_matchState, m_match.match) : debug::MatchResultsData{};
+    m_results = resultsShown() ? makeResults(m_matchState, m_match.match) : debug::MatchResultsData{};
   }
   // Plots follow the kite in hand.
   if (!m_view.kites.empty()) {
@@ -643,7 +648,7 @@ void Game::frame(double now, bool lockstep) {
 void Game::matchUi(double now) {
   (void)now;
   m_ui->matchHud(m_matchHud);
-  if (!m_matchState.finished) return;
+  if (!resultsShown()) return;
   const debug::MatchResultsActions a = m_ui->matchResults(m_results);
   if (a.replay)
     if (auto s = replayMatch(); !s.ok()) warn(s.error().describe());

@@ -92,7 +92,10 @@ class Game {
   std::vector<std::size_t> humanKites() const;
   /// The match state of the last frame (inactive in free flight).
   const MatchState& matchState() const { return m_matchState; }
-  /// The HUD and the results the last frame showed (or would show without ImGui).
+  /// The results screen is up: the match is decided and a few seconds have passed.
+  bool resultsShown() const;
+  /// The HUD and the results the last frame showed (or would show without ImGui; the
+  /// results are empty until resultsShown()).
   const debug::MatchHudData& shownMatchHud() const { return m_matchHud; }
   const debug::MatchResultsData& shownResults() const { return m_results; }
   /// Starts the match again from the launch, same pilots and devices (R).

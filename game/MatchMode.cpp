@@ -85,7 +85,7 @@ std::string describeEvent(const sim::MatchEvent& e, const std::vector<std::strin
 }
 
 debug::MatchHudData makeMatchHud(const MatchState& state, const sim::MatchDef& def, const std::vector<std::string>& pilots,
-                                 std::size_t maxEvents) {
+                                 const sim::WorldSnapshot* live, std::size_t maxEvents) {
   debug::MatchHudData hud;
   hud.matchName = def.scenario.name;
   hud.simTimeS = state.timeS;
@@ -101,6 +101,14 @@ debug::MatchHudData makeMatchHud(const MatchState& state, const sim::MatchDef& d
     p.tensionN = s.tensionAtHandN;
     p.lineWearFraction = s.lineWearFraction;
     p.inContact = s.inContact && s.state == sim::MatchKiteStatus::State::Flying;
+    if (live != nullptr && i < live->kites.size()) {
+      p.tensionN = live->kites[i].sample.tensionAtHandN;
+      p.lineWearFraction = live->kites[i].lineWearFraction;
+      p.inContact = false;
+      for (const sim::ContactView& c : live->contacts)
+        p.inContact |= !c.withKiteBody && (c.kiteA == static_cast<int>(i) || c.kiteB == static_cast<int>(i));
+      p.inContact &= !live->kites[i].cut;
+    }
     switch (s.state) {
       case sim::MatchKiteStatus::State::Flying: p.status = state.finished && state.winner == static_cast<int>(i) ? "WINNER" : "flying"; break;
       case sim::MatchKiteStatus::State::Cut: p.status = "CUT"; break;

@@ -84,5 +84,72 @@ TEST(DebugUi, HudIsDrawnIntoTheFrameWithoutGlErrors) {
   ui->reset();
 }
 
+// The kenka-dako HUD: a card per flyer along the bottom with a swatch of its colour,
+// and the results screen in the middle once the match is over.
+TEST(DebugUi, MatchHudCardsAndResultsAreDrawn) {
+  render::WindowDef wd;
+  wd.widthPx = 640;
+  wd.heightPx = 360;
+  wd.hidden = true;
+  wd.vsync = false;
+  auto window = render::Window::create(wd);
+  ASSERT_TRUE(window.ok()) << window.error().describe();
+  render::RendererDef rd;
+  rd.widthPx = 640;
+  rd.heightPx = 360;
+  rd.shadowMapPx = 256;
+  auto renderer = render::Renderer::create(rd);
+  ASSERT_TRUE(renderer.ok()) << renderer.error().describe();
+  auto ui = DebugUi::create((*window)->sdlWindow(), (*window)->glContext());
+  ASSERT_TRUE(ui.ok()) << ui.error().describe();
+  MatchHudData hud;
+  hud.matchName = "duel";
+  hud.timeLeftS = 83.0;
+  hud.events = {"red cut blue at 42 s"};
+  const Color pureRed{1, 0, 0, 1}, pureBlue{0, 0, 1, 1};
+  hud.players.push_back({"red", pureRed, "player 1", 20.0, 40.0, 0.1, "WINNER", false, false});
+  hud.players.push_back({"blue", pureBlue, "AI 0.5", 0.2, 40.0, 1.0, "CUT", true, false});
+  MatchResultsData results;
+  results.title = "red wins";
+  results.rows.push_back({"red", pureRed, "flying", -1.0, 1, 42.0, 142.0, true});
+  results.rows.push_back({"blue", pureBlue, "cut", 42.0, 0, 42.0, 42.0, false});
+  sim::WorldSnapshot empty;
+  const render::Camera camera;
+  auto frame = [&](bool withHud, bool withResults) {
+    (*renderer)->render(empty, camera);
+    (*renderer)->bindOutput();
+    (*ui)->beginFrame();
+    if (withHud) (*ui)->matchHud(hud);
+    MatchResultsActions a;
+    if (withResults) a = (*ui)->matchResults(results);
+    EXPECT_FALSE(a.replay || a.quit) << "nobody clicked";
+    (*ui)->endFrame(0.0);
+    return (*renderer)->readPixels();
+  };
+  frame(true, true);
+  const render::Image bare = frame(false, false), cards = frame(true, false), both = frame(true, true);
+  // Pure red and pure blue appear only in the swatches (the sky has no pure red).
+  int red = 0, blue = 0, middle = 0;
+  for (int y = 0; y < 360; ++y)
+    for (int x = 0; x < 640; ++x) {
+      const auto p = cards.at(x, y);
+      if (p[0] > 200 && p[1] < 40 && p[2] < 40 && y > 240) ++red;
+      if (p[2] > 200 && p[0] < 40 && p[1] < 40 && y > 240) ++blue;
+    }
+  // The results sit in the middle of the frame: they change pixels there, the cards alone do not.
+  int cardsOnly = 0;
+  for (int y = 120; y < 200; ++y)
+    for (int x = 220; x < 420; ++x) {
+      if (both.at(x, y) != cards.at(x, y)) ++middle;
+      if (cards.at(x, y) != bare.at(x, y)) ++cardsOnly;
+    }
+  EXPECT_GT(red, 20) << "the red card's swatch at the bottom";
+  EXPECT_GT(blue, 20) << "the blue card's swatch at the bottom";
+  EXPECT_GT(middle, 1000) << "the results window";
+  EXPECT_EQ(cardsOnly, 0);
+  EXPECT_EQ((*renderer)->glErrorCount(), 0u) << (*renderer)->lastGlError();
+  ui->reset();
+}
+
 }  // namespace
 }  // namespace tako::debug

@@ -77,6 +77,54 @@ TEST(Overlays, ForcesPointAlongTheKitesLoads) {
   EXPECT_TRUE(foundGravity);
 }
 
+// A tail hanging straight down pulls the kite down by its weight; one blown back at 45°
+// pulls along itself with the same vertical part (the quasi-static estimate): √2 W.
+TEST(Overlays, TailPullCarriesTheTailsWeightAlongItsFirstLink) {
+  sim::RopeView hanging;
+  hanging.nodesWorldM = {Vec3(0, 10, 0), Vec3(0, 9.9, 0), Vec3(0, 9.8, 0)};
+  const double m = 0.02, g = 9.81;
+  EXPECT_TRUE(tailPullAtKiteN(hanging, m, g).isApprox(Vec3(0, -m * g, 0), 1e-12));
+  sim::RopeView blown;
+  blown.nodesWorldM = {Vec3(0, 10, 0), Vec3(0.1, 9.9, 0)};
+  const Vec3 pull = tailPullAtKiteN(blown, m, g);
+  EXPECT_NEAR(pull.y(), -m * g, 1e-12);
+  EXPECT_NEAR(pull.norm(), std::sqrt(2.0) * m * g, 1e-12);
+  // Streaming level: capped at ten times the weight, not infinite.
+  sim::RopeView level;
+  level.nodesWorldM = {Vec3(0, 10, 0), Vec3(0.1, 10, 0)};
+  EXPECT_NEAR(tailPullAtKiteN(level, m, g).norm(), 10.0 * m * g, 1e-12);
+  EXPECT_TRUE(tailPullAtKiteN(sim::RopeView{}, m, g).isZero());
+}
+
+TEST(Overlays, ForcesShowEachTailsPullAtItsAttachment) {
+  Flight f;
+  OverlaySet set;
+  ASSERT_TRUE(set.set("forces", true).ok());
+  OverlayContext context;
+  context.kites = f.def.kites;
+  DebugDrawQueue queue;
+  buildOverlays(set, f.snap, context, queue);
+  queue.publish();
+  const DebugFrame frame = queue.published();
+  const sim::KiteView& k = f.snap.kites[0];
+  ASSERT_FALSE(k.tails.empty()) << "the steady flight's kite has tails";
+  std::size_t found = 0;
+  for (std::size_t t = 0; t < k.tails.size(); ++t) {
+    const Vec3 expected = context.tailMetresPerNewton * tailPullAtKiteN(k.tails[t], f.def.kites[0].tails[t].massKg, 9.81);
+    for (const DebugArrow& a : frame.arrows)
+      if (a.channel == "debug.forces" && a.origin.isApprox(k.tails[t].nodesWorldM.front(), 1e-12) && a.vector.isApprox(expected, 1e-12)) {
+        ++found;
+        // It pulls the kite down (the tail hangs below it).
+        EXPECT_LT(a.vector.y(), 0.0);
+        break;
+      }
+  }
+  EXPECT_EQ(found, k.tails.size());
+  std::size_t labels = 0;
+  for (const DebugLabel& l : frame.labels) labels += l.text.rfind("tail ", 0) == 0 ? 1 : 0;
+  EXPECT_EQ(labels, k.tails.size());
+}
+
 TEST(Overlays, ElementRectanglesCarryAlphaClCd) {
   Flight f;
   OverlaySet set;

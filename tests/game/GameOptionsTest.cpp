@@ -29,6 +29,29 @@ TEST(GameOptions, ListsAndCapture) {
   EXPECT_EQ(o->widthPx, 320);
 }
 
+TEST(GameOptions, MatchWithPlayersAndDevices) {
+  auto o = parseOptions({"--match", "content/matches/duel.json", "--players", "2", "--devices", "mouse", "osc", "--camera", "match"});
+  ASSERT_TRUE(o.ok()) << o.error().describe();
+  EXPECT_EQ(o->match, "content/matches/duel.json");
+  EXPECT_EQ(o->players, 2);
+  EXPECT_EQ(o->devices, (std::vector<std::string>{"mouse", "osc"}));
+  EXPECT_EQ(o->camera, render::CameraMode::Match);
+  EXPECT_TRUE(o->cameraGiven);
+  auto plain = parseOptions({"--match", "m.json"});
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(plain->players, -1) << "the file's pilots";
+  EXPECT_FALSE(plain->cameraGiven);
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"--match", "m.json", "--players", "7"},
+                                               {"--match", "m.json", "--players", "1.5"},
+                                               {"--match", "m.json", "--devices", "mouse", "mouse"},
+                                               {"--match", "m.json", "--devices", "wiimote"},
+                                               {"--players", "1"},
+                                               {"--match", "m.json", "--scenario", "s.json"}}) {
+    auto bad = parseOptions(args);
+    EXPECT_FALSE(bad.ok()) << args[2 % args.size()];
+  }
+}
+
 TEST(GameOptions, BadInputNamesTheOption) {
   for (const std::vector<std::string>& args : {std::vector<std::string>{"--camera", "drone"}, {"--wind", "fast"}, {"--frames"},
                                                {"--device", "joystick"}, {"--render-scale", "3"}, {"--realtime-priority", "-1"}, {"--fly"}}) {

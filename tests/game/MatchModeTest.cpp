@@ -176,6 +176,13 @@ TEST(MatchMode, ACutShowsOnTheHudAndResultsAndTheKiteSailsDownwind) {
   runner.latestMatch(later);
   EXPECT_EQ(later.events.size(), state.events.size()) << "the match itself no longer changes";
   EXPECT_EQ(later.finishStateHash, state.finishStateHash);
+  // With the live view the HUD follows the flyer's limp end: the pull at the hand is now
+  // at most the weight of the line left in hand (30 m of line weighs well under 1 N;
+  // the kite flew at 10-30 N).
+  const debug::MatchHudData liveHud = makeMatchHud(later, duel.match, {}, &after);
+  EXPECT_LT(liveHud.players[1].tensionN, 1.0);
+  EXPECT_GT(liveHud.players[0].tensionN, 5.0);
+  EXPECT_FALSE(liveHud.players[1].inContact);
 }
 
 TEST(MatchMode, EventsReadAsSentences) {
@@ -295,6 +302,19 @@ TEST(MatchMode, MorePeopleThanDevicesFallsBackToAiWithAMessage) {
   EXPECT_EQ(g.renderer().glErrorCount(), 0u);
   EXPECT_EQ(g.shownMatchHud().players[0].pilot.rfind("player 1", 0), 0u) << g.shownMatchHud().players[0].pilot;
   EXPECT_EQ(g.shownMatchHud().players[1].pilot.rfind("AI", 0), 0u) << g.shownMatchHud().players[1].pilot;
+}
+
+// Player 2 on an OSC haptic device: the device is opened on its own port, and the kite is theirs.
+TEST(MatchMode, ThePlayersDevicesCanBeOsc) {
+  GameOptions o = smallMatch("duel.json");
+  o.players = 2;
+  o.devices = {"mouse", "osc"};
+  auto game = Game::create(o);
+  ASSERT_TRUE(game.ok()) << game.error().describe();
+  EXPECT_EQ((*game)->humanKites(), (std::vector<std::size_t>{0, 1}));
+  (*game)->runLockstep(2);
+  EXPECT_NE((*game)->shownMatchHud().players[1].pilot.find("player 2"), std::string::npos) << (*game)->shownMatchHud().players[1].pilot;
+  EXPECT_EQ((*game)->renderer().glErrorCount(), 0u);
 }
 
 TEST(MatchMode, TheSecondPlayerTakesAConnectedController) {
