@@ -103,7 +103,9 @@ debug::MatchHudData makeMatchHud(const MatchState& state, const sim::MatchDef& d
     p.inContact = s.inContact && s.state == sim::MatchKiteStatus::State::Flying;
     if (live != nullptr && i < live->kites.size()) {
       p.tensionN = live->kites[i].sample.tensionAtHandN;
-      p.lineWearFraction = live->kites[i].lineWearFraction;
+      // A line's wear only grows; after a cut the physics reads the pieces afresh, so the
+      // match's figure (frozen at the deciding step, 1 for the cut line) is the floor.
+      p.lineWearFraction = std::max(s.lineWearFraction, live->kites[i].lineWearFraction);
       p.inContact = false;
       for (const sim::ContactView& c : live->contacts)
         p.inContact |= !c.withKiteBody && (c.kiteA == static_cast<int>(i) || c.kiteB == static_cast<int>(i));

@@ -136,10 +136,10 @@ TEST(DebugUi, MatchHudCardsAndResultsAreDrawn) {
       if (p[0] > 200 && p[1] < 40 && p[2] < 40 && y > 240) ++red;
       if (p[2] > 200 && p[0] < 40 && p[1] < 40 && y > 240) ++blue;
     }
-  // The results sit in the middle of the frame: they change pixels there, the cards alone do not.
+  // The results sit right of the middle: they change pixels there, the cards alone do not.
   int cardsOnly = 0;
-  for (int y = 120; y < 200; ++y)
-    for (int x = 220; x < 420; ++x) {
+  for (int y = 90; y < 170; ++y)
+    for (int x = 420; x < 600; ++x) {
       if (both.at(x, y) != cards.at(x, y)) ++middle;
       if (cards.at(x, y) != bare.at(x, y)) ++cardsOnly;
     }

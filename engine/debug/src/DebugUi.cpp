@@ -224,7 +224,9 @@ void DebugUi::matchHud(const MatchHudData& d) {
 MatchResultsActions DebugUi::matchResults(const MatchResultsData& d) {
   MatchResultsActions a;
   const ImGuiViewport* vp = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + 0.5f * vp->WorkSize.x, vp->WorkPos.y + 0.22f * vp->WorkSize.y), ImGuiCond_Always, ImVec2(0.5f, 0.0f));
+  // To the right of the middle, where the match view leaves sky: the kites (framed about
+  // the centre) stay visible behind it.
+  ImGui::SetNextWindowPos(ImVec2(vp->WorkPos.x + 0.97f * vp->WorkSize.x, vp->WorkPos.y + 0.2f * vp->WorkSize.y), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
   ImGui::SetNextWindowBgAlpha(0.8f);
   ImGui::Begin("Results", nullptr, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove);
   ImGui::SetWindowFontScale(1.6f);

@@ -150,7 +150,7 @@ class DebugUi {
   void hud(const HudData& data);
   /// The kenka-dako HUD: a card per flyer along the bottom, time left and events at the top left.
   void matchHud(const MatchHudData& data);
-  /// The results screen in the middle of the view (the match goes on behind it).
+  /// The results screen, right of the middle of the view (the match goes on behind it).
   MatchResultsActions matchResults(const MatchResultsData& data);
   /// The overlay toggles and the wind slice height; returns true when a toggle changed.
   bool overlayPanel(OverlaySet& overlays, OverlayContext& context);
