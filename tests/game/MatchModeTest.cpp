@@ -12,9 +12,11 @@
 #include <SDL2/SDL.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <thread>
 
 namespace tako::game {
 namespace {
@@ -183,6 +185,77 @@ TEST(MatchMode, ACutShowsOnTheHudAndResultsAndTheKiteSailsDownwind) {
   EXPECT_LT(liveHud.players[1].tensionN, 1.0);
   EXPECT_GT(liveHud.players[0].tensionN, 5.0);
   EXPECT_FALSE(liveHud.players[1].inContact);
+}
+
+// Pause, single step and restart work on a match the runner steps on its own thread.
+// The waits poll for the state they expect (bounded, so a broken runner fails rather
+// than hangs); nothing depends on how fast the machine is.
+TEST(MatchMode, PauseStepAndRestartOnTheRunnersThread) {
+  const assets::LoadedMatch duel = load("duel.json");
+  SimRunner runner(Simulation(create(duel)), {});
+  auto waitFor = [&](auto done) {
+    for (int i = 0; i < 5000 && !done(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return done();
+  };
+  runner.start();
+  ASSERT_TRUE(waitFor([&] { return runner.stats().steps >= 20; }));
+  runner.setPaused(true);
+  // The thread sees the pause at its next step boundary; once it has, nothing moves.
+  std::uint64_t held = 0;
+  ASSERT_TRUE(waitFor([&] {
+    const std::uint64_t a = runner.stats().steps;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    held = runner.stats().steps;
+    return a == held;
+  }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(runner.stats().steps, held);
+  runner.requestSingleStep();
+  EXPECT_TRUE(waitFor([&] { return runner.stats().steps == held + 1; }));
+  MatchState state;
+  runner.latestMatch(state);
+  EXPECT_EQ(state.steps, held + 1) << "the match state follows the single step";
+  // Restart: a fresh match from the launch, while paused.
+  runner.replace(Simulation(create(duel)));
+  EXPECT_TRUE(waitFor([&] {
+    runner.latestMatch(state);
+    return state.steps == 0;
+  }));
+  EXPECT_TRUE(state.events.empty());
+  runner.setPaused(false);
+  EXPECT_TRUE(waitFor([&] {
+    runner.latestMatch(state);
+    return state.steps > 5;
+  }));
+  runner.stop();
+}
+
+// The whole game through a real finish: the duel played to its cut (82 s), the results
+// come up three seconds after it with the winner, and a replay starts the match again.
+TEST(MatchMode, TheGameShowsTheResultsAfterTheDuelAndReplays) {
+  GameOptions o = smallMatch("duel.json");
+  auto game = Game::create(o);
+  ASSERT_TRUE(game.ok()) << game.error().describe();
+  Game& g = **game;
+  g.advanceSimulation(84.0);
+  g.runLockstep(1);
+  ASSERT_TRUE(g.matchState().finished);
+  EXPECT_FALSE(g.resultsShown()) << "not yet: the cut kite is still being watched";
+  EXPECT_TRUE(g.shownResults().rows.empty());
+  g.runLockstep(120);  // 2 s more
+  ASSERT_TRUE(g.resultsShown());
+  EXPECT_EQ(g.shownResults().title, "red wins");
+  ASSERT_EQ(g.shownResults().rows.size(), 2u);
+  EXPECT_EQ(g.shownResults().rows[1].state, "cut");
+  EXPECT_EQ(g.shownMatchHud().players[1].status, "CUT");
+  EXPECT_EQ(g.shownMatchHud().players[0].status, "WINNER");
+  ASSERT_TRUE(g.replayMatch().ok());
+  g.runLockstep(2);
+  EXPECT_FALSE(g.matchState().finished);
+  EXPECT_FALSE(g.resultsShown());
+  EXPECT_LT(g.matchState().timeS, 0.1);
+  EXPECT_EQ(g.shownMatchHud().players[1].status, "flying");
+  EXPECT_EQ(g.renderer().glErrorCount(), 0u);
 }
 
 TEST(MatchMode, EventsReadAsSentences) {
