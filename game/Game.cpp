@@ -568,7 +568,7 @@ void Game::frame(double now, bool lockstep) {
     if (!scaledDown) m_renderer->bindOutput();
     m_ui->beginFrame();
     if (m_matchMode) {
-      matchUi(now);
+      matchUi();
     } else if (!m_view.kites.empty()) {
       const sim::KiteView& k = m_view.kites[0];
       const sim::KiteSample& s = k.sample;
@@ -645,8 +645,7 @@ void Game::frame(double now, bool lockstep) {
   m_lastFrameS = now;
 }
 
-void Game::matchUi(double now) {
-  (void)now;
+void Game::matchUi() {
   m_ui->matchHud(m_matchHud);
   if (!resultsShown()) return;
   const debug::MatchResultsActions a = m_ui->matchResults(m_results);

@@ -117,7 +117,7 @@ class Game {
   Result<std::unique_ptr<sim::Match>> buildMatch() const;
   void openHumanDevices();
   void checkHumanDevices();
-  void matchUi(double now);
+  void matchUi();
   explicit Game(const GameOptions& options);
   Status init();
   Status startFlight(const GameOptions& options);
