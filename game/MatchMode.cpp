@@ -100,16 +100,14 @@ debug::MatchHudData makeMatchHud(const MatchState& state, const sim::MatchDef& d
     p.pilot = i < pilots.size() ? pilots[i] : "";
     p.tensionN = s.tensionAtHandN;
     p.lineWearFraction = s.lineWearFraction;
-    p.inContact = s.inContact && s.state == sim::MatchKiteStatus::State::Flying;
+    // The crossing is the match's own reading of the step (the view on screen is a blend
+    // of two snapshots and carries no contacts); it stops with the match.
+    p.inContact = !state.finished && s.inContact && s.state == sim::MatchKiteStatus::State::Flying;
     if (live != nullptr && i < live->kites.size()) {
       p.tensionN = live->kites[i].sample.tensionAtHandN;
       // A line's wear only grows; after a cut the physics reads the pieces afresh, so the
       // match's figure (frozen at the deciding step, 1 for the cut line) is the floor.
       p.lineWearFraction = std::max(s.lineWearFraction, live->kites[i].lineWearFraction);
-      p.inContact = false;
-      for (const sim::ContactView& c : live->contacts)
-        p.inContact |= !c.withKiteBody && (c.kiteA == static_cast<int>(i) || c.kiteB == static_cast<int>(i));
-      p.inContact &= !live->kites[i].cut;
     }
     switch (s.state) {
       case sim::MatchKiteStatus::State::Flying: p.status = state.finished && state.winner == static_cast<int>(i) ? "WINNER" : "flying"; break;

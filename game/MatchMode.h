@@ -40,9 +40,9 @@ std::string describeEvent(const sim::MatchEvent& event, const std::vector<std::s
 /// The match HUD for `state`: one card per kite (name, colour, pilot — `pilots[i]` says
 /// who flies kite i, "player 1 · mouse+keyboard" or "AI 0.7" — tension, line wear,
 /// status), the time left, and the last `maxEvents` events. With `live` (the snapshot
-/// on screen) the tension, the wear and the crossing come from it — they go on changing
-/// after the match is decided (a cut flyer's pull drops to the limp line's weight),
-/// while the match's own statuses stop at the deciding step.
+/// on screen) the tension and the wear come from it — they go on changing after the
+/// match is decided (a cut flyer's pull drops to the limp line's weight), while the
+/// match's own statuses stop at the deciding step.
 debug::MatchHudData makeMatchHud(const MatchState& state, const sim::MatchDef& def, const std::vector<std::string>& pilots,
                                  const sim::WorldSnapshot* live = nullptr, std::size_t maxEvents = 4);
 

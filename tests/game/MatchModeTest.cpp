@@ -61,10 +61,14 @@ TEST(MatchMode, RunnerSteppingTheDuelGivesRunMatchsEventsAndHash) {
   SimRunner runner(Simulation(create(duel)), {});
   MatchState state;
   const auto limitSteps = static_cast<int>(std::lround(duel.match.scenario.durationS / duel.match.scenario.dtS));
+  bool crossedOnHud = false;  // the lines touch long before one parts
   for (int done = 0; done <= limitSteps && !state.finished; done += 100) {
     runner.advance(100);
     runner.latestMatch(state);
+    if (!state.finished)
+      for (const auto& card : makeMatchHud(state, duel.match, {}).players) crossedOnHud |= card.inContact;
   }
+  EXPECT_TRUE(crossedOnHud);
   ASSERT_TRUE(state.active);
   ASSERT_TRUE(state.finished);
   EXPECT_EQ(state.winner, expected.winner);

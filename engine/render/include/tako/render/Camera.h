@@ -47,8 +47,8 @@ Camera makeCamera(CameraMode mode, const sim::WorldSnapshot& snapshot, std::size
 
 /// The shared match view's settings.
 struct MatchFramingDef {
-  double pitchDeg = 12.0;        ///< the view looks this far above the horizontal (deg)
-  double yawOffWindDeg = 18.0;   ///< and this far across the wind, so the row of flyers shows depth (deg)
+  double pitchDeg = 4.0;        ///< the view looks this far above the horizontal (deg)
+  double yawOffWindDeg = 30.0;   ///< and this far across the wind, so the row of flyers shows depth (deg)
   double fovYDeg = 50.0;         ///< vertical field of view (deg)
   double fill = 0.85;            ///< the framed points reach this far to the sides and the top (normalised frame coordinates, 0–1)
   double bottomFill = 0.55;      ///< and this far down (the HUD's cards take the bottom of the frame)
