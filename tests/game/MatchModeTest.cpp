@@ -362,6 +362,20 @@ TEST(MatchMode, TheMatchCameraIsSteadyAndNeverLosesAKite) {
   }
 }
 
+// A match file that is missing or wrong is an error naming the file, not a crash.
+TEST(MatchMode, ABadMatchFileIsAClearError) {
+  GameOptions o = smallMatch("duel.json");
+  o.match = "/nonexistent/no-such-match.json";
+  auto game = Game::create(o);
+  ASSERT_FALSE(game.ok());
+  EXPECT_NE(game.error().describe().find("no-such-match.json"), std::string::npos) << game.error().describe();
+  // A scenario is not a match.
+  o.match = (std::filesystem::path(TAKO_SOURCE_DIR) / "content/scenarios/steady-flight.json").string();
+  auto scenario = Game::create(o);
+  ASSERT_FALSE(scenario.ok());
+  EXPECT_NE(scenario.error().describe().find("steady-flight.json"), std::string::npos) << scenario.error().describe();
+}
+
 TEST(MatchMode, MorePeopleThanDevicesFallsBackToAiWithAMessage) {
   GameOptions o = smallMatch("duel.json");
   o.players = 2;  // player 2 would need a game controller; a headless machine has none
