@@ -590,14 +590,20 @@ void Game::frame(double now, bool lockstep) {
       m_ui->hud(hud);
     }
     m_ui->overlayPanel(m_overlays, m_overlayContext);
-    const debug::MenuActions actions = m_matchMode ? debug::MenuActions{} : m_ui->menu(m_menu, contentNames("kites", true), contentNames("environments", false), kDevices, kCameras);
+    m_menu.camera = static_cast<int>(m_cameraMode);
+    const debug::MenuActions actions = m_matchMode ? m_ui->matchMenu(m_menu, kCameras) : m_ui->menu(m_menu, contentNames("kites", true), contentNames("environments", false), kDevices, kCameras);
     if (actions.cameraChanged) m_cameraMode = static_cast<render::CameraMode>(m_menu.camera);
     if (actions.pauseChanged) m_sim->setPaused(m_menu.paused);
     if (actions.step) m_sim->requestSingleStep();
     if (actions.deviceChanged)
       if (auto s = useDevice(kDevices[static_cast<std::size_t>(m_menu.device)]); !s.ok()) warn(s.error().describe());
-    if (actions.reset)
-      if (auto w2 = sim::World::create(m_flight.def); w2) m_sim->replaceWorld(std::move(*w2));
+    if (actions.reset) {
+      if (m_matchMode) {
+        if (auto s = replayMatch(); !s.ok()) warn(s.error().describe());
+      } else if (auto w2 = sim::World::create(m_flight.def); w2) {
+        m_sim->replaceWorld(std::move(*w2));
+      }
+    }
     if (actions.apply) {
       GameOptions next = m_options;
       const auto kites = contentNames("kites", true);

@@ -308,6 +308,25 @@ MenuActions DebugUi::menu(MenuState& s, const std::vector<std::string>& kites, c
   return a;
 }
 
+MenuActions DebugUi::matchMenu(MenuState& s, const std::vector<std::string>& cameras) {
+  MenuActions a;
+  ImGui::SetNextWindowPos(ImVec2(10.0f, 10.0f), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(300.0f, 0.0f), ImGuiCond_FirstUseEver);
+  ImGui::Begin("Match", nullptr);
+  a.cameraChanged = combo("camera [C]", s.camera, cameras);
+  if (ImGui::Checkbox("paused [P]", &s.paused)) a.pauseChanged = true;
+  ImGui::SameLine();
+  if (ImGui::Button("step [N]")) a.step = true;
+  ImGui::SameLine();
+  if (ImGui::Button("restart [R]")) a.reset = true;
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]);
+  ImGui::TextWrapped("player 1: drag: move hand  wheel: in/out  W/S: reel out/in  Space: clutch");
+  ImGui::PopStyleColor();
+  ImGui::End();
+  return a;
+}
+
 void DebugUi::plots(const History& tensionN, const History& altitudeM, const History& alphaDeg) {
   ImGui::SetNextWindowPos(ImVec2(10.0f, 40.0f), ImGuiCond_FirstUseEver);
   ImGui::Begin("Plots", nullptr, ImGuiWindowFlags_AlwaysAutoResize);

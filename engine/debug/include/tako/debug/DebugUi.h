@@ -156,6 +156,10 @@ class DebugUi {
   bool overlayPanel(OverlaySet& overlays, OverlayContext& context);
   MenuActions menu(MenuState& state, const std::vector<std::string>& kites, const std::vector<std::string>& environments,
                    const std::vector<std::string>& devices, const std::vector<std::string>& cameras);
+  /// The match's menu (collapsed at first, top left): camera, pause, step, restart
+  /// (reported as `reset`). The free flight's kite, environment and device choices do not
+  /// apply to a match.
+  MenuActions matchMenu(MenuState& state, const std::vector<std::string>& cameras);
   void plots(const History& tensionN, const History& altitudeM, const History& alphaDeg);
   void curves(const CoefficientCurves& curves, double alphaDeg, double cl, double cd);
   void timings(const TimingData& data);
