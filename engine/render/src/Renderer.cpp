@@ -119,8 +119,11 @@ void addBox(std::vector<LitVertex>& out, const Vec3& a, const Vec3& b, double w,
 
 // Every GPU object the renderer owns.
 struct Renderer::Gpu {
-  GLuint skyProgram = 0, litProgram = 0, kiteProgram = 0, colourProgram = 0, depthProgram = 0;
-  GLuint emptyVao = 0;
+  GLuint skyProgram = 0, sunProgram = 0, litProgram = 0, kiteProgram = 0, colourProgram = 0, depthProgram = 0;
+  // The sky dome (directions, indexed) followed by the sun's quad (6 vertices): static.
+  GLuint skyVao = 0, skyVbo = 0, skyIbo = 0;
+  GLsizei skyIndexCount = 0;
+  GLint sunFirstVertex = 0;
   // Terrain: static.
   GLuint terrainVao = 0, terrainVbo = 0, terrainIbo = 0;
   GLsizei terrainIndexCount = 0;
@@ -231,13 +234,14 @@ Status Renderer::init() {
   }
   std::string error;
   g.skyProgram = gl::buildProgram("sky", shaders::kSkyVs, shaders::kSkyFs, error);
-  if (g.skyProgram != 0) g.litProgram = gl::buildProgram("lit", shaders::kLitVs, shaders::kLitFs, error);
+  if (g.skyProgram != 0) g.sunProgram = gl::buildProgram("sun", shaders::kSunVs, shaders::kSunFs, error);
+  if (g.sunProgram != 0) g.litProgram = gl::buildProgram("lit", shaders::kLitVs, shaders::kLitFs, error);
   if (g.litProgram != 0) g.kiteProgram = gl::buildProgram("kite", shaders::kKiteVs, shaders::kKiteFs, error);
   if (g.kiteProgram != 0) g.colourProgram = gl::buildProgram("colour", shaders::kColourVs, shaders::kColourFs, error);
   if (g.colourProgram != 0) g.depthProgram = gl::buildProgram("depth", shaders::kDepthVs, shaders::kDepthFs, error);
   if (g.depthProgram == 0) return makeError("<built-in shaders>", "", error);
 
-  glGenVertexArrays(1, &g.emptyVao);
+  buildSky();
   // Terrain and lit streams share the lit layout.
   glGenVertexArrays(1, &g.terrainVao);
   glGenBuffers(1, &g.terrainVbo);
@@ -307,31 +311,83 @@ Status Renderer::init() {
   return Status::success();
 }
 
+void Renderer::buildSky() {
+  Gpu& g = *m_gpu;
+  // Elevation rings (deg), crowded near the horizon where the gradient's sqrt and the
+  // haze change fastest; 64 azimuth steps (5.6°) keep the sun's d^12 glow round.
+  const std::array<double, 22> ringsDeg = {-90, -40, -20, -10, -5, -2.5, -1, 0, 0.5, 1.2, 2.2, 3.5, 5.5, 8, 11.5, 16, 22, 30, 40, 53, 70, 90};
+  constexpr int kAzimuths = 64;
+  std::vector<Vec3f> dirs;
+  std::vector<std::uint32_t> indices;
+  for (double e : ringsDeg)
+    for (int a = 0; a <= kAzimuths; ++a) {
+      const double el = degToRad(e), az = 2.0 * kPi * a / kAzimuths;
+      dirs.emplace_back(static_cast<float>(std::cos(el) * std::cos(az)), static_cast<float>(std::sin(el)),
+                        static_cast<float>(std::cos(el) * std::sin(az)));
+    }
+  const auto row = static_cast<std::uint32_t>(kAzimuths + 1);
+  for (std::uint32_t r = 0; r + 1 < ringsDeg.size(); ++r)
+    for (std::uint32_t a = 0; a < static_cast<std::uint32_t>(kAzimuths); ++a) {
+      const std::uint32_t i = r * row + a;
+      indices.insert(indices.end(), {i, i + 1, i + row + 1, i, i + row + 1, i + row});
+    }
+  // The sun's quad: ±20° around the sun's direction, where its d^128 halo has faded
+  // below 1/2000.
+  g.sunFirstVertex = static_cast<GLint>(dirs.size());
+  const Vec3 sun = m_sunDir;
+  const Vec3 right = sun.cross(Vec3::UnitY()).normalized(), up = right.cross(sun).normalized();
+  const double t = std::tan(degToRad(20.0));
+  const std::array<Vec3, 4> c = {sun - t * right - t * up, sun + t * right - t * up, sun + t * right + t * up, sun - t * right + t * up};
+  for (int k : {0, 1, 2, 0, 2, 3}) dirs.push_back(c[static_cast<std::size_t>(k)].cast<float>());
+  glGenVertexArrays(1, &g.skyVao);
+  glGenBuffers(1, &g.skyVbo);
+  glGenBuffers(1, &g.skyIbo);
+  glBindVertexArray(g.skyVao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.skyVbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(dirs.size() * sizeof(Vec3f)), dirs.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vec3f), nullptr);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.skyIbo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  g.skyIndexCount = static_cast<GLsizei>(indices.size());
+}
+
 void Renderer::createTargets() {
   Gpu& g = *m_gpu;
   const int w = m_def.widthPx, h = m_def.heightPx;
-  glGenRenderbuffers(1, &g.msaaColour);
-  glBindRenderbuffer(GL_RENDERBUFFER, g.msaaColour);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, g.samples, GL_RGBA8, w, h);
-  glGenRenderbuffers(1, &g.msaaDepth);
-  glBindRenderbuffer(GL_RENDERBUFFER, g.msaaDepth);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, g.samples, GL_DEPTH_COMPONENT24, w, h);
-  glGenFramebuffers(1, &g.msaaFbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, g.msaaFbo);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.msaaColour);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.msaaDepth);
+  // The output: single-sample colour, read back, presented and drawn over by the UI.
   glGenRenderbuffers(1, &g.resolveColour);
   glBindRenderbuffer(GL_RENDERBUFFER, g.resolveColour);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
   glGenFramebuffers(1, &g.resolveFbo);
   glBindFramebuffer(GL_FRAMEBUFFER, g.resolveFbo);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.resolveColour);
+  glGenRenderbuffers(1, &g.msaaDepth);
+  glBindRenderbuffer(GL_RENDERBUFFER, g.msaaDepth);
+  if (g.samples <= 1) {
+    // Without multisampling the scene is drawn straight into the output (no resolve).
+    // glRenderbufferStorageMultisample(…, 1, …) is not "off": Mesa rounds a count of 1 up
+    // to the next one the driver has, which on llvmpipe is 4.
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.msaaDepth);
+    g.msaaFbo = g.resolveFbo;
+  } else {
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, g.samples, GL_DEPTH_COMPONENT24, w, h);
+    glGenRenderbuffers(1, &g.msaaColour);
+    glBindRenderbuffer(GL_RENDERBUFFER, g.msaaColour);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, g.samples, GL_RGBA8, w, h);
+    glGenFramebuffers(1, &g.msaaFbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, g.msaaFbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.msaaColour);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.msaaDepth);
+  }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
 void Renderer::destroyTargets() {
   Gpu& g = *m_gpu;
-  glDeleteFramebuffers(1, &g.msaaFbo);
+  if (g.msaaFbo != g.resolveFbo) glDeleteFramebuffers(1, &g.msaaFbo);
   glDeleteFramebuffers(1, &g.resolveFbo);
   glDeleteRenderbuffers(1, &g.msaaColour);
   glDeleteRenderbuffers(1, &g.msaaDepth);
@@ -343,10 +399,10 @@ Renderer::~Renderer() {
   Gpu& g = *m_gpu;
   destroyTargets();
   glUseProgram(0);
-  for (GLuint p : {g.skyProgram, g.litProgram, g.kiteProgram, g.colourProgram, g.depthProgram})
+  for (GLuint p : {g.skyProgram, g.sunProgram, g.litProgram, g.kiteProgram, g.colourProgram, g.depthProgram})
     if (p != 0) glDeleteProgram(p);
-  for (GLuint vao : {g.emptyVao, g.terrainVao, g.litVao, g.kiteVao, g.colourVao}) glDeleteVertexArrays(1, &vao);
-  for (GLuint b : {g.terrainVbo, g.terrainIbo, g.litVbo, g.kiteVbo, g.kiteIbo, g.colourVbo}) glDeleteBuffers(1, &b);
+  for (GLuint vao : {g.skyVao, g.terrainVao, g.litVao, g.kiteVao, g.colourVao}) glDeleteVertexArrays(1, &vao);
+  for (GLuint b : {g.skyVbo, g.skyIbo, g.terrainVbo, g.terrainIbo, g.litVbo, g.kiteVbo, g.kiteIbo, g.colourVbo}) glDeleteBuffers(1, &b);
   for (auto& k : g.kites)
     if (k.texture != 0) glDeleteTextures(1, &k.texture);
   glDeleteTextures(1, &g.whiteTexture);
@@ -724,13 +780,23 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   glDepthFunc(GL_LEQUAL);
   glDepthMask(GL_FALSE);
   glUseProgram(g.skyProgram);
-  setMat4(g.skyProgram, "uInvViewProj", m_viewProj.inverse().cast<float>());
-  setVec3(g.skyProgram, "uEye", eye);
+  setMat4(g.skyProgram, "uViewProj", viewProj);
   setVec3(g.skyProgram, "uSunDir", m_sunDir);
   setVec3(g.skyProgram, "uHaze", kHazeColour);
-  glBindVertexArray(g.emptyVao);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(g.skyVao);
+  glDrawElements(GL_TRIANGLES, g.skyIndexCount, GL_UNSIGNED_INT, nullptr);
   ++info.drawCalls;
+  info.triangles += static_cast<std::size_t>(g.skyIndexCount / 3);
+  // The sun's disc and halo over the dome, on their own small quad.
+  glUseProgram(g.sunProgram);
+  setMat4(g.sunProgram, "uViewProj", viewProj);
+  setVec3(g.sunProgram, "uSunDir", m_sunDir);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glDrawArrays(GL_TRIANGLES, g.sunFirstVertex, 6);
+  glDisable(GL_BLEND);
+  ++info.drawCalls;
+  }
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
   checkGl("sky");
@@ -760,9 +826,11 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   checkGl("ribbons and overlays");
 
   // ---- Resolve the samples.
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.msaaFbo);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.resolveFbo);
-  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  if (g.msaaFbo != g.resolveFbo) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, g.msaaFbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.resolveFbo);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glDepthMask(GL_TRUE);
   glEnable(GL_DEPTH_TEST);

@@ -28,38 +28,59 @@ namespace tako::render::shaders {
   "  return mix(c, uHaze, 0.9 * f);\n"                                                  \
   "}\n"
 
+// The sky: a dome of directions around the eye, coloured per vertex (llvmpipe shades
+// most of the frame's pixels here, so the fragment shader only passes the colour on).
+// Haze at the horizon to zenith blue by sqrt(elevation), the sun's wide glow (d^12), and
+// below the horizon (only seen past the terrain's skirt) haze toward a grey green. The
+// dome's rings crowd near the horizon, where sqrt changes fastest.
 inline const char* kSkyVs = R"(#version 330 core
-out vec2 vNdc;
+layout(location = 0) in vec3 aDir;
+uniform mat4 uViewProj;
+uniform vec3 uSunDir;
+uniform vec3 uHaze;
+out vec3 vColour;
 void main() {
-  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2)) * 2.0 - 1.0;
-  vNdc = p;
-  // At the far plane: drawn after the opaque scene, only where nothing else is.
-  gl_Position = vec4(p, 1.0, 1.0);
+  vec3 dir = normalize(aDir);
+  vec3 zenith = vec3(0.16, 0.36, 0.78);
+  vec3 c = mix(uHaze, zenith, sqrt(max(dir.y, 0.0)));
+  float d = max(dot(dir, uSunDir), 0.0);
+  float d4 = d * d; d4 *= d4;
+  c += vec3(1.0, 0.9, 0.7) * (0.35 * d4 * d4 * d4);
+  if (dir.y < 0.0) c = mix(uHaze, vec3(0.55, 0.6, 0.55), min(-dir.y * 4.0, 1.0));
+  vColour = c;
+  // A direction (w = 0) projects to infinity; z = w puts it on the far plane.
+  gl_Position = (uViewProj * vec4(dir, 0.0)).xyww;
 }
 )";
 
 inline const char* kSkyFs = R"(#version 330 core
-in vec2 vNdc;
+in vec3 vColour;
 out vec4 fragColour;
-uniform mat4 uInvViewProj;
-uniform vec3 uEye;
-uniform vec3 uSunDir;
-uniform vec3 uHaze;
+void main() { fragColour = vec4(vColour, 1.0); }
+)";
+
+// The sun's disc and its tight halo (d^128), on a small quad around the sun's direction
+// drawn over the dome with blending (ONE, ONE_MINUS_SRC_ALPHA): the halo adds, the disc
+// covers, as mix(sky + halo, disc, s).
+inline const char* kSunVs = R"(#version 330 core
+layout(location = 0) in vec3 aDir;
+uniform mat4 uViewProj;
+out vec3 vDir;
 void main() {
-  vec4 p = uInvViewProj * vec4(vNdc, 1.0, 1.0);
-  vec3 dir = normalize(p.xyz / p.w - uEye);
-  vec3 zenith = vec3(0.16, 0.36, 0.78);
-  float up = max(dir.y, 0.0);
-  vec3 c = mix(uHaze, zenith, sqrt(up));
-  // The sun's glow by repeated squaring (d^12 and a tight d^256 halo), no pow().
-  float d = max(dot(dir, uSunDir), 0.0);
-  float d4 = d * d; d4 *= d4;
-  float d8 = d4 * d4;
-  float d256 = d8 * d8; d256 *= d256; d256 *= d256; d256 *= d256;
-  c += vec3(1.0, 0.9, 0.7) * (0.35 * d8 * d4 + 0.5 * d256);
-  c = mix(c, vec3(1.0, 0.98, 0.9), smoothstep(0.99975, 0.99985, d));
-  if (dir.y < 0.0) c = mix(uHaze, vec3(0.55, 0.6, 0.55), min(-dir.y * 4.0, 1.0));
-  fragColour = vec4(c, 1.0);
+  vDir = aDir;
+  gl_Position = (uViewProj * vec4(aDir, 0.0)).xyww;
+}
+)";
+
+inline const char* kSunFs = R"(#version 330 core
+in vec3 vDir;
+out vec4 fragColour;
+uniform vec3 uSunDir;
+void main() {
+  float d = max(dot(normalize(vDir), uSunDir), 0.0);
+  float h = d * d; h *= h; h *= h; h *= h; h *= h; h *= h; h *= h;
+  float s = smoothstep(0.99975, 0.99985, d);
+  fragColour = vec4(vec3(1.0, 0.9, 0.7) * (0.5 * h) * (1.0 - s) + vec3(1.0, 0.98, 0.9) * s, s);
 }
 )";
 

@@ -100,6 +100,7 @@ class Renderer {
  private:
   explicit Renderer(const RendererDef& def);
   Status init();
+  void buildSky();
   void createTargets();
   void destroyTargets();
   void checkGl(const char* pass);
