@@ -775,8 +775,8 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   }
   checkGl("kites");
 
-  // Sky: a full-screen triangle at the far plane, after the opaque scene, so llvmpipe
-  // shades it only where no terrain, figure or kite is (depth test, no depth write).
+  // Sky: the dome at the far plane, after the opaque scene, so llvmpipe shades it only
+  // where no terrain, figure or kite is (depth test, no depth write).
   glDepthFunc(GL_LEQUAL);
   glDepthMask(GL_FALSE);
   glUseProgram(g.skyProgram);
@@ -785,7 +785,6 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   setVec3(g.skyProgram, "uHaze", kHazeColour);
   glBindVertexArray(g.skyVao);
   glDrawElements(GL_TRIANGLES, g.skyIndexCount, GL_UNSIGNED_INT, nullptr);
-  ++info.drawCalls;
   info.triangles += static_cast<std::size_t>(g.skyIndexCount / 3);
   // The sun's disc and halo over the dome, on their own small quad.
   glUseProgram(g.sunProgram);
@@ -795,8 +794,7 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   glDrawArrays(GL_TRIANGLES, g.sunFirstVertex, 6);
   glDisable(GL_BLEND);
-  ++info.drawCalls;
-  }
+  info.drawCalls += 2;
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
   checkGl("sky");
