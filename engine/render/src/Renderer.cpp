@@ -34,6 +34,9 @@ struct KiteVertex {
 struct ColourVertex {
   float pos[3];
   std::uint8_t colour[4];
+  // Ribbons' anti-aliasing: this vertex's signed distance from the ribbon's centre line
+  // and the ribbon's half-width, both in pixels (lines: 0 and 1, fully covered).
+  float edgePx[2] = {0.0f, 1.0f};
 };
 
 const Rgba8 kStringColour{52, 44, 38, 255};
@@ -279,12 +282,22 @@ Status Renderer::init() {
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(ColourVertex), gl::offset(offsetof(ColourVertex, pos)));
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(ColourVertex), gl::offset(offsetof(ColourVertex, colour)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(ColourVertex), gl::offset(offsetof(ColourVertex, edgePx)));
   glBindVertexArray(0);
   g.whiteTexture = makeTexture(Image::filled(1, 1, {255, 255, 255, 255}));
 
   GLint maxSamples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
-  g.samples = std::clamp(m_def.samples, 1, std::max(1, static_cast<int>(maxSamples)));
+  // Auto (0): 4× on a GPU; none on a software rasteriser, where 4× multisampling cost 60 %
+  // of llvmpipe's frame (every sample depth-tested and stored, the resolve a full-screen
+  // pass), and the strings' and tails' own soft edges carry the anti-aliasing.
+  const auto* rendererName = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const std::string glRenderer = rendererName ? rendererName : "";
+  m_softwareGl = glRenderer.find("llvmpipe") != std::string::npos || glRenderer.find("softpipe") != std::string::npos ||
+                 glRenderer.find("Software Rasterizer") != std::string::npos || glRenderer.find("SWR") != std::string::npos;
+  const int wanted = m_def.samples > 0 ? m_def.samples : (m_softwareGl ? 1 : 4);
+  g.samples = std::clamp(wanted, 1, std::max(1, static_cast<int>(maxSamples)));
   createTargets();
   if (m_def.shadowMapPx > 0) {
     glGenTextures(1, &g.shadowDepth);
@@ -558,33 +571,50 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   }
 
   // Ribbons: each string and tail faces the camera and is at least ~1.5 px wide, so a
-  // 1 mm line 30 m away is still seen.
+  // 1 mm line 30 m away is still seen. Each is drawn a pixel wider on both sides, its
+  // coverage falling off over that pixel (blended): smooth edges without multisampling.
   const double pixelAngle = 2.0 * std::tan(0.5 * camera.fovYRad) / h;
   auto addRibbon = [&](const std::vector<Vec3>& nodes, double widthM, auto colourOf) {
     if (nodes.size() < 2) return;
     Vec3 prevL = Vec3::Zero(), prevR = Vec3::Zero();
+    float prevOuterPx = 0.0f, prevHalfPx = 0.0f;
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       const Vec3& p = nodes[i];
       const Vec3 t = nodes[std::min(i + 1, nodes.size() - 1)] - nodes[i > 0 ? i - 1 : 0];
       Vec3 s = t.cross(eye - p);
       s = s.norm() > 1e-12 ? Vec3(s.normalized()) : Vec3(Vec3::UnitY());
-      const double half = 0.5 * std::max(widthM, 1.5 * pixelAngle * (eye - p).norm());
-      const Vec3 l = p - half * s, r = p + half * s;
+      const double metresPerPx = std::max(pixelAngle * (eye - p).norm(), 1e-9);
+      const double halfPx = std::max(0.5 * widthM / metresPerPx, 0.75), outerPx = halfPx + 1.0;
+      const Vec3 l = p - outerPx * metresPerPx * s, r = p + outerPx * metresPerPx * s;
+      const auto outerF = static_cast<float>(outerPx), halfF = static_cast<float>(halfPx);
       if (i > 0) {
         const Rgba8 c = colourOf(i - 1);
-        for (const Vec3* q : std::initializer_list<const Vec3*>{&prevL, &prevR, &r, &prevL, &r, &l}) {
+        const std::array<std::pair<const Vec3*, std::array<float, 2>>, 6> corners = {{{&prevL, {-prevOuterPx, prevHalfPx}},
+                                                                                      {&prevR, {prevOuterPx, prevHalfPx}},
+                                                                                      {&r, {outerF, halfF}},
+                                                                                      {&prevL, {-prevOuterPx, prevHalfPx}},
+                                                                                      {&r, {outerF, halfF}},
+                                                                                      {&l, {-outerF, halfF}}}};
+        for (const auto& [q, edge] : corners) {
           ColourVertex v{};
           put(v.pos, *q);
           put(v.colour, c);
+          v.edgePx[0] = edge[0];
+          v.edgePx[1] = edge[1];
           g.ribbons.push_back(v);
         }
       }
       prevL = l;
       prevR = r;
+      prevOuterPx = outerF;
+      prevHalfPx = halfF;
     }
   };
   for (const sim::KiteView& k : snapshot.kites) {
     addRibbon(k.string.nodesWorldM, k.string.widthM, [](std::size_t) { return kStringColour; });
+    // After a cut `string` is the flyer's piece (hand to cut) and `freeString` the piece
+    // the kite carries away (cut to bridle): both are drawn, the same line.
+    addRibbon(k.freeString.nodesWorldM, k.freeString.widthM, [](std::size_t) { return kStringColour; });
     for (const auto& tail : k.tails)
       addRibbon(tail.nodesWorldM, std::max(tail.widthM, 0.01),
                 [](std::size_t seg) { return (seg / 2) % 2 == 0 ? kVermilion : kPaperWhite; });
@@ -807,8 +837,15 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   glBindVertexArray(g.colourVao);
   glBindBuffer(GL_ARRAY_BUFFER, g.colourVbo);
   if (!g.ribbons.empty()) {
+    // Blended edges: tested against the scene's depth, not written (a fringe pixel must
+    // not hide what lies behind it).
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.ribbons.size() * sizeof(ColourVertex)), g.ribbons.data(), GL_STREAM_DRAW);
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(g.ribbons.size()));
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
     ++info.drawCalls;
     info.triangles += g.ribbons.size() / 3;
   }
@@ -850,6 +887,8 @@ void Renderer::present(int windowWidthPx, int windowHeightPx) {
 }
 
 void Renderer::finish() { glFinish(); }
+
+int Renderer::samples() const { return m_gpu->samples; }
 
 Image Renderer::readPixels() const {
   Image image = Image::filled(m_def.widthPx, m_def.heightPx, {0, 0, 0, 0});

@@ -157,15 +157,18 @@ inline const char* kKiteFs = "#version 330 core\n"
 }
 )";
 
-// Strings, tails and debug lines: position and colour, unlit.
+// Strings, tails and debug lines: position and colour, unlit; ribbons with soft edges.
 inline const char* kColourVs = R"(#version 330 core
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec4 aColour;
+layout(location = 2) in vec2 aEdgePx;
 uniform mat4 uViewProj;
 out vec4 vColour;
 out vec3 vWorld;
+out vec2 vEdgePx;
 void main() {
   vColour = aColour;
+  vEdgePx = aEdgePx;
   vWorld = aPos;
   gl_Position = uViewProj * vec4(aPos, 1.0);
 }
@@ -174,6 +177,7 @@ void main() {
 inline const char* kColourFs = R"(#version 330 core
 in vec4 vColour;
 in vec3 vWorld;
+in vec2 vEdgePx;
 out vec4 fragColour;
 uniform vec3 uEye;
 uniform vec3 uHaze;
@@ -181,7 +185,9 @@ uniform float uHazeOn;
 void main() {
   float d = length(vWorld - uEye);
   float f = uHazeOn * d / (d + 700.0);
-  fragColour = vec4(mix(vColour.rgb, uHaze, 0.9 * f), vColour.a);
+  // A ribbon's coverage of this pixel: 1 inside its half-width, falling to 0 a pixel out.
+  float coverage = clamp(vEdgePx.y + 0.5 - abs(vEdgePx.x), 0.0, 1.0);
+  fragColour = vec4(mix(vColour.rgb, uHaze, 0.9 * f), vColour.a * coverage);
 }
 )";
 

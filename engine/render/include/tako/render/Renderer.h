@@ -25,7 +25,10 @@ namespace tako::render {
 struct RendererDef {
   int widthPx = 1280;         ///< framebuffer size (px)
   int heightPx = 720;
-  int samples = 4;            ///< MSAA samples (clamped to what the driver allows; 1 = off)
+  /// MSAA samples (clamped to what the driver allows; 1 = off). 0 = auto: 4 on a GPU,
+  /// off on a software rasteriser (llvmpipe), where strings and tails anti-alias their
+  /// own edges and 4× would cost more than half the frame.
+  int samples = 0;
   int shadowMapPx = 2048;     ///< shadow map size (px); 0 = no shadows
   double shadowRadiusM = 45.0;///< half-size of the square the shadow map covers (m)
 };
@@ -89,6 +92,10 @@ class Renderer {
   const std::string& lastGlError() const { return m_lastGlError; }
   /// True when the debug-output callback is installed.
   bool debugOutput() const { return m_debugOutput; }
+  /// Multisample count in use (1 = none).
+  int samples() const;
+  /// True when GL is a software rasteriser (llvmpipe, softpipe).
+  bool softwareGl() const { return m_softwareGl; }
   /// The sun's direction (unit, world, toward the sun).
   Vec3 sunDirection() const { return m_sunDir; }
 
@@ -112,6 +119,7 @@ class Renderer {
   std::uint64_t m_glErrors = 0;
   std::string m_lastGlError;
   bool m_debugOutput = false;
+  bool m_softwareGl = false;
 };
 
 }  // namespace tako::render
