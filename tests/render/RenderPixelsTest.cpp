@@ -1,7 +1,7 @@
 // The renderer, read back pixel by pixel on llvmpipe (SDL's offscreen driver): the sky
 // is at the top, the ground at the bottom, the kite's painting where the kite projects,
-// the string between hand and kite, an overlay only when it is on, the kite's shadow on
-// the ground — with no GL error.
+// the string between hand and kite (and after a cut the kite's piece of it), an overlay
+// only when it is on, the kite's shadow on the ground — with no GL error.
 #include "tako/render/Render.h"
 
 #include "tako/assets/ScenarioLoader.h"
@@ -166,6 +166,47 @@ TEST_F(RenderPixels, StringRunsFromTheHandToTheKite) {
       for (int dx = -1; dx <= 1; ++dx) darkest = std::min(darkest, luminance(image.at(x + dx, y + dy)));
     const double side = luminance(image.at(x + 20, y));
     EXPECT_LT(darkest, 0.7 * side) << "at fraction " << f << ": darkest " << darkest << ", beside " << side;
+  }
+}
+
+TEST_F(RenderPixels, AfterACutTheKitesPieceOfLineIsDrawnToo) {
+  // Cut the string half-way and let the pieces part for a tenth of a second: `string` is
+  // then the flyer's piece (hand to cut), `freeString` the piece the kite carries away.
+  auto world = sim::World::create(m_def);
+  ASSERT_TRUE(world.ok()) << world.error().describe();
+  for (int i = 0; i < 500; ++i) ASSERT_EQ((*world)->step(), sim::RunStatus::Ok);
+  ASSERT_TRUE((*world)->cutString(0, 0.5).ok());
+  for (int i = 0; i < 100; ++i) ASSERT_EQ((*world)->step(), sim::RunStatus::Ok);
+  sim::WorldSnapshot cut;
+  (*world)->snapshot(cut);
+  const auto nodes = cut.kites[0].freeString.nodesWorldM;
+  ASSERT_GT(nodes.size(), 4u) << "no free piece after the cut";
+  const Camera camera = makeCamera(CameraMode::Flyer, cut, 0);
+  auto darkestNear = [&](const Image& image, int x, int y) {
+    double darkest = 255.0;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) darkest = std::min(darkest, luminance(image.at(x + dx, y + dy)));
+    return darkest;
+  };
+  m_renderer->render(cut, camera);
+  const Image drawn = m_renderer->readPixels();
+  ASSERT_TRUE(writePng(std::filesystem::temp_directory_path() / "tako-render-cut.png", drawn).ok());
+  // The same frame with the free piece taken out of the snapshot: its pixels are sky.
+  sim::WorldSnapshot without = cut;
+  without.kites[0].freeString.nodesWorldM.clear();
+  m_renderer->render(without, camera);
+  const Image bare = m_renderer->readPixels();
+  // Points from the cut (0) toward the bridle (1), short of the kite's tails near its end.
+  for (double f : {0.2, 0.4, 0.6}) {
+    const auto p = m_renderer->project(nodes[static_cast<std::size_t>(f * static_cast<double>(nodes.size() - 1))]);
+    ASSERT_TRUE(p.has_value());
+    const int x = static_cast<int>(p->x()), y = static_cast<int>(p->y());
+    ASSERT_TRUE(x > 20 && x < kW - 20 && y > 1 && y < kH - 1) << "free piece off screen: " << x << "," << y;
+    // As for the string: the dark line within a pixel of the node, clearly darker than the
+    // sky 20 px beside it; without the free piece nothing dark is there.
+    const double side = luminance(drawn.at(x + 20, y));
+    EXPECT_LT(darkestNear(drawn, x, y), 0.7 * side) << "at fraction " << f;
+    EXPECT_GT(darkestNear(bare, x, y), 0.9 * side) << "at fraction " << f << ": something else is drawn there";
   }
 }
 
