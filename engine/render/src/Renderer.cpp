@@ -77,10 +77,13 @@ Mat4f lookAt(const Vec3& eye, const Vec3& target, const Vec3& up) {
   return viewMatrix(c).cast<float>();
 }
 
-Mat4f ortho(double halfW, double halfH, double nearM, double farM) {
+// An orthographic projection of the view-space box [x0, x1] × [y0, y1] × [−farM, −nearM].
+Mat4f ortho(double x0, double x1, double y0, double y1, double nearM, double farM) {
   Mat4f m = Mat4f::Identity();
-  m(0, 0) = static_cast<float>(1.0 / halfW);
-  m(1, 1) = static_cast<float>(1.0 / halfH);
+  m(0, 0) = static_cast<float>(2.0 / (x1 - x0));
+  m(0, 3) = static_cast<float>(-(x1 + x0) / (x1 - x0));
+  m(1, 1) = static_cast<float>(2.0 / (y1 - y0));
+  m(1, 3) = static_cast<float>(-(y1 + y0) / (y1 - y0));
   m(2, 2) = static_cast<float>(-2.0 / (farM - nearM));
   m(2, 3) = static_cast<float>(-(farM + nearM) / (farM - nearM));
   return m;
@@ -624,6 +627,7 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   struct KiteDraw {
     GLint firstIndex;
     GLsizei count;
+    std::size_t firstVertex, vertexCount;
     GLuint texture;
     Mat4f model;
   };
@@ -673,7 +677,7 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
     Mat4 model = Mat4::Identity();
     model.block<3, 3>(0, 0) = k.orientationWorld.normalized().toRotationMatrix();
     model.block<3, 1>(0, 3) = k.positionWorldM;
-    kiteDraws.push_back({first, static_cast<GLsizei>(mesh->indices.size()), texture, model.cast<float>()});
+    kiteDraws.push_back({first, static_cast<GLsizei>(mesh->indices.size()), base, mesh->positionsBodyM.size(), texture, model.cast<float>()});
   }
 
   // Debug lines and arrows (an arrow: a shaft and a two-stroke head facing the camera).
@@ -724,9 +728,33 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
     focus = 0.5 * (focus + sum / static_cast<double>(snapshot.kites.size()));
   }
   focus.y() = g.terrain.empty() ? 0.0 : g.terrain.heightAt(focus.x(), focus.z());
-  const double r = m_def.shadowRadiusM;
-  const Mat4f lightViewProj = ortho(r, r, 1.0, 400.0) * lookAt(focus + 200.0 * m_sunDir, focus, Vec3::UnitY());
-  const bool shadows = m_def.shadowMapPx > 0 && g.shadowFbo != 0;
+  // The map is fitted to what casts shadows (the flyer figures and the kites; strings and
+  // tails are too thin to): their box seen from the sun, plus a margin, within the square
+  // of half-size shadowRadiusM around the focus. Ground outside the box is in sunlight,
+  // so a smaller map gives the kite's shadow more texels than a map over the whole field.
+  const Mat4f lightView = lookAt(focus + 200.0 * m_sunDir, focus, Vec3::UnitY());
+  Eigen::AlignedBox2d casters;
+  auto addCaster = [&](const Eigen::Vector4f& worldM) {
+    const Eigen::Vector4f v = lightView * worldM;
+    casters.extend(Vec2(static_cast<double>(v.x()), static_cast<double>(v.y())));
+  };
+  for (const LitVertex& v : g.lit) addCaster(Eigen::Vector4f(v.pos[0], v.pos[1], v.pos[2], 1.0f));
+  for (const KiteDraw& d : kiteDraws)
+    for (std::size_t v = d.firstVertex; v < d.firstVertex + d.vertexCount; ++v) {
+      const KiteVertex& kv = g.kiteVerts[v];
+      addCaster(d.model * Eigen::Vector4f(kv.pos[0], kv.pos[1], kv.pos[2], 1.0f));
+    }
+  const double r = m_def.shadowRadiusM, marginM = 0.5;
+  const Eigen::AlignedBox2d field(Vec2(-r, -r), Vec2(r, r));
+  Eigen::AlignedBox2d fitted = casters;
+  if (!fitted.isEmpty()) {
+    fitted.min() -= Vec2::Constant(marginM);
+    fitted.max() += Vec2::Constant(marginM);
+    fitted = fitted.intersection(field);
+  }
+  const bool shadows = m_def.shadowMapPx > 0 && g.shadowFbo != 0 && !fitted.isEmpty();
+  const Mat4f lightViewProj = shadows ? Mat4f(ortho(fitted.min().x(), fitted.max().x(), fitted.min().y(), fitted.max().y(), 1.0, 400.0) * lightView)
+                                      : Mat4f(ortho(-r, r, -r, r, 1.0, 400.0) * lightView);
   glDisable(GL_CULL_FACE);
   if (shadows) {
     glBindFramebuffer(GL_FRAMEBUFFER, g.shadowFbo);

@@ -29,8 +29,12 @@ struct RendererDef {
   /// off on a software rasteriser (llvmpipe), where strings and tails anti-alias their
   /// own edges and 4× would cost more than half the frame.
   int samples = 0;
-  int shadowMapPx = 2048;     ///< shadow map size (px); 0 = no shadows
-  double shadowRadiusM = 45.0;///< half-size of the square the shadow map covers (m)
+  /// Shadow map size (px); 0 = no shadows. The map is fitted each frame to the shadow
+  /// casters (flyer figures, kites) as the sun sees them.
+  int shadowMapPx = 1024;
+  /// Half-size of the largest square (m, across the sun's view) the shadow map may cover,
+  /// around the middle of the flyer and the kites.
+  double shadowRadiusM = 45.0;
 };
 
 /// How the terrain is coloured.
