@@ -125,7 +125,10 @@ void addBox(std::vector<LitVertex>& out, const Vec3& a, const Vec3& b, double w,
 
 // Every GPU object the renderer owns.
 struct Renderer::Gpu {
-  GLuint skyProgram = 0, sunProgram = 0, litProgram = 0, kiteProgram = 0, colourProgram = 0, depthProgram = 0;
+  GLuint skyProgram = 0, sunProgram = 0, litProgram = 0, kiteProgram = 0, colourProgram = 0, depthProgram = 0, edgeAaProgram = 0;
+  GLuint emptyVao = 0;
+  // Without multisampling: a copy of the frame the edge pass reads (texture + framebuffer).
+  GLuint edgeFbo = 0, edgeTexture = 0, edgeDepth = 0;
   // The sky dome (directions, indexed) followed by the sun's quad (6 vertices): static.
   GLuint skyVao = 0, skyVbo = 0, skyIbo = 0;
   GLsizei skyIndexCount = 0;
@@ -245,9 +248,11 @@ Status Renderer::init() {
   if (g.litProgram != 0) g.kiteProgram = gl::buildProgram("kite", shaders::kKiteVs, shaders::kKiteFs, error);
   if (g.kiteProgram != 0) g.colourProgram = gl::buildProgram("colour", shaders::kColourVs, shaders::kColourFs, error);
   if (g.colourProgram != 0) g.depthProgram = gl::buildProgram("depth", shaders::kDepthVs, shaders::kDepthFs, error);
-  if (g.depthProgram == 0) return makeError("<built-in shaders>", "", error);
+  if (g.depthProgram != 0) g.edgeAaProgram = gl::buildProgram("edge-aa", shaders::kEdgeAaVs, shaders::kEdgeAaFs, error);
+  if (g.edgeAaProgram == 0) return makeError("<built-in shaders>", "", error);
 
   buildSky();
+  glGenVertexArrays(1, &g.emptyVao);
   // Terrain and lit streams share the lit layout.
   glGenVertexArrays(1, &g.terrainVao);
   glGenBuffers(1, &g.terrainVbo);
@@ -388,6 +393,25 @@ void Renderer::createTargets() {
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.msaaDepth);
     g.msaaFbo = g.resolveFbo;
+    // The edge pass's copy: colour (filtered: it reads between pixels) and depth (to find
+    // the silhouettes: only there is the frame smoothed, never inside a painting).
+    auto texture = [&](GLenum internalFormat, GLenum format, GLenum type, GLint filter) {
+      GLuint tex = 0;
+      glGenTextures(1, &tex);
+      glBindTexture(GL_TEXTURE_2D, tex);
+      glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat), w, h, 0, format, type, nullptr);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      return tex;
+    };
+    g.edgeTexture = texture(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_LINEAR);
+    g.edgeDepth = texture(GL_DEPTH_COMPONENT24, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, GL_NEAREST);
+    glGenFramebuffers(1, &g.edgeFbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, g.edgeFbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g.edgeTexture, 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, g.edgeDepth, 0);
   } else {
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, g.samples, GL_DEPTH_COMPONENT24, w, h);
     glGenRenderbuffers(1, &g.msaaColour);
@@ -404,6 +428,10 @@ void Renderer::createTargets() {
 void Renderer::destroyTargets() {
   Gpu& g = *m_gpu;
   if (g.msaaFbo != g.resolveFbo) glDeleteFramebuffers(1, &g.msaaFbo);
+  if (g.edgeFbo != 0) glDeleteFramebuffers(1, &g.edgeFbo);
+  if (g.edgeTexture != 0) glDeleteTextures(1, &g.edgeTexture);
+  if (g.edgeDepth != 0) glDeleteTextures(1, &g.edgeDepth);
+  g.edgeFbo = g.edgeTexture = g.edgeDepth = 0;
   glDeleteFramebuffers(1, &g.resolveFbo);
   glDeleteRenderbuffers(1, &g.msaaColour);
   glDeleteRenderbuffers(1, &g.msaaDepth);
@@ -415,9 +443,9 @@ Renderer::~Renderer() {
   Gpu& g = *m_gpu;
   destroyTargets();
   glUseProgram(0);
-  for (GLuint p : {g.skyProgram, g.sunProgram, g.litProgram, g.kiteProgram, g.colourProgram, g.depthProgram})
+  for (GLuint p : {g.skyProgram, g.sunProgram, g.litProgram, g.kiteProgram, g.colourProgram, g.depthProgram, g.edgeAaProgram})
     if (p != 0) glDeleteProgram(p);
-  for (GLuint vao : {g.skyVao, g.terrainVao, g.litVao, g.kiteVao, g.colourVao}) glDeleteVertexArrays(1, &vao);
+  for (GLuint vao : {g.skyVao, g.emptyVao, g.terrainVao, g.litVao, g.kiteVao, g.colourVao}) glDeleteVertexArrays(1, &vao);
   for (GLuint b : {g.skyVbo, g.skyIbo, g.terrainVbo, g.terrainIbo, g.litVbo, g.kiteVbo, g.kiteIbo, g.colourVbo}) glDeleteBuffers(1, &b);
   for (auto& k : g.kites)
     if (k.texture != 0) glDeleteTextures(1, &k.texture);
@@ -550,7 +578,10 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   windDir = windDir.norm() > 1e-9 ? Vec3(windDir.normalized()) : Vec3(Vec3::UnitX());
 
   // The flyer figures: one per kite, standing just upwind of its hand, facing the kite.
+  // Each figure's and each kite's vertices (world) outline a screen rectangle for the edge pass.
+  std::vector<std::pair<std::size_t, std::size_t>> figureRanges;
   for (const sim::KiteView& k : snapshot.kites) {
+    const std::size_t figureStart = g.lit.size();
     const Vec3 hand = k.sample.handPositionM;
     Vec3 toKite = k.positionWorldM - hand;
     toKite.y() = 0.0;
@@ -571,6 +602,7 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
     addBox(g.lit, shoulderR, hand + 0.05 * side, 0.09, 0.09, coat, fwd);
     addBox(g.lit, shoulderL, hand - 0.05 * side - 0.08 * fwd, 0.09, 0.09, coat, fwd);
     addBox(g.lit, hand - 0.08 * side, hand + 0.08 * side, 0.09, 0.09, rgb(0.55, 0.36, 0.18), fwd);  // the reel
+    figureRanges.emplace_back(figureStart, g.lit.size());
   }
 
   // Ribbons: each string and tail faces the camera and is at least ~1.5 px wide, so a
@@ -888,17 +920,89 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   glBindVertexArray(0);
   checkGl("ribbons and overlays");
 
-  // ---- Resolve the samples.
+  // ---- Resolve the samples, or without multisampling smooth the edges of the kites and
+  // figures (the strings and tails smooth their own; the hazy horizon has little contrast).
   if (g.msaaFbo != g.resolveFbo) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, g.msaaFbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.resolveFbo);
     glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  } else if (g.edgeFbo != 0) {
+    std::vector<ScreenRect> rects;
+    auto rectOf = [&](auto&& forEachPoint) {
+      ScreenRect rect;
+      bool behind = false;
+      forEachPoint([&](const Eigen::Vector4f& worldM) {
+        const Eigen::Vector4f clip = viewProj * worldM;
+        if (clip.w() <= 1e-4f) {
+          behind = true;
+          return;
+        }
+        rect.add((clip.x() / clip.w() * 0.5f + 0.5f) * static_cast<float>(w), (clip.y() / clip.w() * 0.5f + 0.5f) * static_cast<float>(h));
+      });
+      if (behind) rect = ScreenRect::whole(w, h);
+      if (!rect.empty()) rects.push_back(rect);
+    };
+    for (const auto& [first, last] : figureRanges)
+      rectOf([&](auto&& add) {
+        for (std::size_t v = first; v < last; ++v) add(Eigen::Vector4f(g.lit[v].pos[0], g.lit[v].pos[1], g.lit[v].pos[2], 1.0f));
+      });
+    for (const KiteDraw& d : kiteDraws)
+      rectOf([&](auto&& add) {
+        for (std::size_t v = d.firstVertex; v < d.firstVertex + d.vertexCount; ++v) {
+          const KiteVertex& kv = g.kiteVerts[v];
+          add(d.model * Eigen::Vector4f(kv.pos[0], kv.pos[1], kv.pos[2], 1.0f));
+        }
+      });
+    smoothEdges(rects, camera);
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glDepthMask(GL_TRUE);
   glEnable(GL_DEPTH_TEST);
   checkGl("resolve");
   return info;
+}
+
+void Renderer::smoothEdges(const std::vector<ScreenRect>& rects, const Camera& camera) {
+  Gpu& g = *m_gpu;
+  const int w = m_def.widthPx, h = m_def.heightPx;
+  glDisable(GL_DEPTH_TEST);
+  glDepthMask(GL_FALSE);
+  glUseProgram(g.edgeAaProgram);
+  setInt(g.edgeAaProgram, "uFrame", 0);
+  setInt(g.edgeAaProgram, "uDepth", 1);
+  setFloat(g.edgeAaProgram, "uNear", camera.nearM);
+  setFloat(g.edgeAaProgram, "uFar", camera.farM);
+  glUniform2f(glGetUniformLocation(g.edgeAaProgram, "uTexel"), 1.0f / static_cast<float>(w), 1.0f / static_cast<float>(h));
+  glActiveTexture(GL_TEXTURE0);
+  glBindVertexArray(g.emptyVao);
+  glEnable(GL_SCISSOR_TEST);
+  for (const ScreenRect& r : rects) {
+    // The pass reads up to 8 px along an edge, and writes the rectangle plus 2 px.
+    const int x0 = std::clamp(static_cast<int>(std::floor(r.x0)) - 2, 0, w), x1 = std::clamp(static_cast<int>(std::ceil(r.x1)) + 2, 0, w);
+    const int y0 = std::clamp(static_cast<int>(std::floor(r.y0)) - 2, 0, h), y1 = std::clamp(static_cast<int>(std::ceil(r.y1)) + 2, 0, h);
+    if (x1 <= x0 || y1 <= y0) continue;
+    const int cx0 = std::max(0, x0 - 8), cx1 = std::min(w, x1 + 8), cy0 = std::max(0, y0 - 8), cy1 = std::min(h, y1 + 8);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, g.resolveFbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.edgeFbo);
+    glDisable(GL_SCISSOR_TEST);
+    glBlitFramebuffer(cx0, cy0, cx1, cy1, cx0, cy0, cx1, cy1, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+    glEnable(GL_SCISSOR_TEST);
+    glBindFramebuffer(GL_FRAMEBUFFER, g.resolveFbo);
+    glViewport(0, 0, w, h);
+    glScissor(x0, y0, x1 - x0, y1 - y0);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, g.edgeDepth);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, g.edgeTexture);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+  glDisable(GL_SCISSOR_TEST);
+  glBindVertexArray(0);
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  checkGl("edge smoothing");
 }
 
 void Renderer::bindOutput() {

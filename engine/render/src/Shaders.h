@@ -213,6 +213,58 @@ void main() {
 }
 )";
 
+// Edge smoothing without multisampling (software GL): an FXAA-style pass over the
+// screen rectangles of the kites and flyer figures only, at their silhouettes (Lottes, "FXAA", NVIDIA 2009:
+// the luma gradient of the four diagonal neighbours gives the edge's direction, and two
+// or four taps along it blend across the edge; the wider blend is refused when it leaves
+// the neighbourhood's luma range). Drawn as a full-screen triangle under a scissor.
+inline const char* kEdgeAaVs = R"(#version 330 core
+void main() {
+  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2)) * 2.0 - 1.0;
+  gl_Position = vec4(p, 0.0, 1.0);
+}
+)";
+
+inline const char* kEdgeAaFs = R"(#version 330 core
+uniform sampler2D uFrame;
+uniform sampler2D uDepth;
+uniform vec2 uTexel;
+uniform float uNear;
+uniform float uFar;
+out vec4 fragColour;
+float luma(vec3 c) { return dot(c, vec3(0.299, 0.587, 0.114)); }
+// Distance along the view axis (m) from the depth buffer's value.
+float viewDepth(vec2 uv) { return uNear * uFar / (uFar - texture(uDepth, uv).r * (uFar - uNear)); }
+void main() {
+  vec2 uv = gl_FragCoord.xy * uTexel;
+  vec3 m = texture(uFrame, uv).rgb;
+  // Only silhouettes: where the four diagonal neighbours' depths differ by more than 5 %
+  // (a sail against the sky, a figure against the ground), not a painting's own lines.
+  float zM = viewDepth(uv);
+  float z1 = viewDepth(uv + vec2(-1.0, -1.0) * uTexel), z2 = viewDepth(uv + vec2(1.0, -1.0) * uTexel);
+  float z3 = viewDepth(uv + vec2(-1.0, 1.0) * uTexel), z4 = viewDepth(uv + vec2(1.0, 1.0) * uTexel);
+  float zMin = min(zM, min(min(z1, z2), min(z3, z4))), zMax = max(zM, max(max(z1, z2), max(z3, z4)));
+  if (zMax - zMin < 0.05 * zMin) { fragColour = vec4(m, 1.0); return; }
+  float lNW = luma(texture(uFrame, uv + vec2(-1.0, -1.0) * uTexel).rgb);
+  float lNE = luma(texture(uFrame, uv + vec2(1.0, -1.0) * uTexel).rgb);
+  float lSW = luma(texture(uFrame, uv + vec2(-1.0, 1.0) * uTexel).rgb);
+  float lSE = luma(texture(uFrame, uv + vec2(1.0, 1.0) * uTexel).rgb);
+  float lM = luma(m);
+  float lMin = min(lM, min(min(lNW, lNE), min(lSW, lSE)));
+  float lMax = max(lM, max(max(lNW, lNE), max(lSW, lSE)));
+  // Flat neighbourhoods keep their pixel (most of the rectangle: sky, sail interior).
+  if (lMax - lMin < max(0.0312, 0.125 * lMax)) { fragColour = vec4(m, 1.0); return; }
+  vec2 dir = vec2(-((lNW + lNE) - (lSW + lSE)), (lNW + lSW) - (lNE + lSE));
+  float reduce = max(0.25 * 0.125 * (lNW + lNE + lSW + lSE), 1.0 / 128.0);
+  float scale = 1.0 / (min(abs(dir.x), abs(dir.y)) + reduce);
+  dir = clamp(dir * scale, vec2(-8.0), vec2(8.0)) * uTexel;
+  vec3 a = 0.5 * (texture(uFrame, uv + dir * (1.0 / 3.0 - 0.5)).rgb + texture(uFrame, uv + dir * (2.0 / 3.0 - 0.5)).rgb);
+  vec3 b = 0.5 * a + 0.25 * (texture(uFrame, uv - 0.5 * dir).rgb + texture(uFrame, uv + 0.5 * dir).rgb);
+  float lB = luma(b);
+  fragColour = vec4((lB < lMin || lB > lMax) ? a : b, 1.0);
+}
+)";
+
 #undef TAKO_LIGHTING_GLSL
 
 }  // namespace tako::render::shaders

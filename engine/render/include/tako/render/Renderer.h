@@ -43,6 +43,19 @@ struct TerrainStyle {
   std::optional<double> waterLevelM;
 };
 
+/// A rectangle of the frame (px, x right, y up from the bottom-left as GL counts).
+struct ScreenRect {
+  float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
+  void add(float x, float y) {
+    x0 = x < x0 ? x : x0;
+    y0 = y < y0 ? y : y0;
+    x1 = x > x1 ? x : x1;
+    y1 = y > y1 ? y : y1;
+  }
+  bool empty() const { return x1 < x0 || y1 < y0; }
+  static ScreenRect whole(int widthPx, int heightPx) { return {0.0f, 0.0f, static_cast<float>(widthPx), static_cast<float>(heightPx)}; }
+};
+
 /// What one frame cost and drew.
 struct FrameInfo {
   int drawCalls = 0;
@@ -112,6 +125,7 @@ class Renderer {
   explicit Renderer(const RendererDef& def);
   Status init();
   void buildSky();
+  void smoothEdges(const std::vector<ScreenRect>& rects, const Camera& camera);
   void createTargets();
   void destroyTargets();
   void checkGl(const char* pass);
