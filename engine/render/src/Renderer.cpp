@@ -136,6 +136,12 @@ struct Renderer::Gpu {
   // Terrain: static.
   GLuint terrainVao = 0, terrainVbo = 0, terrainIbo = 0;
   GLsizei terrainIndexCount = 0;
+  struct TerrainChunk {
+    std::size_t firstIndex = 0, indexCount = 0;
+    Eigen::AlignedBox3d boundsM;  // world (m)
+    bool always = false;
+  };
+  std::vector<TerrainChunk> terrainChunks;
   // Dynamic streams, refilled each frame.
   GLuint litVao = 0, litVbo = 0;
   GLuint kiteVao = 0, kiteVbo = 0, kiteIbo = 0;
@@ -469,6 +475,7 @@ void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style)
   g.terrain = terrain;
   std::vector<LitVertex> verts;
   std::vector<std::uint32_t> indices;
+  g.terrainChunks.clear();
   if (!terrain.empty() && terrain.countX() >= 2 && terrain.countZ() >= 2) {
     // At most ~160 samples a side: llvmpipe sets up every triangle on the CPU.
     const std::size_t stride = std::max<std::size_t>(1, (std::max(terrain.countX(), terrain.countZ()) + 159) / 160);
@@ -500,10 +507,22 @@ void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style)
         put(v.colour, rgb(c.x(), c.y(), c.z()));
         verts.push_back(v);
       }
-    for (std::size_t jz = 0; jz + 1 < nz; ++jz)
-      for (std::size_t jx = 0; jx + 1 < nx; ++jx) {
-        const auto i = static_cast<std::uint32_t>(jx + nx * jz), w = static_cast<std::uint32_t>(nx);
-        indices.insert(indices.end(), {i, i + w, i + 1, i + 1, i + w, i + w + 1});
+    // The triangles in square chunks of cells, each with its box, so that a frame draws
+    // only the chunks in view (llvmpipe transforms and clips every vertex it is given;
+    // the flyer's view has half the field behind it).
+    const std::size_t chunkCells = std::max<std::size_t>(8, (std::max(nx, nz) + 7) / 8);
+    for (std::size_t cz = 0; cz + 1 < nz; cz += chunkCells)
+      for (std::size_t cx = 0; cx + 1 < nx; cx += chunkCells) {
+        Gpu::TerrainChunk chunk;
+        chunk.firstIndex = indices.size();
+        for (std::size_t jz = cz; jz < std::min(cz + chunkCells, nz - 1); ++jz)
+          for (std::size_t jx = cx; jx < std::min(cx + chunkCells, nx - 1); ++jx) {
+            const auto i = static_cast<std::uint32_t>(jx + nx * jz), w = static_cast<std::uint32_t>(nx);
+            indices.insert(indices.end(), {i, i + w, i + 1, i + 1, i + w, i + w + 1});
+            for (std::uint32_t k : {i, i + 1, i + w, i + w + 1}) chunk.boundsM.extend(Vec3(verts[k].pos[0], verts[k].pos[1], verts[k].pos[2]));
+          }
+        chunk.indexCount = indices.size() - chunk.firstIndex;
+        g.terrainChunks.push_back(chunk);
       }
     // A flat skirt out to the horizon around the grid, at its lowest height, so the
     // ground never ends in the sky.
@@ -522,10 +541,17 @@ void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style)
       }
       indices.insert(indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
     };
+    const std::size_t skirtFirst = indices.size();
     quad(x0 - far, z0 - far, x1 + far, z0);
     quad(x0 - far, z1, x1 + far, z1 + far);
     quad(x0 - far, z0, x0, z1);
     quad(x1, z0, x1 + far, z1);
+    // The skirt is always drawn (it reaches the horizon whichever way the camera looks).
+    Gpu::TerrainChunk skirt;
+    skirt.firstIndex = skirtFirst;
+    skirt.indexCount = indices.size() - skirtFirst;
+    skirt.always = true;
+    g.terrainChunks.push_back(skirt);
   }
   glBindVertexArray(g.terrainVao);
   glBindBuffer(GL_ARRAY_BUFFER, g.terrainVbo);
@@ -842,9 +868,39 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   lighting(g.litProgram);
   if (g.terrainIndexCount > 0) {
     glBindVertexArray(g.terrainVao);
-    glDrawElements(GL_TRIANGLES, g.terrainIndexCount, GL_UNSIGNED_INT, nullptr);
-    ++info.drawCalls;
-    info.triangles += static_cast<std::size_t>(g.terrainIndexCount / 3);
+    // The chunks whose box is not wholly outside a plane of the view frustum (the planes
+    // from the rows of the view-projection matrix: Gribb & Hartmann 2001), adjacent ones
+    // drawn together.
+    std::array<Vec4, 6> planes;
+    for (int i = 0; i < 3; ++i) {
+      planes[static_cast<std::size_t>(2 * i)] = m_viewProj.row(3).transpose() + m_viewProj.row(i).transpose();
+      planes[static_cast<std::size_t>(2 * i + 1)] = m_viewProj.row(3).transpose() - m_viewProj.row(i).transpose();
+    }
+    auto visible = [&](const Gpu::TerrainChunk& c) {
+      if (c.always) return true;
+      for (const Vec4& pl : planes) {
+        // The box corner farthest along the plane's normal.
+        const Vec3 corner(pl.x() >= 0 ? c.boundsM.max().x() : c.boundsM.min().x(), pl.y() >= 0 ? c.boundsM.max().y() : c.boundsM.min().y(),
+                          pl.z() >= 0 ? c.boundsM.max().z() : c.boundsM.min().z());
+        if (pl.head<3>().dot(corner) + pl.w() < 0.0) return false;
+      }
+      return true;
+    };
+    std::size_t runFirst = 0, runCount = 0;
+    auto flush = [&] {
+      if (runCount == 0) return;
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(runCount), GL_UNSIGNED_INT, gl::offset(runFirst * sizeof(std::uint32_t)));
+      ++info.drawCalls;
+      info.triangles += runCount / 3;
+      runCount = 0;
+    };
+    for (const Gpu::TerrainChunk& c : g.terrainChunks) {
+      if (!visible(c)) continue;
+      if (runCount > 0 && runFirst + runCount != c.firstIndex) flush();
+      if (runCount == 0) runFirst = c.firstIndex;
+      runCount += c.indexCount;
+    }
+    flush();
   }
   if (!g.lit.empty()) {
     glBindVertexArray(g.litVao);
