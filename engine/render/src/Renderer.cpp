@@ -849,7 +849,7 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   glDepthMask(GL_TRUE);
   glClear(GL_DEPTH_BUFFER_BIT);
   // Sky first, over the whole frame (the dome covers every direction, so no colour clear),
-  // without depth test or write: llvmpipe fills it faster so than shading it afterwards
+  // without depth test or write: llvmpipe fills it faster that way than depth-testing it afterwards
   // only where the far plane is left (measured: −2 ms CPU a frame at 1280 × 720).
   glDisable(GL_DEPTH_TEST);
   glDepthMask(GL_FALSE);

@@ -17,7 +17,7 @@ namespace tako::render::shaders {
   "uniform float uShadowTexel;\n"                                                       \
   "float shadowAt(vec4 lc) {\n"                                                         \
   "  if (uShadowOn < 0.5) return 1.0;\n"                                                \
-  "  vec3 p = lc.xyz / lc.w * 0.5 + 0.5;\n"                                             \
+  "  vec3 p = lc.xyz * 0.5 + 0.5;\n"                                                    \
   "  if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;\n"  \
   "  float s = texture(uShadow, vec3(p.xy, p.z - 0.0015));\n"                           \
   "  return s;\n"                                                                           \
@@ -84,34 +84,37 @@ void main() {
 }
 )";
 
-// Terrain and the flyer: position, normal, vertex colour.
+// Terrain and the flyer: position, normal, vertex colour. Lit per vertex (the terrain's
+// normals change slowly over its cells and the figure's boxes are flat), only the shadow
+// and the haze per pixel: llvmpipe shades the ground's pixels on the CPU.
 inline const char* kLitVs = R"(#version 330 core
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec4 aColour;
 uniform mat4 uViewProj;
 uniform mat4 uLightViewProj;
+uniform vec3 uSunDir;
 out vec3 vWorld;
-out vec3 vNormal;
-out vec4 vColour;
-out vec4 vLight;
+out vec3 vAmbient;
+out vec3 vDiffuse;
+out vec3 vLight;
 void main() {
+  vec3 n = normalize(aNormal);
+  float sky = 0.5 + 0.5 * n.y;
   vWorld = aPos;
-  vNormal = aNormal;
-  vColour = aColour;
-  vLight = uLightViewProj * vec4(aPos, 1.0);
+  vAmbient = aColour.rgb * (0.30 + 0.22 * sky);
+  vDiffuse = aColour.rgb * (0.62 * max(dot(n, uSunDir), 0.0));
+  // The sun's projection is orthographic (w = 1).
+  vLight = (uLightViewProj * vec4(aPos, 1.0)).xyz;
   gl_Position = uViewProj * vec4(aPos, 1.0);
 }
 )";
 
 inline const char* kLitFs = "#version 330 core\n"
-  "in vec3 vWorld;\nin vec3 vNormal;\nin vec4 vColour;\nin vec4 vLight;\nout vec4 fragColour;\n"
+  "in vec3 vWorld;\nin vec3 vAmbient;\nin vec3 vDiffuse;\nin vec3 vLight;\nout vec4 fragColour;\n"
   TAKO_LIGHTING_GLSL
   R"(void main() {
-  vec3 n = normalize(vNormal);
-  float diffuse = max(dot(n, uSunDir), 0.0) * shadowAt(vLight);
-  float sky = 0.5 + 0.5 * n.y;
-  vec3 c = vColour.rgb * (0.30 + 0.22 * sky + 0.62 * diffuse);
+  vec3 c = vAmbient + vDiffuse * shadowAt(vec4(vLight, 1.0));
   fragColour = vec4(haze(c, vWorld), 1.0);
 }
 )";
@@ -136,7 +139,7 @@ void main() {
   vNormal = mat3(uModel) * aNormal;
   vUv = aUv;
   vColour = aColour;
-  vLight = uLightViewProj * w;
+  vLight = uLightViewProj * w;  // orthographic: w = 1
   gl_Position = uViewProj * w;
 }
 )";
