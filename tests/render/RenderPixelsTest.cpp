@@ -210,6 +210,45 @@ TEST_F(RenderPixels, AfterACutTheKitesPieceOfLineIsDrawnToo) {
   }
 }
 
+TEST_F(RenderPixels, MultisamplingIsWhatTheDefAsksOrAutoBySoftwareGl) {
+  // Auto (0): none on a software rasteriser (these tests run on llvmpipe), 4 on a GPU.
+  EXPECT_EQ(m_renderer->samples(), m_renderer->softwareGl() ? 1 : 4);
+  auto withSamples = [](int samples) {
+    RendererDef rd;
+    rd.widthPx = kW;
+    rd.heightPx = kH;
+    rd.samples = samples;
+    auto r = Renderer::create(rd);
+    EXPECT_TRUE(r.ok()) << r.error().describe();
+    return r.ok() ? (*r)->samples() : -1;
+  };
+  // 1 is really none (Mesa rounds a multisample count of 1 up to llvmpipe's 4), and 4 is 4
+  // (llvmpipe's only multisample count, so any GL 3.3 driver has it).
+  EXPECT_EQ(withSamples(1), 1);
+  EXPECT_EQ(withSamples(4), 4);
+  // Either way the frame has its sky and its string (the 4× one resolved).
+  for (int samples : {1, 4}) {
+    RendererDef rd;
+    rd.widthPx = kW;
+    rd.heightPx = kH;
+    rd.samples = samples;
+    auto r = Renderer::create(rd);
+    ASSERT_TRUE(r.ok());
+    (*r)->setTerrain(m_def.terrain);
+    (*r)->render(m_snap, makeCamera(CameraMode::Flyer, m_snap, 0));
+    const Image image = (*r)->readPixels();
+    const Rgba8 sky = image.at(kW / 2, 2);
+    EXPECT_GT(sky[2], sky[0] + 60) << samples << " samples";
+    const auto p = (*r)->project(m_snap.kites[0].string.nodesWorldM[m_snap.kites[0].string.nodesWorldM.size() / 2]);
+    ASSERT_TRUE(p.has_value());
+    double darkest = 255.0;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) darkest = std::min(darkest, luminance(image.at(static_cast<int>(p->x()) + dx, static_cast<int>(p->y()) + dy)));
+    EXPECT_LT(darkest, 0.7 * luminance(image.at(static_cast<int>(p->x()) + 20, static_cast<int>(p->y())))) << samples << " samples";
+    EXPECT_EQ((*r)->glErrorCount(), 0u) << (*r)->lastGlError();
+  }
+}
+
 TEST_F(RenderPixels, OverlayPixelsOnlyWhenItIsOn) {
   const Camera camera = makeCamera(CameraMode::Chase, m_snap, 0);
   auto magentaPixels = [&](const DebugFrame* frame) {

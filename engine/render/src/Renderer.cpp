@@ -1078,7 +1078,15 @@ void Renderer::present(int windowWidthPx, int windowHeightPx) {
 
 void Renderer::finish() { glFinish(); }
 
-int Renderer::samples() const { return m_gpu->samples; }
+int Renderer::samples() const {
+  // Asked of GL, not of the def: the driver may round a count up (Mesa: 1 → 4 on llvmpipe).
+  GLint read = 0, got = 0;
+  glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, m_gpu->msaaFbo);
+  glGetFramebufferParameteriv(GL_READ_FRAMEBUFFER, GL_SAMPLES, &got);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read));
+  return std::max(1, static_cast<int>(got));
+}
 
 Image Renderer::readPixels() const {
   Image image = Image::filled(m_def.widthPx, m_def.heightPx, {0, 0, 0, 0});

@@ -2,8 +2,10 @@
 /// render/Renderer: draws one frame of a flight with OpenGL 3.3 core — sky with a sun,
 /// the lit terrain, one flyer figure per kite holding its string, each kite as a
 /// textured mesh bent by its sail grid's bow, strings and tails as camera-facing
-/// ribbons, sun shadows on the ground (a shadow map), the debug-draw lines, all into a
-/// multisampled framebuffer that is resolved, then shown or read back.
+/// ribbons, sun shadows on the ground (a shadow map), the debug-draw lines, into a
+/// framebuffer that is then shown or read back: multisampled and resolved on a GPU; on a
+/// software rasteriser single-sampled, with soft-edged ribbons and the kites' and figures'
+/// silhouettes smoothed by a post pass (docs/render.md, "What a frame contains").
 /// It reads the simulation only through sim::WorldSnapshot and never owns the window.
 
 #include "tako/core/DebugDraw.h"
@@ -109,7 +111,7 @@ class Renderer {
   const std::string& lastGlError() const { return m_lastGlError; }
   /// True when the debug-output callback is installed.
   bool debugOutput() const { return m_debugOutput; }
-  /// Multisample count in use (1 = none).
+  /// Multisample count of the scene's framebuffer, as GL reports it (1 = none).
   int samples() const;
   /// True when GL is a software rasteriser (llvmpipe, softpipe).
   bool softwareGl() const { return m_softwareGl; }
