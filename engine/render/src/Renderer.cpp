@@ -34,6 +34,9 @@ struct KiteVertex {
 struct ColourVertex {
   float pos[3];
   std::uint8_t colour[4];
+  // Ribbons' anti-aliasing: this vertex's signed distance from the ribbon's centre line
+  // and the ribbon's half-width, both in pixels (lines: 0 and 1, fully covered).
+  float edgePx[2] = {0.0f, 1.0f};
 };
 
 const Rgba8 kStringColour{52, 44, 38, 255};
@@ -74,10 +77,13 @@ Mat4f lookAt(const Vec3& eye, const Vec3& target, const Vec3& up) {
   return viewMatrix(c).cast<float>();
 }
 
-Mat4f ortho(double halfW, double halfH, double nearM, double farM) {
+// An orthographic projection of the view-space box [x0, x1] × [y0, y1] × [−farM, −nearM].
+Mat4f ortho(double x0, double x1, double y0, double y1, double nearM, double farM) {
   Mat4f m = Mat4f::Identity();
-  m(0, 0) = static_cast<float>(1.0 / halfW);
-  m(1, 1) = static_cast<float>(1.0 / halfH);
+  m(0, 0) = static_cast<float>(2.0 / (x1 - x0));
+  m(0, 3) = static_cast<float>(-(x1 + x0) / (x1 - x0));
+  m(1, 1) = static_cast<float>(2.0 / (y1 - y0));
+  m(1, 3) = static_cast<float>(-(y1 + y0) / (y1 - y0));
   m(2, 2) = static_cast<float>(-2.0 / (farM - nearM));
   m(2, 3) = static_cast<float>(-(farM + nearM) / (farM - nearM));
   return m;
@@ -119,11 +125,23 @@ void addBox(std::vector<LitVertex>& out, const Vec3& a, const Vec3& b, double w,
 
 // Every GPU object the renderer owns.
 struct Renderer::Gpu {
-  GLuint skyProgram = 0, litProgram = 0, kiteProgram = 0, colourProgram = 0, depthProgram = 0;
+  GLuint skyProgram = 0, sunProgram = 0, litProgram = 0, kiteProgram = 0, colourProgram = 0, depthProgram = 0, edgeAaProgram = 0;
   GLuint emptyVao = 0;
+  // Without multisampling: a copy of the frame the edge pass reads (texture + framebuffer).
+  GLuint edgeFbo = 0, edgeTexture = 0, edgeDepth = 0;
+  // The sky dome (directions, indexed) followed by the sun's quad (6 vertices): static.
+  GLuint skyVao = 0, skyVbo = 0, skyIbo = 0;
+  GLsizei skyIndexCount = 0;
+  GLint sunFirstVertex = 0;
   // Terrain: static.
   GLuint terrainVao = 0, terrainVbo = 0, terrainIbo = 0;
   GLsizei terrainIndexCount = 0;
+  struct TerrainChunk {
+    std::size_t firstIndex = 0, indexCount = 0;
+    Eigen::AlignedBox3d boundsM;  // world (m)
+    bool always = false;
+  };
+  std::vector<TerrainChunk> terrainChunks;
   // Dynamic streams, refilled each frame.
   GLuint litVao = 0, litVbo = 0;
   GLuint kiteVao = 0, kiteVbo = 0, kiteIbo = 0;
@@ -231,12 +249,15 @@ Status Renderer::init() {
   }
   std::string error;
   g.skyProgram = gl::buildProgram("sky", shaders::kSkyVs, shaders::kSkyFs, error);
-  if (g.skyProgram != 0) g.litProgram = gl::buildProgram("lit", shaders::kLitVs, shaders::kLitFs, error);
+  if (g.skyProgram != 0) g.sunProgram = gl::buildProgram("sun", shaders::kSunVs, shaders::kSunFs, error);
+  if (g.sunProgram != 0) g.litProgram = gl::buildProgram("lit", shaders::kLitVs, shaders::kLitFs, error);
   if (g.litProgram != 0) g.kiteProgram = gl::buildProgram("kite", shaders::kKiteVs, shaders::kKiteFs, error);
   if (g.kiteProgram != 0) g.colourProgram = gl::buildProgram("colour", shaders::kColourVs, shaders::kColourFs, error);
   if (g.colourProgram != 0) g.depthProgram = gl::buildProgram("depth", shaders::kDepthVs, shaders::kDepthFs, error);
-  if (g.depthProgram == 0) return makeError("<built-in shaders>", "", error);
+  if (g.depthProgram != 0) g.edgeAaProgram = gl::buildProgram("edge-aa", shaders::kEdgeAaVs, shaders::kEdgeAaFs, error);
+  if (g.edgeAaProgram == 0) return makeError("<built-in shaders>", "", error);
 
+  buildSky();
   glGenVertexArrays(1, &g.emptyVao);
   // Terrain and lit streams share the lit layout.
   glGenVertexArrays(1, &g.terrainVao);
@@ -275,12 +296,22 @@ Status Renderer::init() {
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(ColourVertex), gl::offset(offsetof(ColourVertex, pos)));
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(ColourVertex), gl::offset(offsetof(ColourVertex, colour)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, sizeof(ColourVertex), gl::offset(offsetof(ColourVertex, edgePx)));
   glBindVertexArray(0);
   g.whiteTexture = makeTexture(Image::filled(1, 1, {255, 255, 255, 255}));
 
   GLint maxSamples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
-  g.samples = std::clamp(m_def.samples, 1, std::max(1, static_cast<int>(maxSamples)));
+  // Auto (0): 4× on a GPU; none on a software rasteriser, where 4× multisampling cost 60 %
+  // of llvmpipe's frame (every sample depth-tested and stored, the resolve a full-screen
+  // pass), and the strings' and tails' own soft edges carry the anti-aliasing.
+  const auto* rendererName = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const std::string glRenderer = rendererName ? rendererName : "";
+  m_softwareGl = glRenderer.find("llvmpipe") != std::string::npos || glRenderer.find("softpipe") != std::string::npos ||
+                 glRenderer.find("Software Rasterizer") != std::string::npos || glRenderer.find("SWR") != std::string::npos;
+  const int wanted = m_def.samples > 0 ? m_def.samples : (m_softwareGl ? 1 : 4);
+  g.samples = std::clamp(wanted, 1, std::max(1, static_cast<int>(maxSamples)));
   createTargets();
   if (m_def.shadowMapPx > 0) {
     glGenTextures(1, &g.shadowDepth);
@@ -307,31 +338,106 @@ Status Renderer::init() {
   return Status::success();
 }
 
+void Renderer::buildSky() {
+  Gpu& g = *m_gpu;
+  // Elevation rings (deg), crowded near the horizon where the gradient's sqrt and the
+  // haze change fastest; 64 azimuth steps (5.6°) keep the sun's d^12 glow round.
+  const std::array<double, 22> ringsDeg = {-90, -40, -20, -10, -5, -2.5, -1, 0, 0.5, 1.2, 2.2, 3.5, 5.5, 8, 11.5, 16, 22, 30, 40, 53, 70, 90};
+  constexpr int kAzimuths = 64;
+  std::vector<Vec3f> dirs;
+  std::vector<std::uint32_t> indices;
+  for (double e : ringsDeg)
+    for (int a = 0; a <= kAzimuths; ++a) {
+      const double el = degToRad(e), az = 2.0 * kPi * a / kAzimuths;
+      dirs.emplace_back(static_cast<float>(std::cos(el) * std::cos(az)), static_cast<float>(std::sin(el)),
+                        static_cast<float>(std::cos(el) * std::sin(az)));
+    }
+  const auto row = static_cast<std::uint32_t>(kAzimuths + 1);
+  for (std::uint32_t r = 0; r + 1 < ringsDeg.size(); ++r)
+    for (std::uint32_t a = 0; a < static_cast<std::uint32_t>(kAzimuths); ++a) {
+      const std::uint32_t i = r * row + a;
+      indices.insert(indices.end(), {i, i + 1, i + row + 1, i, i + row + 1, i + row});
+    }
+  // The sun's quad: ±20° around the sun's direction, where its d^128 halo has faded
+  // below 1/2000.
+  g.sunFirstVertex = static_cast<GLint>(dirs.size());
+  const Vec3 sun = m_sunDir;
+  const Vec3 right = sun.cross(Vec3::UnitY()).normalized(), up = right.cross(sun).normalized();
+  const double t = std::tan(degToRad(20.0));
+  const std::array<Vec3, 4> c = {sun - t * right - t * up, sun + t * right - t * up, sun + t * right + t * up, sun - t * right + t * up};
+  for (int k : {0, 1, 2, 0, 2, 3}) dirs.push_back(c[static_cast<std::size_t>(k)].cast<float>());
+  glGenVertexArrays(1, &g.skyVao);
+  glGenBuffers(1, &g.skyVbo);
+  glGenBuffers(1, &g.skyIbo);
+  glBindVertexArray(g.skyVao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.skyVbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(dirs.size() * sizeof(Vec3f)), dirs.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vec3f), nullptr);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.skyIbo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  g.skyIndexCount = static_cast<GLsizei>(indices.size());
+}
+
 void Renderer::createTargets() {
   Gpu& g = *m_gpu;
   const int w = m_def.widthPx, h = m_def.heightPx;
-  glGenRenderbuffers(1, &g.msaaColour);
-  glBindRenderbuffer(GL_RENDERBUFFER, g.msaaColour);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, g.samples, GL_RGBA8, w, h);
-  glGenRenderbuffers(1, &g.msaaDepth);
-  glBindRenderbuffer(GL_RENDERBUFFER, g.msaaDepth);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, g.samples, GL_DEPTH_COMPONENT24, w, h);
-  glGenFramebuffers(1, &g.msaaFbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, g.msaaFbo);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.msaaColour);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.msaaDepth);
+  // The output: single-sample colour, read back, presented and drawn over by the UI.
   glGenRenderbuffers(1, &g.resolveColour);
   glBindRenderbuffer(GL_RENDERBUFFER, g.resolveColour);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
   glGenFramebuffers(1, &g.resolveFbo);
   glBindFramebuffer(GL_FRAMEBUFFER, g.resolveFbo);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.resolveColour);
+  glGenRenderbuffers(1, &g.msaaDepth);
+  glBindRenderbuffer(GL_RENDERBUFFER, g.msaaDepth);
+  if (g.samples <= 1) {
+    // Without multisampling the scene is drawn straight into the output (no resolve).
+    // glRenderbufferStorageMultisample(…, 1, …) is not "off": Mesa rounds a count of 1 up
+    // to the next one the driver has, which on llvmpipe is 4.
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.msaaDepth);
+    g.msaaFbo = g.resolveFbo;
+    // The edge pass's copy: colour (filtered: it reads between pixels) and depth (to find
+    // the silhouettes: only there is the frame smoothed, never inside a painting).
+    auto texture = [&](GLenum internalFormat, GLenum format, GLenum type, GLint filter) {
+      GLuint tex = 0;
+      glGenTextures(1, &tex);
+      glBindTexture(GL_TEXTURE_2D, tex);
+      glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internalFormat), w, h, 0, format, type, nullptr);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      return tex;
+    };
+    g.edgeTexture = texture(GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_LINEAR);
+    g.edgeDepth = texture(GL_DEPTH_COMPONENT24, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, GL_NEAREST);
+    glGenFramebuffers(1, &g.edgeFbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, g.edgeFbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g.edgeTexture, 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, g.edgeDepth, 0);
+  } else {
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, g.samples, GL_DEPTH_COMPONENT24, w, h);
+    glGenRenderbuffers(1, &g.msaaColour);
+    glBindRenderbuffer(GL_RENDERBUFFER, g.msaaColour);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, g.samples, GL_RGBA8, w, h);
+    glGenFramebuffers(1, &g.msaaFbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, g.msaaFbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.msaaColour);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.msaaDepth);
+  }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
 void Renderer::destroyTargets() {
   Gpu& g = *m_gpu;
-  glDeleteFramebuffers(1, &g.msaaFbo);
+  if (g.msaaFbo != g.resolveFbo) glDeleteFramebuffers(1, &g.msaaFbo);
+  if (g.edgeFbo != 0) glDeleteFramebuffers(1, &g.edgeFbo);
+  if (g.edgeTexture != 0) glDeleteTextures(1, &g.edgeTexture);
+  if (g.edgeDepth != 0) glDeleteTextures(1, &g.edgeDepth);
+  g.edgeFbo = g.edgeTexture = g.edgeDepth = 0;
   glDeleteFramebuffers(1, &g.resolveFbo);
   glDeleteRenderbuffers(1, &g.msaaColour);
   glDeleteRenderbuffers(1, &g.msaaDepth);
@@ -343,10 +449,10 @@ Renderer::~Renderer() {
   Gpu& g = *m_gpu;
   destroyTargets();
   glUseProgram(0);
-  for (GLuint p : {g.skyProgram, g.litProgram, g.kiteProgram, g.colourProgram, g.depthProgram})
+  for (GLuint p : {g.skyProgram, g.sunProgram, g.litProgram, g.kiteProgram, g.colourProgram, g.depthProgram, g.edgeAaProgram})
     if (p != 0) glDeleteProgram(p);
-  for (GLuint vao : {g.emptyVao, g.terrainVao, g.litVao, g.kiteVao, g.colourVao}) glDeleteVertexArrays(1, &vao);
-  for (GLuint b : {g.terrainVbo, g.terrainIbo, g.litVbo, g.kiteVbo, g.kiteIbo, g.colourVbo}) glDeleteBuffers(1, &b);
+  for (GLuint vao : {g.skyVao, g.emptyVao, g.terrainVao, g.litVao, g.kiteVao, g.colourVao}) glDeleteVertexArrays(1, &vao);
+  for (GLuint b : {g.skyVbo, g.skyIbo, g.terrainVbo, g.terrainIbo, g.litVbo, g.kiteVbo, g.kiteIbo, g.colourVbo}) glDeleteBuffers(1, &b);
   for (auto& k : g.kites)
     if (k.texture != 0) glDeleteTextures(1, &k.texture);
   glDeleteTextures(1, &g.whiteTexture);
@@ -369,6 +475,7 @@ void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style)
   g.terrain = terrain;
   std::vector<LitVertex> verts;
   std::vector<std::uint32_t> indices;
+  g.terrainChunks.clear();
   if (!terrain.empty() && terrain.countX() >= 2 && terrain.countZ() >= 2) {
     // At most ~160 samples a side: llvmpipe sets up every triangle on the CPU.
     const std::size_t stride = std::max<std::size_t>(1, (std::max(terrain.countX(), terrain.countZ()) + 159) / 160);
@@ -400,10 +507,22 @@ void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style)
         put(v.colour, rgb(c.x(), c.y(), c.z()));
         verts.push_back(v);
       }
-    for (std::size_t jz = 0; jz + 1 < nz; ++jz)
-      for (std::size_t jx = 0; jx + 1 < nx; ++jx) {
-        const auto i = static_cast<std::uint32_t>(jx + nx * jz), w = static_cast<std::uint32_t>(nx);
-        indices.insert(indices.end(), {i, i + w, i + 1, i + 1, i + w, i + w + 1});
+    // The triangles in square chunks of cells, each with its box, so that a frame draws
+    // only the chunks in view (llvmpipe transforms and clips every vertex it is given;
+    // the flyer's view has half the field behind it).
+    const std::size_t chunkCells = std::max<std::size_t>(8, (std::max(nx, nz) + 7) / 8);
+    for (std::size_t cz = 0; cz + 1 < nz; cz += chunkCells)
+      for (std::size_t cx = 0; cx + 1 < nx; cx += chunkCells) {
+        Gpu::TerrainChunk chunk;
+        chunk.firstIndex = indices.size();
+        for (std::size_t jz = cz; jz < std::min(cz + chunkCells, nz - 1); ++jz)
+          for (std::size_t jx = cx; jx < std::min(cx + chunkCells, nx - 1); ++jx) {
+            const auto i = static_cast<std::uint32_t>(jx + nx * jz), w = static_cast<std::uint32_t>(nx);
+            indices.insert(indices.end(), {i, i + w, i + 1, i + 1, i + w, i + w + 1});
+            for (std::uint32_t k : {i, i + 1, i + w, i + w + 1}) chunk.boundsM.extend(Vec3(verts[k].pos[0], verts[k].pos[1], verts[k].pos[2]));
+          }
+        chunk.indexCount = indices.size() - chunk.firstIndex;
+        g.terrainChunks.push_back(chunk);
       }
     // A flat skirt out to the horizon around the grid, at its lowest height, so the
     // ground never ends in the sky.
@@ -422,10 +541,17 @@ void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style)
       }
       indices.insert(indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
     };
+    const std::size_t skirtFirst = indices.size();
     quad(x0 - far, z0 - far, x1 + far, z0);
     quad(x0 - far, z1, x1 + far, z1 + far);
     quad(x0 - far, z0, x0, z1);
     quad(x1, z0, x1 + far, z1);
+    // The skirt is always drawn (it reaches the horizon whichever way the camera looks).
+    Gpu::TerrainChunk skirt;
+    skirt.firstIndex = skirtFirst;
+    skirt.indexCount = indices.size() - skirtFirst;
+    skirt.always = true;
+    g.terrainChunks.push_back(skirt);
   }
   glBindVertexArray(g.terrainVao);
   glBindBuffer(GL_ARRAY_BUFFER, g.terrainVbo);
@@ -478,7 +604,10 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   windDir = windDir.norm() > 1e-9 ? Vec3(windDir.normalized()) : Vec3(Vec3::UnitX());
 
   // The flyer figures: one per kite, standing just upwind of its hand, facing the kite.
+  // Each figure's and each kite's vertices (world) outline a screen rectangle for the edge pass.
+  std::vector<std::pair<std::size_t, std::size_t>> figureRanges;
   for (const sim::KiteView& k : snapshot.kites) {
+    const std::size_t figureStart = g.lit.size();
     const Vec3 hand = k.sample.handPositionM;
     Vec3 toKite = k.positionWorldM - hand;
     toKite.y() = 0.0;
@@ -499,36 +628,54 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
     addBox(g.lit, shoulderR, hand + 0.05 * side, 0.09, 0.09, coat, fwd);
     addBox(g.lit, shoulderL, hand - 0.05 * side - 0.08 * fwd, 0.09, 0.09, coat, fwd);
     addBox(g.lit, hand - 0.08 * side, hand + 0.08 * side, 0.09, 0.09, rgb(0.55, 0.36, 0.18), fwd);  // the reel
+    figureRanges.emplace_back(figureStart, g.lit.size());
   }
 
   // Ribbons: each string and tail faces the camera and is at least ~1.5 px wide, so a
-  // 1 mm line 30 m away is still seen.
+  // 1 mm line 30 m away is still seen. Each is drawn a pixel wider on both sides, its
+  // coverage falling off over that pixel (blended): smooth edges without multisampling.
   const double pixelAngle = 2.0 * std::tan(0.5 * camera.fovYRad) / h;
   auto addRibbon = [&](const std::vector<Vec3>& nodes, double widthM, auto colourOf) {
     if (nodes.size() < 2) return;
     Vec3 prevL = Vec3::Zero(), prevR = Vec3::Zero();
+    float prevOuterPx = 0.0f, prevHalfPx = 0.0f;
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       const Vec3& p = nodes[i];
       const Vec3 t = nodes[std::min(i + 1, nodes.size() - 1)] - nodes[i > 0 ? i - 1 : 0];
       Vec3 s = t.cross(eye - p);
       s = s.norm() > 1e-12 ? Vec3(s.normalized()) : Vec3(Vec3::UnitY());
-      const double half = 0.5 * std::max(widthM, 1.5 * pixelAngle * (eye - p).norm());
-      const Vec3 l = p - half * s, r = p + half * s;
+      const double metresPerPx = std::max(pixelAngle * (eye - p).norm(), 1e-9);
+      const double halfPx = std::max(0.5 * widthM / metresPerPx, 0.75), outerPx = halfPx + 1.0;
+      const Vec3 l = p - outerPx * metresPerPx * s, r = p + outerPx * metresPerPx * s;
+      const auto outerF = static_cast<float>(outerPx), halfF = static_cast<float>(halfPx);
       if (i > 0) {
         const Rgba8 c = colourOf(i - 1);
-        for (const Vec3* q : std::initializer_list<const Vec3*>{&prevL, &prevR, &r, &prevL, &r, &l}) {
+        const std::array<std::pair<const Vec3*, std::array<float, 2>>, 6> corners = {{{&prevL, {-prevOuterPx, prevHalfPx}},
+                                                                                      {&prevR, {prevOuterPx, prevHalfPx}},
+                                                                                      {&r, {outerF, halfF}},
+                                                                                      {&prevL, {-prevOuterPx, prevHalfPx}},
+                                                                                      {&r, {outerF, halfF}},
+                                                                                      {&l, {-outerF, halfF}}}};
+        for (const auto& [q, edge] : corners) {
           ColourVertex v{};
           put(v.pos, *q);
           put(v.colour, c);
+          v.edgePx[0] = edge[0];
+          v.edgePx[1] = edge[1];
           g.ribbons.push_back(v);
         }
       }
       prevL = l;
       prevR = r;
+      prevOuterPx = outerF;
+      prevHalfPx = halfF;
     }
   };
   for (const sim::KiteView& k : snapshot.kites) {
     addRibbon(k.string.nodesWorldM, k.string.widthM, [](std::size_t) { return kStringColour; });
+    // After a cut `string` is the flyer's piece (hand to cut) and `freeString` the piece
+    // the kite carries away (cut to bridle): both are drawn, the same line.
+    addRibbon(k.freeString.nodesWorldM, k.freeString.widthM, [](std::size_t) { return kStringColour; });
     for (const auto& tail : k.tails)
       addRibbon(tail.nodesWorldM, std::max(tail.widthM, 0.01),
                 [](std::size_t seg) { return (seg / 2) % 2 == 0 ? kVermilion : kPaperWhite; });
@@ -538,6 +685,7 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   struct KiteDraw {
     GLint firstIndex;
     GLsizei count;
+    std::size_t firstVertex, vertexCount;
     GLuint texture;
     Mat4f model;
   };
@@ -587,7 +735,7 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
     Mat4 model = Mat4::Identity();
     model.block<3, 3>(0, 0) = k.orientationWorld.normalized().toRotationMatrix();
     model.block<3, 1>(0, 3) = k.positionWorldM;
-    kiteDraws.push_back({first, static_cast<GLsizei>(mesh->indices.size()), texture, model.cast<float>()});
+    kiteDraws.push_back({first, static_cast<GLsizei>(mesh->indices.size()), base, mesh->positionsBodyM.size(), texture, model.cast<float>()});
   }
 
   // Debug lines and arrows (an arrow: a shaft and a two-stroke head facing the camera).
@@ -638,9 +786,33 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
     focus = 0.5 * (focus + sum / static_cast<double>(snapshot.kites.size()));
   }
   focus.y() = g.terrain.empty() ? 0.0 : g.terrain.heightAt(focus.x(), focus.z());
-  const double r = m_def.shadowRadiusM;
-  const Mat4f lightViewProj = ortho(r, r, 1.0, 400.0) * lookAt(focus + 200.0 * m_sunDir, focus, Vec3::UnitY());
-  const bool shadows = m_def.shadowMapPx > 0 && g.shadowFbo != 0;
+  // The map is fitted to what casts shadows (the flyer figures and the kites; strings and
+  // tails are too thin to): their box seen from the sun, plus a margin, within the square
+  // of half-size shadowRadiusM around the focus. Ground outside the box is in sunlight,
+  // so a smaller map gives the kite's shadow more texels than a map over the whole field.
+  const Mat4f lightView = lookAt(focus + 200.0 * m_sunDir, focus, Vec3::UnitY());
+  Eigen::AlignedBox2d casters;
+  auto addCaster = [&](const Eigen::Vector4f& worldM) {
+    const Eigen::Vector4f v = lightView * worldM;
+    casters.extend(Vec2(static_cast<double>(v.x()), static_cast<double>(v.y())));
+  };
+  for (const LitVertex& v : g.lit) addCaster(Eigen::Vector4f(v.pos[0], v.pos[1], v.pos[2], 1.0f));
+  for (const KiteDraw& d : kiteDraws)
+    for (std::size_t v = d.firstVertex; v < d.firstVertex + d.vertexCount; ++v) {
+      const KiteVertex& kv = g.kiteVerts[v];
+      addCaster(d.model * Eigen::Vector4f(kv.pos[0], kv.pos[1], kv.pos[2], 1.0f));
+    }
+  const double r = m_def.shadowRadiusM, marginM = 0.5;
+  const Eigen::AlignedBox2d field(Vec2(-r, -r), Vec2(r, r));
+  Eigen::AlignedBox2d fitted = casters;
+  if (!fitted.isEmpty()) {
+    fitted.min() -= Vec2::Constant(marginM);
+    fitted.max() += Vec2::Constant(marginM);
+    fitted = fitted.intersection(field);
+  }
+  const bool shadows = m_def.shadowMapPx > 0 && g.shadowFbo != 0 && !fitted.isEmpty();
+  const Mat4f lightViewProj = shadows ? Mat4f(ortho(fitted.min().x(), fitted.max().x(), fitted.min().y(), fitted.max().y(), 1.0, 400.0) * lightView)
+                                      : Mat4f(ortho(-r, r, -r, r, 1.0, 400.0) * lightView);
   glDisable(GL_CULL_FACE);
   if (shadows) {
     glBindFramebuffer(GL_FRAMEBUFFER, g.shadowFbo);
@@ -674,7 +846,32 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   glBindFramebuffer(GL_FRAMEBUFFER, g.msaaFbo);
   glViewport(0, 0, w, h);
   glClearColor(static_cast<float>(kHazeColour.x()), static_cast<float>(kHazeColour.y()), static_cast<float>(kHazeColour.z()), 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glDepthMask(GL_TRUE);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  // Sky first, over the whole frame (the dome covers every direction, so no colour clear),
+  // without depth test or write: llvmpipe fills it faster that way than depth-testing it afterwards
+  // only where the far plane is left (measured: −2 ms CPU a frame at 1280 × 720).
+  glDisable(GL_DEPTH_TEST);
+  glDepthMask(GL_FALSE);
+  glUseProgram(g.skyProgram);
+  setMat4(g.skyProgram, "uViewProj", viewProj);
+  setVec3(g.skyProgram, "uSunDir", m_sunDir);
+  setVec3(g.skyProgram, "uHaze", kHazeColour);
+  glBindVertexArray(g.skyVao);
+  glDrawElements(GL_TRIANGLES, g.skyIndexCount, GL_UNSIGNED_INT, nullptr);
+  info.triangles += static_cast<std::size_t>(g.skyIndexCount / 3);
+  // The sun's disc and halo over the dome, on their own small quad.
+  glUseProgram(g.sunProgram);
+  setMat4(g.sunProgram, "uViewProj", viewProj);
+  setVec3(g.sunProgram, "uSunDir", m_sunDir);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glDrawArrays(GL_TRIANGLES, g.sunFirstVertex, 6);
+  glDisable(GL_BLEND);
+  info.drawCalls += 2;
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_TRUE);
+  checkGl("sky");
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
@@ -696,9 +893,39 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   lighting(g.litProgram);
   if (g.terrainIndexCount > 0) {
     glBindVertexArray(g.terrainVao);
-    glDrawElements(GL_TRIANGLES, g.terrainIndexCount, GL_UNSIGNED_INT, nullptr);
-    ++info.drawCalls;
-    info.triangles += static_cast<std::size_t>(g.terrainIndexCount / 3);
+    // The chunks whose box is not wholly outside a plane of the view frustum (the planes
+    // from the rows of the view-projection matrix: Gribb & Hartmann 2001), adjacent ones
+    // drawn together.
+    std::array<Vec4, 6> planes;
+    for (int i = 0; i < 3; ++i) {
+      planes[static_cast<std::size_t>(2 * i)] = m_viewProj.row(3).transpose() + m_viewProj.row(i).transpose();
+      planes[static_cast<std::size_t>(2 * i + 1)] = m_viewProj.row(3).transpose() - m_viewProj.row(i).transpose();
+    }
+    auto visible = [&](const Gpu::TerrainChunk& c) {
+      if (c.always) return true;
+      for (const Vec4& pl : planes) {
+        // The box corner farthest along the plane's normal.
+        const Vec3 corner(pl.x() >= 0 ? c.boundsM.max().x() : c.boundsM.min().x(), pl.y() >= 0 ? c.boundsM.max().y() : c.boundsM.min().y(),
+                          pl.z() >= 0 ? c.boundsM.max().z() : c.boundsM.min().z());
+        if (pl.head<3>().dot(corner) + pl.w() < 0.0) return false;
+      }
+      return true;
+    };
+    std::size_t runFirst = 0, runCount = 0;
+    auto flush = [&] {
+      if (runCount == 0) return;
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(runCount), GL_UNSIGNED_INT, gl::offset(runFirst * sizeof(std::uint32_t)));
+      ++info.drawCalls;
+      info.triangles += runCount / 3;
+      runCount = 0;
+    };
+    for (const Gpu::TerrainChunk& c : g.terrainChunks) {
+      if (!visible(c)) continue;
+      if (runCount > 0 && runFirst + runCount != c.firstIndex) flush();
+      if (runCount == 0) runFirst = c.firstIndex;
+      runCount += c.indexCount;
+    }
+    flush();
   }
   if (!g.lit.empty()) {
     glBindVertexArray(g.litVao);
@@ -719,21 +946,6 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   }
   checkGl("kites");
 
-  // Sky: a full-screen triangle at the far plane, after the opaque scene, so llvmpipe
-  // shades it only where no terrain, figure or kite is (depth test, no depth write).
-  glDepthFunc(GL_LEQUAL);
-  glDepthMask(GL_FALSE);
-  glUseProgram(g.skyProgram);
-  setMat4(g.skyProgram, "uInvViewProj", m_viewProj.inverse().cast<float>());
-  setVec3(g.skyProgram, "uEye", eye);
-  setVec3(g.skyProgram, "uSunDir", m_sunDir);
-  setVec3(g.skyProgram, "uHaze", kHazeColour);
-  glBindVertexArray(g.emptyVao);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  ++info.drawCalls;
-  glDepthFunc(GL_LESS);
-  glDepthMask(GL_TRUE);
-  checkGl("sky");
 
   glUseProgram(g.colourProgram);
   setMat4(g.colourProgram, "uViewProj", viewProj);
@@ -743,8 +955,15 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   glBindVertexArray(g.colourVao);
   glBindBuffer(GL_ARRAY_BUFFER, g.colourVbo);
   if (!g.ribbons.empty()) {
+    // Blended edges: tested against the scene's depth, not written (a fringe pixel must
+    // not hide what lies behind it).
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(g.ribbons.size() * sizeof(ColourVertex)), g.ribbons.data(), GL_STREAM_DRAW);
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(g.ribbons.size()));
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
     ++info.drawCalls;
     info.triangles += g.ribbons.size() / 3;
   }
@@ -759,15 +978,89 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   glBindVertexArray(0);
   checkGl("ribbons and overlays");
 
-  // ---- Resolve the samples.
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.msaaFbo);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.resolveFbo);
-  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  // ---- Resolve the samples, or without multisampling smooth the edges of the kites and
+  // figures (the strings and tails smooth their own; the hazy horizon has little contrast).
+  if (g.msaaFbo != g.resolveFbo) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, g.msaaFbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.resolveFbo);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  } else if (g.edgeFbo != 0) {
+    std::vector<ScreenRect> rects;
+    auto rectOf = [&](auto&& forEachPoint) {
+      ScreenRect rect;
+      bool behind = false;
+      forEachPoint([&](const Eigen::Vector4f& worldM) {
+        const Eigen::Vector4f clip = viewProj * worldM;
+        if (clip.w() <= 1e-4f) {
+          behind = true;
+          return;
+        }
+        rect.add((clip.x() / clip.w() * 0.5f + 0.5f) * static_cast<float>(w), (clip.y() / clip.w() * 0.5f + 0.5f) * static_cast<float>(h));
+      });
+      if (behind) rect = ScreenRect::whole(w, h);
+      if (!rect.empty()) rects.push_back(rect);
+    };
+    for (const auto& [first, last] : figureRanges)
+      rectOf([&](auto&& add) {
+        for (std::size_t v = first; v < last; ++v) add(Eigen::Vector4f(g.lit[v].pos[0], g.lit[v].pos[1], g.lit[v].pos[2], 1.0f));
+      });
+    for (const KiteDraw& d : kiteDraws)
+      rectOf([&](auto&& add) {
+        for (std::size_t v = d.firstVertex; v < d.firstVertex + d.vertexCount; ++v) {
+          const KiteVertex& kv = g.kiteVerts[v];
+          add(d.model * Eigen::Vector4f(kv.pos[0], kv.pos[1], kv.pos[2], 1.0f));
+        }
+      });
+    smoothEdges(rects, camera);
+  }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glDepthMask(GL_TRUE);
   glEnable(GL_DEPTH_TEST);
   checkGl("resolve");
   return info;
+}
+
+void Renderer::smoothEdges(const std::vector<ScreenRect>& rects, const Camera& camera) {
+  Gpu& g = *m_gpu;
+  const int w = m_def.widthPx, h = m_def.heightPx;
+  glDisable(GL_DEPTH_TEST);
+  glDepthMask(GL_FALSE);
+  glUseProgram(g.edgeAaProgram);
+  setInt(g.edgeAaProgram, "uFrame", 0);
+  setInt(g.edgeAaProgram, "uDepth", 1);
+  setFloat(g.edgeAaProgram, "uNear", camera.nearM);
+  setFloat(g.edgeAaProgram, "uFar", camera.farM);
+  glUniform2f(glGetUniformLocation(g.edgeAaProgram, "uTexel"), 1.0f / static_cast<float>(w), 1.0f / static_cast<float>(h));
+  glActiveTexture(GL_TEXTURE0);
+  glBindVertexArray(g.emptyVao);
+  glEnable(GL_SCISSOR_TEST);
+  for (const ScreenRect& r : rects) {
+    // The pass reads up to 8 px along an edge, and writes the rectangle plus 2 px.
+    const int x0 = std::clamp(static_cast<int>(std::floor(r.x0)) - 2, 0, w), x1 = std::clamp(static_cast<int>(std::ceil(r.x1)) + 2, 0, w);
+    const int y0 = std::clamp(static_cast<int>(std::floor(r.y0)) - 2, 0, h), y1 = std::clamp(static_cast<int>(std::ceil(r.y1)) + 2, 0, h);
+    if (x1 <= x0 || y1 <= y0) continue;
+    const int cx0 = std::max(0, x0 - 8), cx1 = std::min(w, x1 + 8), cy0 = std::max(0, y0 - 8), cy1 = std::min(h, y1 + 8);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, g.resolveFbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.edgeFbo);
+    glDisable(GL_SCISSOR_TEST);
+    glBlitFramebuffer(cx0, cy0, cx1, cy1, cx0, cy0, cx1, cy1, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+    glEnable(GL_SCISSOR_TEST);
+    glBindFramebuffer(GL_FRAMEBUFFER, g.resolveFbo);
+    glViewport(0, 0, w, h);
+    glScissor(x0, y0, x1 - x0, y1 - y0);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, g.edgeDepth);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, g.edgeTexture);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+  glDisable(GL_SCISSOR_TEST);
+  glBindVertexArray(0);
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  checkGl("edge smoothing");
 }
 
 void Renderer::bindOutput() {
@@ -784,6 +1077,16 @@ void Renderer::present(int windowWidthPx, int windowHeightPx) {
 }
 
 void Renderer::finish() { glFinish(); }
+
+int Renderer::samples() const {
+  // Asked of GL, not of the def: the driver may round a count up (Mesa: 1 → 4 on llvmpipe).
+  GLint read = 0, got = 0;
+  glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, m_gpu->msaaFbo);
+  glGetFramebufferParameteriv(GL_READ_FRAMEBUFFER, GL_SAMPLES, &got);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read));
+  return std::max(1, static_cast<int>(got));
+}
 
 Image Renderer::readPixels() const {
   Image image = Image::filled(m_def.widthPx, m_def.heightPx, {0, 0, 0, 0});

@@ -17,7 +17,7 @@ namespace tako::render::shaders {
   "uniform float uShadowTexel;\n"                                                       \
   "float shadowAt(vec4 lc) {\n"                                                         \
   "  if (uShadowOn < 0.5) return 1.0;\n"                                                \
-  "  vec3 p = lc.xyz / lc.w * 0.5 + 0.5;\n"                                             \
+  "  vec3 p = lc.xyz * 0.5 + 0.5;\n"                                                    \
   "  if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;\n"  \
   "  float s = texture(uShadow, vec3(p.xy, p.z - 0.0015));\n"                           \
   "  return s;\n"                                                                           \
@@ -28,69 +28,93 @@ namespace tako::render::shaders {
   "  return mix(c, uHaze, 0.9 * f);\n"                                                  \
   "}\n"
 
+// The sky: a dome of directions around the eye, coloured per vertex (llvmpipe shades
+// most of the frame's pixels here, so the fragment shader only passes the colour on).
+// Haze at the horizon to zenith blue by sqrt(elevation), the sun's wide glow (d^12), and
+// below the horizon (only seen past the terrain's skirt) haze toward a grey green. The
+// dome's rings crowd near the horizon, where sqrt changes fastest.
 inline const char* kSkyVs = R"(#version 330 core
-out vec2 vNdc;
+layout(location = 0) in vec3 aDir;
+uniform mat4 uViewProj;
+uniform vec3 uSunDir;
+uniform vec3 uHaze;
+out vec3 vColour;
 void main() {
-  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2)) * 2.0 - 1.0;
-  vNdc = p;
-  // At the far plane: drawn after the opaque scene, only where nothing else is.
-  gl_Position = vec4(p, 1.0, 1.0);
+  vec3 dir = normalize(aDir);
+  vec3 zenith = vec3(0.16, 0.36, 0.78);
+  vec3 c = mix(uHaze, zenith, sqrt(max(dir.y, 0.0)));
+  float d = max(dot(dir, uSunDir), 0.0);
+  float d4 = d * d; d4 *= d4;
+  c += vec3(1.0, 0.9, 0.7) * (0.35 * d4 * d4 * d4);
+  if (dir.y < 0.0) c = mix(uHaze, vec3(0.55, 0.6, 0.55), min(-dir.y * 4.0, 1.0));
+  vColour = c;
+  // A direction (w = 0) projects to infinity; z = w puts it on the far plane.
+  gl_Position = (uViewProj * vec4(dir, 0.0)).xyww;
 }
 )";
 
 inline const char* kSkyFs = R"(#version 330 core
-in vec2 vNdc;
+in vec3 vColour;
 out vec4 fragColour;
-uniform mat4 uInvViewProj;
-uniform vec3 uEye;
-uniform vec3 uSunDir;
-uniform vec3 uHaze;
+void main() { fragColour = vec4(vColour, 1.0); }
+)";
+
+// The sun's disc and its tight halo (d^128), on a small quad around the sun's direction
+// drawn over the dome with blending (ONE, ONE_MINUS_SRC_ALPHA): the halo adds, the disc
+// covers, as mix(sky + halo, disc, s).
+inline const char* kSunVs = R"(#version 330 core
+layout(location = 0) in vec3 aDir;
+uniform mat4 uViewProj;
+out vec3 vDir;
 void main() {
-  vec4 p = uInvViewProj * vec4(vNdc, 1.0, 1.0);
-  vec3 dir = normalize(p.xyz / p.w - uEye);
-  vec3 zenith = vec3(0.16, 0.36, 0.78);
-  float up = max(dir.y, 0.0);
-  vec3 c = mix(uHaze, zenith, sqrt(up));
-  // The sun's glow by repeated squaring (d^12 and a tight d^256 halo), no pow().
-  float d = max(dot(dir, uSunDir), 0.0);
-  float d4 = d * d; d4 *= d4;
-  float d8 = d4 * d4;
-  float d256 = d8 * d8; d256 *= d256; d256 *= d256; d256 *= d256;
-  c += vec3(1.0, 0.9, 0.7) * (0.35 * d8 * d4 + 0.5 * d256);
-  c = mix(c, vec3(1.0, 0.98, 0.9), smoothstep(0.99975, 0.99985, d));
-  if (dir.y < 0.0) c = mix(uHaze, vec3(0.55, 0.6, 0.55), min(-dir.y * 4.0, 1.0));
-  fragColour = vec4(c, 1.0);
+  vDir = aDir;
+  gl_Position = (uViewProj * vec4(aDir, 0.0)).xyww;
 }
 )";
 
-// Terrain and the flyer: position, normal, vertex colour.
+inline const char* kSunFs = R"(#version 330 core
+in vec3 vDir;
+out vec4 fragColour;
+uniform vec3 uSunDir;
+void main() {
+  float d = max(dot(normalize(vDir), uSunDir), 0.0);
+  float h = d * d; h *= h; h *= h; h *= h; h *= h; h *= h; h *= h;
+  float s = smoothstep(0.99975, 0.99985, d);
+  fragColour = vec4(vec3(1.0, 0.9, 0.7) * (0.5 * h) * (1.0 - s) + vec3(1.0, 0.98, 0.9) * s, s);
+}
+)";
+
+// Terrain and the flyer: position, normal, vertex colour. Lit per vertex (the terrain's
+// normals change slowly over its cells and the figure's boxes are flat), only the shadow
+// and the haze per pixel: llvmpipe shades the ground's pixels on the CPU.
 inline const char* kLitVs = R"(#version 330 core
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec4 aColour;
 uniform mat4 uViewProj;
 uniform mat4 uLightViewProj;
+uniform vec3 uSunDir;
 out vec3 vWorld;
-out vec3 vNormal;
-out vec4 vColour;
-out vec4 vLight;
+out vec3 vAmbient;
+out vec3 vDiffuse;
+out vec3 vLight;
 void main() {
+  vec3 n = normalize(aNormal);
+  float sky = 0.5 + 0.5 * n.y;
   vWorld = aPos;
-  vNormal = aNormal;
-  vColour = aColour;
-  vLight = uLightViewProj * vec4(aPos, 1.0);
+  vAmbient = aColour.rgb * (0.30 + 0.22 * sky);
+  vDiffuse = aColour.rgb * (0.62 * max(dot(n, uSunDir), 0.0));
+  // The sun's projection is orthographic (w = 1).
+  vLight = (uLightViewProj * vec4(aPos, 1.0)).xyz;
   gl_Position = uViewProj * vec4(aPos, 1.0);
 }
 )";
 
 inline const char* kLitFs = "#version 330 core\n"
-  "in vec3 vWorld;\nin vec3 vNormal;\nin vec4 vColour;\nin vec4 vLight;\nout vec4 fragColour;\n"
+  "in vec3 vWorld;\nin vec3 vAmbient;\nin vec3 vDiffuse;\nin vec3 vLight;\nout vec4 fragColour;\n"
   TAKO_LIGHTING_GLSL
   R"(void main() {
-  vec3 n = normalize(vNormal);
-  float diffuse = max(dot(n, uSunDir), 0.0) * shadowAt(vLight);
-  float sky = 0.5 + 0.5 * n.y;
-  vec3 c = vColour.rgb * (0.30 + 0.22 * sky + 0.62 * diffuse);
+  vec3 c = vAmbient + vDiffuse * shadowAt(vec4(vLight, 1.0));
   fragColour = vec4(haze(c, vWorld), 1.0);
 }
 )";
@@ -115,7 +139,7 @@ void main() {
   vNormal = mat3(uModel) * aNormal;
   vUv = aUv;
   vColour = aColour;
-  vLight = uLightViewProj * w;
+  vLight = uLightViewProj * w;  // orthographic: w = 1
   gl_Position = uViewProj * w;
 }
 )";
@@ -136,15 +160,18 @@ inline const char* kKiteFs = "#version 330 core\n"
 }
 )";
 
-// Strings, tails and debug lines: position and colour, unlit.
+// Strings, tails and debug lines: position and colour, unlit; ribbons with soft edges.
 inline const char* kColourVs = R"(#version 330 core
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec4 aColour;
+layout(location = 2) in vec2 aEdgePx;
 uniform mat4 uViewProj;
 out vec4 vColour;
 out vec3 vWorld;
+out vec2 vEdgePx;
 void main() {
   vColour = aColour;
+  vEdgePx = aEdgePx;
   vWorld = aPos;
   gl_Position = uViewProj * vec4(aPos, 1.0);
 }
@@ -153,6 +180,7 @@ void main() {
 inline const char* kColourFs = R"(#version 330 core
 in vec4 vColour;
 in vec3 vWorld;
+in vec2 vEdgePx;
 out vec4 fragColour;
 uniform vec3 uEye;
 uniform vec3 uHaze;
@@ -160,7 +188,9 @@ uniform float uHazeOn;
 void main() {
   float d = length(vWorld - uEye);
   float f = uHazeOn * d / (d + 700.0);
-  fragColour = vec4(mix(vColour.rgb, uHaze, 0.9 * f), vColour.a);
+  // A ribbon's coverage of this pixel: 1 inside its half-width, falling to 0 a pixel out.
+  float coverage = clamp(vEdgePx.y + 0.5 - abs(vEdgePx.x), 0.0, 1.0);
+  fragColour = vec4(mix(vColour.rgb, uHaze, 0.9 * f), vColour.a * coverage);
 }
 )";
 
@@ -183,6 +213,58 @@ uniform sampler2D uTexture;
 uniform float uUseTexture;
 void main() {
   if (uUseTexture > 0.5 && texture(uTexture, vUv).a < 0.5) discard;
+}
+)";
+
+// Edge smoothing without multisampling (software GL): an FXAA-style pass over the
+// screen rectangles of the kites and flyer figures only, at their silhouettes (Lottes, "FXAA", NVIDIA 2009:
+// the luma gradient of the four diagonal neighbours gives the edge's direction, and two
+// or four taps along it blend across the edge; the wider blend is refused when it leaves
+// the neighbourhood's luma range). Drawn as a full-screen triangle under a scissor.
+inline const char* kEdgeAaVs = R"(#version 330 core
+void main() {
+  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2)) * 2.0 - 1.0;
+  gl_Position = vec4(p, 0.0, 1.0);
+}
+)";
+
+inline const char* kEdgeAaFs = R"(#version 330 core
+uniform sampler2D uFrame;
+uniform sampler2D uDepth;
+uniform vec2 uTexel;
+uniform float uNear;
+uniform float uFar;
+out vec4 fragColour;
+float luma(vec3 c) { return dot(c, vec3(0.299, 0.587, 0.114)); }
+// Distance along the view axis (m) from the depth buffer's value.
+float viewDepth(vec2 uv) { return uNear * uFar / (uFar - texture(uDepth, uv).r * (uFar - uNear)); }
+void main() {
+  vec2 uv = gl_FragCoord.xy * uTexel;
+  vec3 m = texture(uFrame, uv).rgb;
+  // Only silhouettes: where the four diagonal neighbours' depths differ by more than 5 %
+  // (a sail against the sky, a figure against the ground), not a painting's own lines.
+  float zM = viewDepth(uv);
+  float z1 = viewDepth(uv + vec2(-1.0, -1.0) * uTexel), z2 = viewDepth(uv + vec2(1.0, -1.0) * uTexel);
+  float z3 = viewDepth(uv + vec2(-1.0, 1.0) * uTexel), z4 = viewDepth(uv + vec2(1.0, 1.0) * uTexel);
+  float zMin = min(zM, min(min(z1, z2), min(z3, z4))), zMax = max(zM, max(max(z1, z2), max(z3, z4)));
+  if (zMax - zMin < 0.05 * zMin) { fragColour = vec4(m, 1.0); return; }
+  float lNW = luma(texture(uFrame, uv + vec2(-1.0, -1.0) * uTexel).rgb);
+  float lNE = luma(texture(uFrame, uv + vec2(1.0, -1.0) * uTexel).rgb);
+  float lSW = luma(texture(uFrame, uv + vec2(-1.0, 1.0) * uTexel).rgb);
+  float lSE = luma(texture(uFrame, uv + vec2(1.0, 1.0) * uTexel).rgb);
+  float lM = luma(m);
+  float lMin = min(lM, min(min(lNW, lNE), min(lSW, lSE)));
+  float lMax = max(lM, max(max(lNW, lNE), max(lSW, lSE)));
+  // Flat neighbourhoods keep their pixel (most of the rectangle: sky, sail interior).
+  if (lMax - lMin < max(0.0312, 0.125 * lMax)) { fragColour = vec4(m, 1.0); return; }
+  vec2 dir = vec2(-((lNW + lNE) - (lSW + lSE)), (lNW + lSW) - (lNE + lSE));
+  float reduce = max(0.25 * 0.125 * (lNW + lNE + lSW + lSE), 1.0 / 128.0);
+  float scale = 1.0 / (min(abs(dir.x), abs(dir.y)) + reduce);
+  dir = clamp(dir * scale, vec2(-8.0), vec2(8.0)) * uTexel;
+  vec3 a = 0.5 * (texture(uFrame, uv + dir * (1.0 / 3.0 - 0.5)).rgb + texture(uFrame, uv + dir * (2.0 / 3.0 - 0.5)).rgb);
+  vec3 b = 0.5 * a + 0.25 * (texture(uFrame, uv - 0.5 * dir).rgb + texture(uFrame, uv + 0.5 * dir).rgb);
+  float lB = luma(b);
+  fragColour = vec4((lB < lMin || lB > lMax) ? a : b, 1.0);
 }
 )";
 

@@ -2,8 +2,10 @@
 /// render/Renderer: draws one frame of a flight with OpenGL 3.3 core — sky with a sun,
 /// the lit terrain, one flyer figure per kite holding its string, each kite as a
 /// textured mesh bent by its sail grid's bow, strings and tails as camera-facing
-/// ribbons, sun shadows on the ground (a shadow map), the debug-draw lines, all into a
-/// multisampled framebuffer that is resolved, then shown or read back.
+/// ribbons, sun shadows on the ground (a shadow map), the debug-draw lines, into a
+/// framebuffer that is then shown or read back: multisampled and resolved on a GPU; on a
+/// software rasteriser single-sampled, with soft-edged ribbons and the kites' and figures'
+/// silhouettes smoothed by a post pass (docs/render.md, "What a frame contains").
 /// It reads the simulation only through sim::WorldSnapshot and never owns the window.
 
 #include "tako/core/DebugDraw.h"
@@ -25,15 +27,35 @@ namespace tako::render {
 struct RendererDef {
   int widthPx = 1280;         ///< framebuffer size (px)
   int heightPx = 720;
-  int samples = 4;            ///< MSAA samples (clamped to what the driver allows; 1 = off)
-  int shadowMapPx = 2048;     ///< shadow map size (px); 0 = no shadows
-  double shadowRadiusM = 45.0;///< half-size of the square the shadow map covers (m)
+  /// MSAA samples (clamped to what the driver allows; 1 = off). 0 = auto: 4 on a GPU,
+  /// off on a software rasteriser (llvmpipe), where strings and tails anti-alias their
+  /// own edges and 4× would cost more than half the frame.
+  int samples = 0;
+  /// Shadow map size (px); 0 = no shadows. The map is fitted each frame to the shadow
+  /// casters (flyer figures, kites) as the sun sees them.
+  int shadowMapPx = 1024;
+  /// Half-size of the largest square (m, across the sun's view) the shadow map may cover,
+  /// around the middle of the flyer and the kites.
+  double shadowRadiusM = 45.0;
 };
 
 /// How the terrain is coloured.
 struct TerrainStyle {
   /// Ground below this height is drawn as water (m, world); nullopt: no water.
   std::optional<double> waterLevelM;
+};
+
+/// A rectangle of the frame (px, x right, y up from the bottom-left as GL counts).
+struct ScreenRect {
+  float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
+  void add(float x, float y) {
+    x0 = x < x0 ? x : x0;
+    y0 = y < y0 ? y : y0;
+    x1 = x > x1 ? x : x1;
+    y1 = y > y1 ? y : y1;
+  }
+  bool empty() const { return x1 < x0 || y1 < y0; }
+  static ScreenRect whole(int widthPx, int heightPx) { return {0.0f, 0.0f, static_cast<float>(widthPx), static_cast<float>(heightPx)}; }
 };
 
 /// What one frame cost and drew.
@@ -89,6 +111,10 @@ class Renderer {
   const std::string& lastGlError() const { return m_lastGlError; }
   /// True when the debug-output callback is installed.
   bool debugOutput() const { return m_debugOutput; }
+  /// Multisample count of the scene's framebuffer, as GL reports it (1 = none).
+  int samples() const;
+  /// True when GL is a software rasteriser (llvmpipe, softpipe).
+  bool softwareGl() const { return m_softwareGl; }
   /// The sun's direction (unit, world, toward the sun).
   Vec3 sunDirection() const { return m_sunDir; }
 
@@ -100,6 +126,8 @@ class Renderer {
  private:
   explicit Renderer(const RendererDef& def);
   Status init();
+  void buildSky();
+  void smoothEdges(const std::vector<ScreenRect>& rects, const Camera& camera);
   void createTargets();
   void destroyTargets();
   void checkGl(const char* pass);
@@ -111,6 +139,7 @@ class Renderer {
   std::uint64_t m_glErrors = 0;
   std::string m_lastGlError;
   bool m_debugOutput = false;
+  bool m_softwareGl = false;
 };
 
 }  // namespace tako::render
