@@ -42,5 +42,44 @@ TEST(Interpolate, ShapesThatDisagreeTakeTheNewerAndAlphaIsClamped) {
   EXPECT_TRUE(out.kites[0].positionWorldM.isApprox(Vec3(4, 10, 0)));
 }
 
+// A kenka-dako cut: the view between two steps keeps what the newer says of the cut (the
+// renderer draws the kite's piece of line and the HUD shows CUT from it), and the cut-off
+// piece blends like the string once both steps have it.
+TEST(Interpolate, TheCutTheWearTheContactsAndTheCutOffPieceComeThrough) {
+  auto a = snapshotAt(1.0, Vec3(0, 10, 0), Quat::Identity(), 5);
+  auto b = snapshotAt(1.002, Vec3(2, 10, 0), Quat::Identity(), 5);
+  for (auto* s : {&a, &b}) {
+    sim::KiteView& k = s->kites[0];
+    k.cut = true;
+    k.lineWearFraction = 1.0;
+    k.stringWearFraction = {0.1, 1.0, 0.2, 0.0};
+    k.cutPointWorldM = Vec3(1, 5, 0);
+    k.freeString.widthM = 0.002;
+  }
+  a.kites[0].freeString.nodesWorldM = {Vec3(1, 5, 0), Vec3(0, 10, 0)};
+  b.kites[0].freeString.nodesWorldM = {Vec3(3, 5, 0), Vec3(2, 10, 0)};
+  sim::ContactView c;
+  c.kiteA = 0;
+  c.kiteB = 1;
+  c.normalForceN = 3.0;
+  b.contacts.push_back(c);
+  sim::WorldSnapshot out;
+  interpolateSnapshots(a, b, 0.5, out);
+  const sim::KiteView& k = out.kites[0];
+  EXPECT_TRUE(k.cut);
+  EXPECT_EQ(k.lineWearFraction, 1.0);
+  EXPECT_EQ(k.stringWearFraction, b.kites[0].stringWearFraction);
+  EXPECT_TRUE(k.cutPointWorldM.isApprox(Vec3(1, 5, 0)));
+  EXPECT_EQ(k.freeString.widthM, 0.002);
+  ASSERT_EQ(k.freeString.nodesWorldM.size(), 2u);
+  EXPECT_TRUE(k.freeString.nodesWorldM[0].isApprox(Vec3(2, 5, 0), 1e-12));
+  ASSERT_EQ(out.contacts.size(), 1u);
+  EXPECT_EQ(out.contacts[0].normalForceN, 3.0);
+  // The step of the cut: the older step has no piece yet, the newer's is drawn as it is.
+  a.kites[0].freeString.nodesWorldM.clear();
+  interpolateSnapshots(a, b, 0.5, out);
+  EXPECT_EQ(out.kites[0].freeString.nodesWorldM, b.kites[0].freeString.nodesWorldM);
+}
+
 }  // namespace
 }  // namespace tako::render
