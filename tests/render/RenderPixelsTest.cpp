@@ -288,5 +288,43 @@ TEST_F(RenderPixels, KiteCastsAShadowOnTheGround) {
   EXPECT_LT(centre, 0.8 * open) << "centre " << centre << " open " << open;
 }
 
+// The ground is closed: from every camera over the hill (whose grid ends 40–200 m from
+// the flyer, where the skirt takes over), no sky shows through it anywhere within 600 m.
+// The skirt once met the grid in T-junctions; without multisampling the sky showed through
+// as a dashed line across the field. Within 600 m the haze (d/(d+700 m), at most 0.9 of
+// it) leaves grass greener than it is blue; the sky near the horizon is bluer than green.
+TEST_F(RenderPixels, NoSkyShowsThroughTheGround) {
+  auto def = assets::loadWorldDef(std::filesystem::path(TAKO_SOURCE_DIR) / "content/scenarios/hill-unsteady.json");
+  ASSERT_TRUE(def.ok()) << def.error().describe();
+  auto world = sim::World::create(*def);
+  ASSERT_TRUE(world.ok()) << world.error().describe();
+  sim::WorldSnapshot snap;
+  (*world)->snapshot(snap);
+  m_renderer->setTerrain(def->terrain);
+  OrbitState orbit;
+  for (const CameraMode mode : {CameraMode::Flyer, CameraMode::Orbit, CameraMode::Chase}) {
+    const Camera camera = makeCamera(mode, snap, 0, orbit);
+    // Only the ground: no flyer figure (an indigo coat), kite or line in the way.
+    sim::WorldSnapshot ground = snap;
+    ground.kites.clear();
+    m_renderer->render(ground, camera);
+    const Image image = m_renderer->readPixels();
+    Vec3 forward = camera.targetM - camera.eyeM;
+    forward.y() = 0.0;
+    ASSERT_GT(forward.norm(), 1e-6);
+    const Vec3 far = camera.eyeM + 600.0 * forward.normalized();
+    const auto horizon = m_renderer->project(Vec3(far.x(), def->terrain.minHeightM(), far.z()));
+    ASSERT_TRUE(horizon.has_value());
+    const int firstRow = std::clamp(static_cast<int>(horizon->y()) + 2, 0, kH);
+    int holes = 0;
+    for (int y = firstRow; y < kH; ++y)
+      for (int x = 0; x < kW; ++x) {
+        const Rgba8 c = image.at(x, y);
+        if (c[2] > c[1]) ++holes;
+      }
+    EXPECT_EQ(holes, 0) << "camera " << static_cast<int>(mode) << ", rows " << firstRow << "–" << kH;
+  }
+}
+
 }  // namespace
 }  // namespace tako::render

@@ -525,27 +525,57 @@ void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style)
         g.terrainChunks.push_back(chunk);
       }
     // A flat skirt out to the horizon around the grid, at its lowest height, so the
-    // ground never ends in the sky.
-    const double x0 = terrain.originXM(), z0 = terrain.originZM(), x1 = x0 + terrain.sizeXM(), z1 = z0 + terrain.sizeZM();
+    // ground never ends in the sky. It is a ring of strips that share the grid's own edge
+    // vertices: a skirt with edges of its own would meet the grid in T-junctions and at
+    // other heights, and without multisampling the sky shows through those cracks.
     const double far = 4000.0;
     const Vec3 grass = Vec3(0.30, 0.52, 0.18) * 0.9;
     const Vec3 skirtColour = style.waterLevelM ? Vec3(0.16, 0.36, 0.52) : grass;
-    auto quad = [&](double ax, double az, double bx, double bz) {
-      const auto base = static_cast<std::uint32_t>(verts.size());
-      for (const Vec3& p : {Vec3(ax, minH, az), Vec3(bx, minH, az), Vec3(bx, minH, bz), Vec3(ax, minH, bz)}) {
-        LitVertex v{};
-        put(v.pos, p);
-        put(v.normal, Vec3::UnitY());
-        put(v.colour, rgb(skirtColour.x(), skirtColour.y(), skirtColour.z()));
-        verts.push_back(v);
-      }
-      indices.insert(indices.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+    // Two rings out from the edge: 40 m out the grass has blended into the skirt's one
+    // colour (so the edge's colours do not streak to the horizon), then on to the horizon.
+    auto ringVertex = [&](std::uint32_t edge, const Vec3& outward, double distanceM) {
+      LitVertex v{};
+      put(v.pos, Vec3(verts[edge].pos[0], minH, verts[edge].pos[2]) + distanceM * outward);
+      put(v.normal, Vec3::UnitY());
+      put(v.colour, rgb(skirtColour.x(), skirtColour.y(), skirtColour.z()));
+      verts.push_back(v);
+      return static_cast<std::uint32_t>(verts.size() - 1);
     };
+    auto strip = [&](std::uint32_t a0, std::uint32_t a1, std::uint32_t b1, std::uint32_t b0) {
+      indices.insert(indices.end(), {a0, a1, b1, a0, b1, b0});
+    };
+    const double nearM = 40.0;
+    const auto w = static_cast<std::uint32_t>(nx), lastX = static_cast<std::uint32_t>(nx - 1), lastZ = static_cast<std::uint32_t>(nz - 1);
+    // The four sides walked around the grid, each from one corner to the next, outward.
+    struct Side {
+      std::uint32_t first, step, count;
+      Vec3 outward;
+    };
+    const Side sides[4] = {{0, 1, w, -Vec3::UnitZ()},
+                           {lastX, w, lastZ + 1, Vec3::UnitX()},
+                           {lastX + w * lastZ, static_cast<std::uint32_t>(-1), w, Vec3::UnitZ()},
+                           {w * lastZ, static_cast<std::uint32_t>(-static_cast<std::int64_t>(w)), lastZ + 1, -Vec3::UnitX()}};
     const std::size_t skirtFirst = indices.size();
-    quad(x0 - far, z0 - far, x1 + far, z0);
-    quad(x0 - far, z1, x1 + far, z1 + far);
-    quad(x0 - far, z0, x0, z1);
-    quad(x1, z0, x1 + far, z1);
+    for (int k = 0; k < 4; ++k) {
+      const Side& side = sides[k];
+      std::uint32_t edge = side.first, mid = ringVertex(edge, side.outward, nearM), outer = ringVertex(edge, side.outward, far);
+      for (std::uint32_t i = 1; i < side.count; ++i) {
+        const std::uint32_t nextEdge = edge + side.step;
+        const std::uint32_t nextMid = ringVertex(nextEdge, side.outward, nearM), nextOuter = ringVertex(nextEdge, side.outward, far);
+        strip(edge, nextEdge, nextMid, mid);
+        strip(mid, nextMid, nextOuter, outer);
+        edge = nextEdge;
+        mid = nextMid;
+        outer = nextOuter;
+      }
+      // The corner: from this side's last strips round to the next side's first.
+      const Vec3& nextOutward = sides[(k + 1) % 4].outward;
+      const std::uint32_t cornerMid = ringVertex(edge, side.outward + nextOutward, nearM), turnedMid = ringVertex(edge, nextOutward, nearM);
+      const std::uint32_t cornerOuter = ringVertex(edge, side.outward + nextOutward, far), turnedOuter = ringVertex(edge, nextOutward, far);
+      indices.insert(indices.end(), {edge, mid, cornerMid, edge, cornerMid, turnedMid});
+      strip(mid, cornerMid, cornerOuter, outer);
+      strip(cornerMid, turnedMid, turnedOuter, cornerOuter);
+    }
     // The skirt is always drawn (it reaches the horizon whichever way the camera looks).
     Gpu::TerrainChunk skirt;
     skirt.firstIndex = skirtFirst;
