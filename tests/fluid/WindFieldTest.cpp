@@ -62,8 +62,10 @@ TEST(WindField, UniformInflowOverFlatGroundStaysUniform) {
   const MacVelocity& v = wind.velocity();
   for (int i = 0; i < 300; ++i) wind.step(kDtS);
   // Every interior u face carries the log-law speed of its height; nothing vertical or
-  // sideways. Tolerance 1e-9 m/s: a horizontally uniform, parallel flow is an exact
-  // fixed point of advection and projection, so only round-off may remain.
+  // sideways. A horizontally uniform, parallel flow is an exact fixed point of advection
+  // and projection, so only round-off may remain: advection works in single precision,
+  // whose rounding is 2⁻²⁴ ≈ 6e-8 of the value, ≈ 5e-7 m/s at the top's 8 m/s; the
+  // tolerance 1e-6 m/s is two such roundings (and 1e-7 of the speed).
   double worst = 0.0;
   for (int k = 1; k < v.nz - 1; ++k)
     for (int j = 0; j < v.ny; ++j)
@@ -72,9 +74,9 @@ TEST(WindField, UniformInflowOverFlatGroundStaysUniform) {
         const double expected = def.wind.speedMps * logLawFactor(p.y(), def.wind.referenceHeightM, def.wind.roughnessLengthM);
         worst = std::max(worst, std::abs(v.u[v.uIndex(i, j, k)] - expected));
       }
-  EXPECT_LT(worst, 1e-9);
-  for (double x : v.v) EXPECT_LT(std::abs(x), 1e-9);
-  for (double x : v.w) EXPECT_LT(std::abs(x), 1e-9);
+  EXPECT_LT(worst, 1e-6);
+  for (double x : v.v) EXPECT_LT(std::abs(x), 1e-6);
+  for (double x : v.w) EXPECT_LT(std::abs(x), 1e-6);
 }
 
 // Flux balance over the whole boundary, in a gusty wind: the net outflow equals the

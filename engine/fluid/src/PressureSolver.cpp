@@ -1,5 +1,7 @@
 #include "PressureSolver.h"
 
+#include "Simd.h"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -227,6 +229,7 @@ void PressureSolver::buildCoarse() {
   m_coarseX.assign(static_cast<std::size_t>(nc) + 1, 0.0);
 }
 
+TAKO_FLUID_SIMD
 void PressureSolver::computeDivergence(const MacVelocity& g, std::vector<double>& out) const {
   const double ihx = 1.0 / m_cellM.x(), ihy = 1.0 / m_cellM.y(), ihz = 1.0 / m_cellM.z();
   const double* u = g.u.data();
@@ -247,6 +250,7 @@ void PressureSolver::computeDivergence(const MacVelocity& g, std::vector<double>
     }
 }
 
+TAKO_FLUID_SIMD
 void PressureSolver::applyA(const std::vector<double>& s, std::vector<double>& out) const {
   const double* sp = s.data();
   // Signed strides: `i - m_sy` in size_t would wrap to a huge offset (undefined pointer
@@ -269,6 +273,7 @@ void PressureSolver::applyA(const std::vector<double>& s, std::vector<double>& o
     }
 }
 
+TAKO_FLUID_SIMD
 void PressureSolver::applyPreconditioner(const std::vector<double>& r, std::vector<double>& z) {
   // Why: MIC(0) is L Lᵀ with L's off-diagonals A's lower couplings × prec; solve
   // L q = r forward, then Lᵀ z = q backward (Bridson 2015, Fig. 5.8). Each row is
@@ -369,6 +374,7 @@ void PressureSolver::applyPreconditioner(const std::vector<double>& r, std::vect
     }
 }
 
+TAKO_FLUID_SIMD
 double PressureSolver::dot(const std::vector<double>& a, const std::vector<double>& b) const {
   // Why: a fixed summation order (ghosts included, they are zero) keeps results bit-identical.
   // Four interleaved partial sums break the add latency chain; n is a multiple of 4 or the tail is added last.
@@ -386,6 +392,7 @@ double PressureSolver::dot(const std::vector<double>& a, const std::vector<doubl
   return (s0 + s1) + (s2 + s3);
 }
 
+TAKO_FLUID_SIMD
 void PressureSolver::addInflowResponse(const Vec3& inflowChange, double sign) {
   for (std::size_t c = 0; c < 3; ++c) {
     const double a = sign * inflowChange[static_cast<Eigen::Index>(c)];
@@ -416,6 +423,7 @@ void PressureSolver::setInflowBasis(const std::array<MacVelocity, 3>& basis) {
   }
 }
 
+TAKO_FLUID_SIMD
 int PressureSolver::solve(double target2, int maxIterations, double& rNorm2) {
   // Preconditioned conjugate gradients (Bridson 2015, Fig. 4.1) from m_phi with
   // residual m_r; stops when |r|² ≤ target2.
@@ -452,6 +460,7 @@ int PressureSolver::solve(double target2, int maxIterations, double& rNorm2) {
   return iterations;
 }
 
+TAKO_FLUID_SIMD
 SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxIterations, const Vec3& inflowChange) {
   SolverStats stats;
   // A φ = −∇·u*: afterwards ∇·(u* − ∇φ) = −(b − A φ), so the CG residual IS the divergence left.

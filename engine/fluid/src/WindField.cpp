@@ -1,6 +1,7 @@
 #include "tako/fluid/WindField.h"
 
 #include "PressureSolver.h"
+#include "Simd.h"
 #include "tako/core/Profile.h"
 
 #include <algorithm>
@@ -56,10 +57,91 @@ inline double sampleNear(const double* f, int sx, int sy, int sz, int i, int j, 
   return c0 + wz * (c1 - c0);
 }
 
-double maxAbs(const std::vector<double>& f) {
-  double m = 0.0;
-  for (double x : f) m = std::max(m, std::abs(x));
-  return m;
+}  // namespace
+
+namespace {
+
+// Why: advection runs in single precision on a ghost-padded copy of the field. Its
+// rounding (6e-8 relative) is far below what the step itself changes and what the
+// projection leaves (1e-3 of the divergence), eight values fit one AVX2 register, and
+// the copies take half the cache. All three components share one padded lattice
+// (strides 1, sy, sz) so that a face's neighbours in every component sit at fixed
+// offsets and one loop can run over a whole plane, ghost columns included (their
+// results are discarded), instead of many short rows (WindField::Lattice).
+
+// Copies one component (sx × sy × sz samples) into the padded lattice with one ghost
+// layer that repeats the nearest edge value (reading a ghost = clamping the index),
+// and returns the component's largest |value| (for the Courant test).
+double padReplicate(const std::vector<double>& f, int sx, int sy, int sz, std::ptrdiff_t strideY, std::ptrdiff_t strideZ,
+                    std::vector<float>& out) {
+  double biggest = 0.0;
+  for (int k = -1; k <= sz; ++k) {
+    const int kk = std::clamp(k, 0, sz - 1);
+    for (int j = -1; j <= sy; ++j) {
+      const int jj = std::clamp(j, 0, sy - 1);
+      const double* src = f.data() + static_cast<std::size_t>(sx) * static_cast<std::size_t>(jj + sy * kk);
+      float* dst = out.data() + 1 + strideY * (j + 1) + strideZ * (k + 1);
+      for (int i = 0; i < sx; ++i) {
+        dst[i] = static_cast<float>(src[i]);
+        biggest = std::max(biggest, std::abs(src[i]));
+      }
+      dst[-1] = dst[0];
+      dst[sx] = dst[sx - 1];
+    }
+  }
+  return biggest;
+}
+
+// Why: the Courant ≤ 1 semi-Lagrangian lookup (see sampleNear) for n consecutive
+// lattice positions from `first`, written so that the compiler vectorises it: every
+// candidate neighbour is loaded and the upwind one chosen by a bit mask instead of a
+// branch or an index. `c` is the component advected (0 = u, 1 = v, 2 = w); the
+// velocity at its face is its own value along its axis and the average of the four
+// nearest faces of each other component (the same stencil as advect()).
+template <int c>
+TAKO_FLUID_SIMD void advectRunOf(const float* __restrict U, const float* __restrict V, const float* __restrict W, std::ptrdiff_t sy,
+                        std::ptrdiff_t sz, float tx, float ty, float tz, std::ptrdiff_t first, std::ptrdiff_t n,
+                        float* __restrict out) {
+  const float* F = c == 0 ? U : c == 1 ? V : W;
+  // Offsets of the four faces of the other components around a face of component c:
+  // {−e_c, 0} × {0, +e_a}, e the lattice step along an axis.
+  const std::ptrdiff_t back = c == 0 ? 1 : c == 1 ? sy : sz;
+  const auto pick = [](std::uint32_t negative, float lo, float hi) {
+    return std::bit_cast<float>((std::bit_cast<std::uint32_t>(lo) & negative) | (std::bit_cast<std::uint32_t>(hi) & ~negative));
+  };
+  const auto avg = [back](const float* A, std::ptrdiff_t t, std::ptrdiff_t across) {
+    return 0.25f * (A[t - back] + A[t] + A[t - back + across] + A[t + across]);
+  };
+  for (std::ptrdiff_t t = first; t < first + n; ++t) {
+    const float vx = c == 0 ? U[t] : avg(U, t, 1);
+    const float vy = c == 1 ? V[t] : avg(V, t, sy);
+    const float vz = c == 2 ? W[t] : avg(W, t, sz);
+    const float dx = -tx * vx, dy = -ty * vy, dz = -tz * vz;
+    const float wx = std::abs(dx), wy = std::abs(dy), wz = std::abs(dz);
+    const std::uint32_t xm = std::uint32_t{0} - static_cast<std::uint32_t>(dx < 0.0f);
+    const std::uint32_t ym = std::uint32_t{0} - static_cast<std::uint32_t>(dy < 0.0f);
+    const std::uint32_t zm = std::uint32_t{0} - static_cast<std::uint32_t>(dz < 0.0f);
+    // Along x within the row through position r: the value and its upwind neighbour's.
+    const auto along = [&](std::ptrdiff_t r) {
+      const float v = F[r];
+      return v + wx * (pick(xm, F[r - 1], F[r + 1]) - v);
+    };
+    const float e00 = along(t);
+    const float c10 = pick(ym, along(t - sy), along(t + sy));
+    const float c01 = pick(zm, along(t - sz), along(t + sz));
+    const float c11 = pick(zm, pick(ym, along(t - sy - sz), along(t + sy - sz)), pick(ym, along(t - sy + sz), along(t + sy + sz)));
+    const float c0 = e00 + wy * (c10 - e00);
+    const float c1 = c01 + wy * (c11 - c01);
+    out[t] = c0 + wz * (c1 - c0);
+  }
+}
+
+// Why: one loop per component, so each is straight-line code the compiler vectorises.
+void advectRun(int c, const float* U, const float* V, const float* W, std::ptrdiff_t sy, std::ptrdiff_t sz, float tx, float ty,
+               float tz, std::ptrdiff_t first, std::ptrdiff_t n, float* out) {
+  if (c == 0) advectRunOf<0>(U, V, W, sy, sz, tx, ty, tz, first, n, out);
+  else if (c == 1) advectRunOf<1>(U, V, W, sy, sz, tx, ty, tz, first, n, out);
+  else advectRunOf<2>(U, V, W, sy, sz, tx, ty, tz, first, n, out);
 }
 
 }  // namespace
@@ -103,6 +185,14 @@ void WindField::buildGeometry() {
   m_vel.cellM = m_domain.sizeM / static_cast<double>(n);
   m_next = m_vel;
   const int nx = n, ny = n, nz = n;
+  m_lattice.px = nx + 3;
+  m_lattice.py = ny + 3;
+  m_lattice.pz = nz + 3;
+  m_lattice.sy = m_lattice.px;
+  m_lattice.sz = m_lattice.sy * m_lattice.py;
+  // Zeroed once: the lattice slots no component uses stay 0 (finite) for the plane runs.
+  const std::size_t padded = static_cast<std::size_t>(m_lattice.sz) * static_cast<std::size_t>(m_lattice.pz);
+  for (auto* f : {&m_padU, &m_padV, &m_padW, &m_padOut}) f->assign(padded, 0.0f);
 
   // Why: a cell is terrain when its centre is below the ground there (the paper's
   // solid cells, §4.1); the heightfield is the same one physics collides with.
@@ -208,13 +298,6 @@ void WindField::classifySides() {
       for (const InflowFace& face : m_inflow[s][c]) prescribed[c][face.index] = 1;
   }
   for (const InnerFace& f : m_innerFaces) prescribed[f.axis][f.inner] = 1;
-  // Faces that the boundary conditions overwrite after advection need no advection.
-  const std::array<const std::vector<double>*, 3> keeps{&m_uKeep, &m_vKeep, &m_wKeep};
-  for (std::size_t c = 0; c < 3; ++c) {
-    m_advected[c].assign(prescribed[c].size(), 1);
-    for (std::size_t q = 0; q < prescribed[c].size(); ++q)
-      if (prescribed[c][q] != 0 || (*keeps[c])[q] == 0.0) m_advected[c][q] = 0;
-  }
   m_pressure->configure(m_vel, m_solid, m_outflow, prescribed);
   // The inflow basis: the face values a unit inflow component puts on the domain.
   std::array<MacVelocity, 3> basis{m_vel, m_vel, m_vel};
@@ -295,7 +378,11 @@ void WindField::advect(double dtS) {
   const double* v = m_vel.v.data();
   const double* w = m_vel.w.data();
   const double tx = dtS / m_vel.cellM.x(), ty = dtS / m_vel.cellM.y(), tz = dtS / m_vel.cellM.z();
-  if (maxAbs(m_vel.u) * tx <= 1.0 && maxAbs(m_vel.v) * ty <= 1.0 && maxAbs(m_vel.w) * tz <= 1.0) {
+  // The padded copies advectNear reads, and the largest speeds for its Courant test.
+  const double uMax = padReplicate(m_vel.u, nx + 1, ny, nz, m_lattice.sy, m_lattice.sz, m_padU);
+  const double vMax = padReplicate(m_vel.v, nx, ny + 1, nz, m_lattice.sy, m_lattice.sz, m_padV);
+  const double wMax = padReplicate(m_vel.w, nx, ny, nz + 1, m_lattice.sy, m_lattice.sz, m_padW);
+  if (uMax * tx <= 1.0 && vMax * ty <= 1.0 && wMax * tz <= 1.0) {
     advectNear(dtS);
     return;
   }
@@ -340,145 +427,39 @@ void WindField::advect(double dtS) {
   std::swap(m_vel.w, m_next.w);
 }
 
-namespace {
-
-// A component's lattice with one ghost layer on every side holding the nearest edge
-// value: reading a ghost is the same as clamping the index, so the advection loops
-// need no clamps and no branches.
-void padReplicate(const std::vector<double>& f, int sx, int sy, int sz, std::vector<double>& out) {
-  const int px = sx + 2, py = sy + 2, pz = sz + 2;
-  out.resize(static_cast<std::size_t>(px) * static_cast<std::size_t>(py) * static_cast<std::size_t>(pz));
-  for (int k = 0; k < pz; ++k) {
-    const int kk = std::clamp(k - 1, 0, sz - 1);
-    for (int j = 0; j < py; ++j) {
-      const int jj = std::clamp(j - 1, 0, sy - 1);
-      const double* src = f.data() + static_cast<std::size_t>(sx) * static_cast<std::size_t>(jj + sy * kk);
-      double* dst = out.data() + static_cast<std::size_t>(px) * static_cast<std::size_t>(j + py * k);
-      dst[0] = src[0];
-      std::copy(src, src + sx, dst + 1);
-      dst[px - 1] = src[sx - 1];
-    }
-  }
-}
-
-// Why: one row of the Courant ≤ 1 semi-Lagrangian lookup (see sampleNear), written so
-// that the compiler vectorises it across the row: every candidate neighbour is loaded
-// and the upwind one chosen by a select instead of a branch or an index. The
-// interpolation does the same operations in the same order as sampleNear, so the
-// result is bit for bit the same. `p` points at the row's first face in a padded
-// lattice (strides sy, sz); d* are the displacements in lattice units, |d| ≤ 1.
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void sampleRowNear(const double* __restrict p, std::ptrdiff_t sy, std::ptrdiff_t sz, const double* __restrict dxs,
-                   const double* __restrict dys, const double* __restrict dzs, double* __restrict out, int n) {
-  // The choice is a bit mask (all ones when the displacement is negative), so the loop
-  // has no control flow and the chosen value is exactly one of the two, bit for bit.
-  const auto pick = [](std::uint64_t negative, double lo, double hi) {
-    return std::bit_cast<double>((std::bit_cast<std::uint64_t>(lo) & negative) | (std::bit_cast<std::uint64_t>(hi) & ~negative));
-  };
-  for (int i = 0; i < n; ++i) {
-    const double dx = dxs[i], dy = dys[i], dz = dzs[i];
-    const double wx = std::abs(dx), wy = std::abs(dy), wz = std::abs(dz);
-    const std::uint64_t xm = std::uint64_t{0} - static_cast<std::uint64_t>(dx < 0.0);
-    const std::uint64_t ym = std::uint64_t{0} - static_cast<std::uint64_t>(dy < 0.0);
-    const std::uint64_t zm = std::uint64_t{0} - static_cast<std::uint64_t>(dz < 0.0);
-    // Along x within a row r: the face's value and its upwind neighbour's.
-    const auto along = [&](const double* r) {
-      const double c = r[i];
-      return c + wx * (pick(xm, r[i - 1], r[i + 1]) - c);
-    };
-    const double e00 = along(p);
-    const double eM0 = along(p - sy), eP0 = along(p + sy);
-    const double e0M = along(p - sz), e0P = along(p + sz);
-    const double eMM = along(p - sy - sz), eMP = along(p - sy + sz);
-    const double ePM = along(p + sy - sz), ePP = along(p + sy + sz);
-    const double c10 = pick(ym, eM0, eP0);
-    const double c01 = pick(zm, e0M, e0P);
-    const double c11 = pick(zm, pick(ym, eMM, ePM), pick(ym, eMP, ePP));
-    const double c0 = e00 + wy * (c10 - e00);
-    const double c1 = c01 + wy * (c11 - c01);
-    out[i] = c0 + wz * (c1 - c0);
-  }
-}
-
-}  // namespace
 
 void WindField::advectNear(double dtS) {
-  // The same semi-Lagrangian step as advect(), for Courant numbers ≤ 1 (see sampleNear).
-  // Each row first gathers the face velocity (own component, and the average of the four
-  // nearest faces of each other component) as a displacement, then looks up the old
-  // field there (sampleRowNear). Faces the boundary conditions overwrite are computed
-  // too: skipping them would cost a branch per face and save nothing.
+  // The same semi-Lagrangian step as advect(), for Courant numbers ≤ 1 (see sampleNear),
+  // in single precision on the shared padded lattice (see WindField::Lattice).
   const int nx = m_vel.nx, ny = m_vel.ny, nz = m_vel.nz;
-  padReplicate(m_vel.u, nx + 1, ny, nz, m_padU);
-  padReplicate(m_vel.v, nx, ny + 1, nz, m_padV);
-  padReplicate(m_vel.w, nx, ny, nz + 1, m_padW);
-  // Padded strides: row (y) and plane (z) steps of each component's padded lattice.
-  const std::ptrdiff_t uy = nx + 3, uz = uy * (ny + 2);
-  const std::ptrdiff_t vy = nx + 2, vz = vy * (ny + 3);
-  const std::ptrdiff_t wy = nx + 2, wz = wy * (ny + 2);
-  // Pointer to padded (i = 0, j, k), the interior coordinates shifted by the ghost layer.
-  const auto rowU = [&](int j, int k) { return m_padU.data() + 1 + uy * (j + 1) + uz * (k + 1); };
-  const auto rowV = [&](int j, int k) { return m_padV.data() + 1 + vy * (j + 1) + vz * (k + 1); };
-  const auto rowW = [&](int j, int k) { return m_padW.data() + 1 + wy * (j + 1) + wz * (k + 1); };
-  const double tx = dtS / m_vel.cellM.x(), ty = dtS / m_vel.cellM.y(), tz = dtS / m_vel.cellM.z();
-  m_rowDx.resize(static_cast<std::size_t>(nx) + 1);
-  m_rowDy.resize(static_cast<std::size_t>(nx) + 1);
-  m_rowDz.resize(static_cast<std::size_t>(nx) + 1);
-  double* dx = m_rowDx.data();
-  double* dy = m_rowDy.data();
-  double* dz = m_rowDz.data();
-
-  // u on x-faces: the other components at the faces' ends i − 1 and i (ghosts clamp).
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const double* ur = rowU(j, k);
-      const double* v0 = rowV(j, k);
-      const double* v1 = rowV(j + 1, k);
-      const double* w0 = rowW(j, k);
-      const double* w1 = rowW(j, k + 1);
-      for (int i = 0; i <= nx; ++i) {
-        dx[i] = -tx * ur[i];
-        dy[i] = -ty * (0.25 * (v0[i - 1] + v0[i] + v1[i - 1] + v1[i]));
-        dz[i] = -tz * (0.25 * (w0[i - 1] + w0[i] + w1[i - 1] + w1[i]));
+  const float tx = static_cast<float>(dtS / m_vel.cellM.x());
+  const float ty = static_cast<float>(dtS / m_vel.cellM.y());
+  const float tz = static_cast<float>(dtS / m_vel.cellM.z());
+  const Lattice& L = m_lattice;
+  const float* U = m_padU.data();
+  const float* V = m_padV.data();
+  const float* W = m_padW.data();
+  float* out = m_padOut.data();
+  // One run per plane: from the plane's first face to its last, ghost columns between rows included.
+  const auto component = [&](int c, int sx, int rows, int rowFrom, int rowTo, int planes, std::vector<double>& dst) {
+    for (int k = 0; k < planes; ++k) {
+      const std::ptrdiff_t first = L.at(0, rowFrom, k), last = L.at(sx - 1, rowTo - 1, k);
+      advectRun(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, last - first + 1, out);
+      for (int j = rowFrom; j < rowTo; ++j) {
+        const float* src = out + L.at(0, j, k);
+        double* d = dst.data() + static_cast<std::size_t>(sx) * static_cast<std::size_t>(j + rows * k);
+        for (int i = 0; i < sx; ++i) d[i] = static_cast<double>(src[i]);
       }
-      sampleRowNear(ur, uy, uz, dx, dy, dz, m_next.u.data() + m_vel.uIndex(0, j, k), nx + 1);
     }
-  // v on y-faces: rows j − 1 and j of the others.
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j <= ny; ++j) {
-      const double* vr = rowV(j, k);
-      const double* ua = rowU(j - 1, k);
-      const double* ub = rowU(j, k);
-      const double* wa0 = rowW(j - 1, k);
-      const double* wb0 = rowW(j, k);
-      const double* wa1 = rowW(j - 1, k + 1);
-      const double* wb1 = rowW(j, k + 1);
-      for (int i = 0; i < nx; ++i) {
-        dx[i] = -tx * (0.25 * (ua[i] + ua[i + 1] + ub[i] + ub[i + 1]));
-        dy[i] = -ty * vr[i];
-        dz[i] = -tz * (0.25 * (wa0[i] + wb0[i] + wa1[i] + wb1[i]));
-      }
-      sampleRowNear(vr, vy, vz, dx, dy, dz, m_next.v.data() + m_vel.vIndex(0, j, k), nx);
-    }
-  // w on z-faces: planes k − 1 and k of the others.
-  for (int k = 0; k <= nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const double* wr = rowW(j, k);
-      const double* ua = rowU(j, k - 1);
-      const double* ub = rowU(j, k);
-      const double* va0 = rowV(j, k - 1);
-      const double* vb0 = rowV(j, k);
-      const double* va1 = rowV(j + 1, k - 1);
-      const double* vb1 = rowV(j + 1, k);
-      for (int i = 0; i < nx; ++i) {
-        dx[i] = -tx * (0.25 * (ua[i] + ua[i + 1] + ub[i] + ub[i + 1]));
-        dy[i] = -ty * (0.25 * (va0[i] + va1[i] + vb0[i] + vb1[i]));
-        dz[i] = -tz * wr[i];
-      }
-      sampleRowNear(wr, wy, wz, dx, dy, dz, m_next.w.data() + m_vel.wIndex(0, j, k), nx);
-    }
+  };
+  component(0, nx + 1, ny, 0, ny, nz, m_next.u);
+  // v's bottom and top rows are the ground and the lid (closed, zeroed by the boundary pass).
+  component(1, nx, ny + 1, 1, ny, nz, m_next.v);
+  for (int k = 0; k < nz; ++k) {
+    std::fill_n(m_next.v.data() + m_vel.vIndex(0, 0, k), nx, 0.0);
+    std::fill_n(m_next.v.data() + m_vel.vIndex(0, ny, k), nx, 0.0);
+  }
+  component(2, nx, ny, 0, ny, nz + 1, m_next.w);
   std::swap(m_vel.u, m_next.u);
   std::swap(m_vel.v, m_next.v);
   std::swap(m_vel.w, m_next.w);

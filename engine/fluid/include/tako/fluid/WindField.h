@@ -125,9 +125,15 @@ class WindField {
   // Faces forced to the inflow, indexed by Side (the ±Y lists stay empty) and component.
   std::array<std::array<std::vector<InflowFace>, 3>, 6> m_inflow;
   std::vector<InnerFace> m_innerFaces;
-  std::array<std::vector<std::uint8_t>, 3> m_advected;  // 0 where the boundary overwrites the face anyway
-  std::vector<double> m_padU, m_padV, m_padW;           // advection's ghost-padded copies (scratch)
-  std::vector<double> m_rowDx, m_rowDy, m_rowDz;        // one row's displacements (scratch)
+  // Advection's ghost-padded single-precision copies and its output (scratch), all on
+  // one lattice of (nx + 3)(ny + 3)(nz + 3) slots (see WindField.cpp).
+  struct Lattice {
+    int px = 0, py = 0, pz = 0;
+    std::ptrdiff_t sy = 0, sz = 0;
+    std::ptrdiff_t at(int i, int j, int k) const { return (i + 1) + sy * (j + 1) + sz * (k + 1); }
+  };
+  Lattice m_lattice;
+  std::vector<float> m_padU, m_padV, m_padW, m_padOut;
   std::array<bool, 6> m_outflow{};
   std::unique_ptr<PressureSolver> m_pressure;
   GustModel m_gusts;
