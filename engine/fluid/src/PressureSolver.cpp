@@ -22,6 +22,21 @@ double dotRange(const double* a, const double* b, int from, int to) {
   for (; t < to; ++t) s0 += a[t] * b[t];
   return (s0 + s1) + (s2 + s3);
 }
+// Why: the 7-point product out = A s over one linear run of the padded grid, from the
+// first interior cell to the last, ghost cells between rows and planes included: a
+// ghost has zero coefficients, and so have the couplings reaching it from its interior
+// neighbours, so its result is 0 (ghosts stay 0) and every interior cell gets exactly
+// the row-by-row expression. One long loop instead of n² rows of n cells. Signed strides:
+// `c - sy` in size_t would wrap (undefined pointer arithmetic, found by clang's UBSan).
+template <typename T>
+TAKO_FLUID_SIMD void stencil7Run(const T* __restrict d, const T* __restrict ox, const T* __restrict oy, const T* __restrict oz,
+                                 const T* __restrict s, T* __restrict out, std::ptrdiff_t first, std::ptrdiff_t last,
+                                 std::ptrdiff_t sy, std::ptrdiff_t sz) {
+  for (std::ptrdiff_t c = first; c <= last; ++c)
+    out[c] = d[c] * s[c] - ox[c] * s[c + 1] - ox[c - 1] * s[c - 1] - oy[c] * s[c + sy] - oy[c - sy] * s[c - sy] -
+             oz[c] * s[c + sz] - oz[c - sz] * s[c - sz];
+}
+
 // MIC(0) parameters (Bridson 2015, §5.4): the tuning τ and the safety fallback σ.
 // Bridson suggests τ = 0.97; on our warm-started, anisotropic (h_y = h_x / 2) systems
 // τ = 0.93 needs fewer iterations: 3.1 instead of 4.5 per step at 16³ flat-field, 3.2
@@ -125,36 +140,39 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
       }
 
   // MIC(0) factor (Bridson 2015, Fig. 5.7), in natural order; ghost cells stay 0.
-  m_prec.assign(n, 0.0);
+  std::vector<double> prec(n, 0.0);
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j)
       for (int i = 0; i < m_nx; ++i) {
         const std::size_t c = padded(i, j, k);
         if (m_fluid[c] == 0.0) continue;
         const std::size_t a = c - 1, b = c - m_sy, d = c - m_sz;
-        const double pa = m_prec[a], pb = m_prec[b], pd = m_prec[d];
+        const double pa = prec[a], pb = prec[b], pd = prec[d];
         double e = m_diag[c] - (m_offX[a] * pa) * (m_offX[a] * pa) - (m_offY[b] * pb) * (m_offY[b] * pb) -
                    (m_offZ[d] * pd) * (m_offZ[d] * pd) -
                    kMicTau * (m_offX[a] * (m_offY[a] + m_offZ[a]) * pa * pa + m_offY[b] * (m_offX[b] + m_offZ[b]) * pb * pb +
                               m_offZ[d] * (m_offX[d] + m_offY[d]) * pd * pd);
         if (e < kMicSigma * m_diag[c]) e = m_diag[c];
-        m_prec[c] = 1.0 / std::sqrt(e);
+        prec[c] = 1.0 / std::sqrt(e);
       }
-  m_mx.assign(n, 0.0);
-  m_my.assign(n, 0.0);
-  m_mz.assign(n, 0.0);
-  for (std::size_t c = 0; c < n; ++c) {
-    m_mx[c] = m_offX[c] * m_prec[c];
-    m_my[c] = m_offY[c] * m_prec[c];
-    m_mz[c] = m_offZ[c] * m_prec[c];
-  }
-  m_chainForward.assign(n, 0.0);
-  m_chainBackward.assign(n, 0.0);
-  for (std::size_t c = 1; c < n; ++c) {
-    m_chainForward[c] = m_mx[c - 1] * m_prec[c];
-    m_chainBackward[c] = m_mx[c] * m_prec[c];
-  }
-  for (auto* v : {&m_rhs, &m_r, &m_z, &m_s, &m_t, &m_q}) v->assign(n, 0.0);
+  // Why: the inner CG works in single precision (see solve()), so the operator and the
+  // factor it uses are stored as floats: half the memory, twice the values per vector.
+  const auto toFloat = [n](const auto& f, std::vector<float>& out) {
+    out.resize(n);
+    for (std::size_t c = 0; c < n; ++c) out[c] = static_cast<float>(f(c));
+  };
+  toFloat([&](std::size_t c) { return m_diag[c]; }, m_fDiag);
+  toFloat([&](std::size_t c) { return m_offX[c]; }, m_fOffX);
+  toFloat([&](std::size_t c) { return m_offY[c]; }, m_fOffY);
+  toFloat([&](std::size_t c) { return m_offZ[c]; }, m_fOffZ);
+  toFloat([&](std::size_t c) { return m_fluid[c]; }, m_fFluid);
+  toFloat([&](std::size_t c) { return prec[c]; }, m_prec);
+  toFloat([&](std::size_t c) { return m_offY[c] * prec[c]; }, m_my);
+  toFloat([&](std::size_t c) { return m_offZ[c] * prec[c]; }, m_mz);
+  toFloat([&](std::size_t c) { return c == 0 ? 0.0 : m_offX[c - 1] * prec[c - 1] * prec[c]; }, m_chainForward);
+  toFloat([&](std::size_t c) { return c == 0 ? 0.0 : m_offX[c] * prec[c] * prec[c]; }, m_chainBackward);
+  for (auto* v : {&m_rhs, &m_r, &m_t}) v->assign(n, 0.0);
+  for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe}) v->assign(n, 0.0f);
   // The rows of each anti-diagonal j + k = d, for the preconditioner's wavefront sweeps.
   m_wavefrontRows.clear();
   m_wavefrontStart.assign(1, 0);
@@ -250,42 +268,36 @@ void PressureSolver::computeDivergence(const MacVelocity& g, std::vector<double>
     }
 }
 
-TAKO_FLUID_SIMD
+template <typename T>
+void PressureSolver::stencil7(const T* d, const T* ox, const T* oy, const T* oz, const T* s, T* out) const {
+  const std::ptrdiff_t first = static_cast<std::ptrdiff_t>(padded(0, 0, 0));
+  const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(padded(m_nx - 1, m_ny - 1, m_nz - 1));
+  stencil7Run(d, ox, oy, oz, s, out, first, last, static_cast<std::ptrdiff_t>(m_sy), static_cast<std::ptrdiff_t>(m_sz));
+}
+
 void PressureSolver::applyA(const std::vector<double>& s, std::vector<double>& out) const {
-  const double* sp = s.data();
-  // Signed strides: `i - m_sy` in size_t would wrap to a huge offset (undefined pointer
-  // arithmetic, found by clang's UBSan), even though the cell it names is in range.
-  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j) {
-      const std::size_t c0 = padded(0, j, k);
-      const double* d = m_diag.data() + c0;
-      const double* ox = m_offX.data() + c0;
-      const double* oy = m_offY.data() + c0;
-      const double* oz = m_offZ.data() + c0;
-      const double* oyb = m_offY.data() + c0 - m_sy;
-      const double* ozb = m_offZ.data() + c0 - m_sz;
-      const double* sc = sp + c0;
-      double* o = out.data() + c0;
-      for (int i = 0; i < m_nx; ++i)
-        o[i] = d[i] * sc[i] - ox[i] * sc[i + 1] - ox[i - 1] * sc[i - 1] - oy[i] * sc[i + sy] - oyb[i] * sc[i - sy] -
-               oz[i] * sc[i + sz] - ozb[i] * sc[i - sz];
-    }
+  stencil7(m_diag.data(), m_offX.data(), m_offY.data(), m_offZ.data(), s.data(), out.data());
+}
+
+void PressureSolver::applyAf(const float* s, float* out) const {
+  stencil7(m_fDiag.data(), m_fOffX.data(), m_fOffY.data(), m_fOffZ.data(), s, out);
 }
 
 TAKO_FLUID_SIMD
-void PressureSolver::applyPreconditioner(const std::vector<double>& r, std::vector<double>& z) {
+void PressureSolver::applyPreconditioner(const float* r, float* z) {
   // Why: MIC(0) is L Lᵀ with L's off-diagonals A's lower couplings × prec; solve
   // L q = r forward, then Lᵀ z = q backward (Bridson 2015, Fig. 5.8). Each row is
   // split in two: the terms from the rows below/behind (independent along the row,
-  // so they vectorise), then the short recurrence along x.
-  double* q = m_q.data();
-  double* zp = z.data();
-  const double* prec = m_prec.data();
-  const double* my = m_my.data();
-  const double* mz = m_mz.data();
-  const double* fx = m_chainForward.data();
-  const double* bx = m_chainBackward.data();
+  // so they vectorise), then the short recurrence along x. The forward result q is
+  // stored in z and the backward solve overwrites it in place (each z[c] reads q[c]
+  // before writing it, and only z of rows already final).
+  float* q = z;
+  float* zp = z;
+  const float* prec = m_prec.data();
+  const float* my = m_my.data();
+  const float* mz = m_mz.data();
+  const float* fx = m_chainForward.data();
+  const float* bx = m_chainBackward.data();
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
   const int nx = m_nx;
   // Why: the x-recurrence of one row is a chain of dependent multiply-adds (its latency,
@@ -298,13 +310,13 @@ void PressureSolver::applyPreconditioner(const std::vector<double>& r, std::vect
     const std::size_t first = m_wavefrontStart[d], last = m_wavefrontStart[d + 1];
     for (std::size_t row = first; row < last; ++row) {
       const std::size_t c0 = rows[row];
-      double* qr = q + c0;
-      const double* rr = r.data() + c0;
-      const double* pr = prec + c0;
-      const double* myb = my + c0 - m_sy;
-      const double* mzb = mz + c0 - m_sz;
-      const double* qyb = q + c0 - m_sy;
-      const double* qzb = q + c0 - m_sz;
+      float* qr = q + c0;
+      const float* rr = r + c0;
+      const float* pr = prec + c0;
+      const float* myb = my + c0 - m_sy;
+      const float* mzb = mz + c0 - m_sz;
+      const float* qyb = q + c0 - m_sy;
+      const float* qzb = q + c0 - m_sz;
       for (int i = 0; i < nx; ++i) qr[i] = (rr[i] + myb[i] * qyb[i] + mzb[i] * qzb[i]) * pr[i];
     }
     for (int i = 0; i < nx; ++i)
@@ -317,12 +329,11 @@ void PressureSolver::applyPreconditioner(const std::vector<double>& r, std::vect
     const std::size_t first = m_wavefrontStart[d], last = m_wavefrontStart[d + 1];
     for (std::size_t row = first; row < last; ++row) {
       const std::size_t c0 = rows[row];
-      double* zr = zp + c0;
-      const double* qr = q + c0;
-      const double* pr = prec + c0;
-      const double* myr = my + c0;
-      const double* mzr = mz + c0;
-      for (int i = 0; i < nx; ++i) zr[i] = (qr[i] + myr[i] * zr[i + sy] + mzr[i] * zr[i + sz]) * pr[i];
+      float* zr = zp + c0;
+      const float* pr = prec + c0;
+      const float* myr = my + c0;
+      const float* mzr = mz + c0;
+      for (int i = 0; i < nx; ++i) zr[i] = (zr[i] + myr[i] * zr[i + sy] + mzr[i] * zr[i + sz]) * pr[i];
     }
     for (int i = nx - 1; i >= 0; --i)
       for (std::size_t row = first; row < last; ++row) {
@@ -338,12 +349,12 @@ void PressureSolver::applyPreconditioner(const std::vector<double>& r, std::vect
   double* cr = m_coarseR.data();
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
-      const double* rr = r.data() + padded(0, j, k);
+      const float* rr = r + padded(0, j, k);
       const int rowBase = m_cx * (j / m_by + m_cy * (k / m_bz));
       for (int i0 = 0, a = rowBase; i0 < m_nx; i0 += m_bx, ++a) {
         const int i1 = std::min(i0 + m_bx, m_nx);
         double sum = 0.0;
-        for (int i = i0; i < i1; ++i) sum += rr[i];
+        for (int i = i0; i < i1; ++i) sum += static_cast<double>(rr[i]);
         cr[a] += sum;
       }
     }
@@ -363,12 +374,12 @@ void PressureSolver::applyPreconditioner(const std::vector<double>& r, std::vect
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
       const std::size_t c0 = padded(0, j, k);
-      double* zr = zp + c0;
-      const double* fl = m_fluid.data() + c0;
+      float* zr = zp + c0;
+      const float* fl = m_fFluid.data() + c0;
       const int rowBase = m_cx * (j / m_by + m_cy * (k / m_bz));
       for (int i0 = 0, a = rowBase; i0 < m_nx; i0 += m_bx, ++a) {
         const int i1 = std::min(i0 + m_bx, m_nx);
-        const double x = cx[a];
+        const float x = static_cast<float>(cx[a]);
         for (int i = i0; i < i1; ++i) zr[i] += x * fl[i];
       }
     }
@@ -389,6 +400,22 @@ double PressureSolver::dot(const std::vector<double>& a, const std::vector<doubl
     s3 += pa[c + 3] * pb[c + 3];
   }
   for (std::size_t c = n4; c < n; ++c) s0 += pa[c] * pb[c];
+  return (s0 + s1) + (s2 + s3);
+}
+
+TAKO_FLUID_SIMD
+double PressureSolver::dotf(const float* a, const float* b) const {
+  // Why: the products of two floats are exact in double, and they are summed in double
+  // in a fixed order (four partial sums, as dot()), so CG's scalars keep full precision.
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  const std::size_t n = m_fr.size(), n4 = n - n % 4;
+  for (std::size_t c = 0; c < n4; c += 4) {
+    s0 += static_cast<double>(a[c]) * static_cast<double>(b[c]);
+    s1 += static_cast<double>(a[c + 1]) * static_cast<double>(b[c + 1]);
+    s2 += static_cast<double>(a[c + 2]) * static_cast<double>(b[c + 2]);
+    s3 += static_cast<double>(a[c + 3]) * static_cast<double>(b[c + 3]);
+  }
+  for (std::size_t c = n4; c < n; ++c) s0 += static_cast<double>(a[c]) * static_cast<double>(b[c]);
   return (s0 + s1) + (s2 + s3);
 }
 
@@ -425,37 +452,62 @@ void PressureSolver::setInflowBasis(const std::array<MacVelocity, 3>& basis) {
 
 TAKO_FLUID_SIMD
 int PressureSolver::solve(double target2, int maxIterations, double& rNorm2) {
-  // Preconditioned conjugate gradients (Bridson 2015, Fig. 4.1) from m_phi with
-  // residual m_r; stops when |r|² ≤ target2.
+  // Mixed-precision iterative refinement: the residual m_r = b − A φ is kept in double
+  // with the exact operator; single-precision CG finds a correction e with A e ≈ m_r,
+  // φ += e, and the residual is measured afresh in double. Each round's float CG goes
+  // down to the target (with 2 % margin for its rounding) or to 1e-4 of where it
+  // started (as far as single precision safely goes), so the 1e-3 steps take one round
+  // and the tight solves (start-up 1e-8, inflow basis 1e-10) a few. What the caller
+  // gets as rNorm2 is always the double residual: the divergence left, exactly.
   int iterations = 0;
-  if (rNorm2 <= target2) return 0;
-  applyPreconditioner(m_r, m_z);
-  m_s = m_z;
-  double sigma = dot(m_z, m_r);
-  const std::size_t n = m_r.size();
-  for (int it = 0; it < maxIterations; ++it) {
-    applyA(m_s, m_t);
-    const double st = dot(m_s, m_t);
-    if (st <= 0.0) break;
-    const double alpha = sigma / st;
+  for (int round = 0; round < 100 && rNorm2 > target2 && iterations < maxIterations; ++round) {
+    const int done = solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations - iterations);
+    if (done == 0) break;
+    iterations += done;
     double* phi = m_phi.data();
-    double* r = m_r.data();
-    const double* s = m_s.data();
-    const double* t = m_t.data();
+    const float* e = m_fe.data();
+    for (std::size_t c = 0; c < m_phi.size(); ++c) phi[c] += static_cast<double>(e[c]);
+    applyA(m_phi, m_t);
+    for (std::size_t c = 0; c < m_r.size(); ++c) m_r[c] = m_rhs[c] - m_t[c];
+    rNorm2 = dot(m_r, m_r);
+  }
+  return iterations;
+}
+
+TAKO_FLUID_SIMD
+int PressureSolver::solveCorrection(double target2, int maxIterations) {
+  // Preconditioned conjugate gradients (Bridson 2015, Fig. 4.1) in single precision on
+  // A e = r from e = 0; stops when the recurrence residual |r|² ≤ target2.
+  const std::size_t n = m_r.size();
+  float* r = m_fr.data();
+  float* e = m_fe.data();
+  float* z = m_fz.data();
+  float* s = m_fs.data();
+  float* t = m_ft.data();
+  for (std::size_t c = 0; c < n; ++c) {
+    r[c] = static_cast<float>(m_r[c]);
+    e[c] = 0.0f;
+  }
+  applyPreconditioner(r, z);
+  std::copy(z, z + n, s);
+  double sigma = dotf(z, r);
+  int iterations = 0;
+  for (int it = 0; it < maxIterations; ++it) {
+    applyAf(s, t);
+    const double st = dotf(s, t);
+    if (st <= 0.0 || sigma <= 0.0) break;
+    const float alpha = static_cast<float>(sigma / st);
     for (std::size_t c = 0; c < n; ++c) {
-      phi[c] += alpha * s[c];
+      e[c] += alpha * s[c];
       r[c] -= alpha * t[c];
     }
-    rNorm2 = dot(m_r, m_r);
     iterations = it + 1;
-    if (rNorm2 <= target2) break;
-    applyPreconditioner(m_r, m_z);
-    const double sigmaNew = dot(m_z, m_r);
-    const double beta = sigmaNew / sigma;
+    if (dotf(r, r) <= target2) break;
+    applyPreconditioner(r, z);
+    const double sigmaNew = dotf(z, r);
+    const float beta = static_cast<float>(sigmaNew / sigma);
     sigma = sigmaNew;
-    double* sp = m_s.data();
-    const double* z = m_z.data();
-    for (std::size_t c = 0; c < n; ++c) sp[c] = z[c] + beta * sp[c];
+    for (std::size_t c = 0; c < n; ++c) s[c] = z[c] + beta * s[c];
   }
   return iterations;
 }

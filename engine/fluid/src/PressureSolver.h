@@ -47,10 +47,16 @@ class PressureSolver {
     return static_cast<std::size_t>((i + 1) + m_px * ((j + 1) + m_py * (k + 1)));
   }
   void computeDivergence(const MacVelocity& vel, std::vector<double>& out) const;
+  template <typename T>
+  void stencil7(const T* d, const T* ox, const T* oy, const T* oz, const T* s, T* out) const;
   void applyA(const std::vector<double>& s, std::vector<double>& out) const;
-  void applyPreconditioner(const std::vector<double>& r, std::vector<double>& z);
   double dot(const std::vector<double>& a, const std::vector<double>& b) const;
   void addInflowResponse(const Vec3& inflowChange, double sign);
+  // Single-precision CG on A e = r (the correction to m_phi), see solve().
+  void applyAf(const float* s, float* out) const;
+  void applyPreconditioner(const float* r, float* z);
+  double dotf(const float* a, const float* b) const;
+  int solveCorrection(double target2, int maxIterations);
   int solve(double target2, int maxIterations, double& rNorm2);
 
   int m_nx = 0, m_ny = 0, m_nz = 0, m_px = 0, m_py = 0, m_pz = 0;
@@ -62,7 +68,9 @@ class PressureSolver {
   std::vector<double> m_uGrad, m_vGrad, m_wGrad;
   // The operator on the padded cell grid: diagonal and the +X/+Y/+Z couplings (≥ 0).
   std::vector<double> m_diag, m_offX, m_offY, m_offZ, m_fluid;
-  std::vector<double> m_prec, m_mx, m_my, m_mz, m_chainForward, m_chainBackward;
+  // The same operator and its MIC(0) factor in single precision, for the inner CG.
+  std::vector<float> m_fDiag, m_fOffX, m_fOffY, m_fOffZ, m_fFluid;
+  std::vector<float> m_prec, m_my, m_mz, m_chainForward, m_chainBackward;
   // Row starts (padded index of i = 0) grouped by anti-diagonal j + k: m_wavefrontRows
   // [m_wavefrontStart[d], m_wavefrontStart[d + 1]) are the rows of diagonal d.
   std::vector<std::size_t> m_wavefrontRows, m_wavefrontStart;
@@ -74,7 +82,8 @@ class PressureSolver {
   std::vector<double> m_coarseL, m_coarseLt; // dense Cholesky factor (row-major, lower) and its transpose
   std::vector<double> m_coarseR, m_coarseX;
   std::array<std::vector<double>, 3> m_basisPhi;
-  std::vector<double> m_phi, m_rhs, m_r, m_z, m_s, m_t, m_q;
+  std::vector<double> m_phi, m_rhs, m_r, m_t;
+  std::vector<float> m_fr, m_fz, m_fs, m_ft, m_fe;  // the inner CG's residual, z, direction, A·direction, correction
   std::size_t m_fluidCount = 0;
 };
 
