@@ -49,6 +49,10 @@ constexpr double kMicSigma = 0.25;
 void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint8_t>& solidCells,
                                const std::array<bool, 6>& outflow,
                                const std::array<std::vector<std::uint8_t>, 3>& prescribed) {
+  // The warm start keeps the response to the last inflow change (see project()); it
+  // belongs to the old basis, so it is taken out before the operator changes.
+  addInflowResponse(-m_pendingInflow);
+  m_pendingInflow = Vec3::Zero();
   m_nx = g.nx;
   m_ny = g.ny;
   m_nz = g.nz;
@@ -420,14 +424,16 @@ double PressureSolver::dotf(const float* a, const float* b) const {
 }
 
 TAKO_FLUID_SIMD
-void PressureSolver::addInflowResponse(const Vec3& inflowChange, double sign) {
-  for (std::size_t c = 0; c < 3; ++c) {
-    const double a = sign * inflowChange[static_cast<Eigen::Index>(c)];
-    if (a == 0.0 || m_basisPhi[c].size() != m_phi.size()) continue;
-    const double* b = m_basisPhi[c].data();
-    double* phi = m_phi.data();
-    for (std::size_t q = 0; q < m_phi.size(); ++q) phi[q] += a * b[q];
-  }
+void PressureSolver::addInflowResponse(const Vec3& amount) {
+  // φ += Σ_c amount_c · φ_c, in one pass.
+  for (const auto& b : m_basisPhi)
+    if (b.size() != m_phi.size()) return;
+  const double a0 = amount.x(), a1 = amount.y(), a2 = amount.z();
+  const double* b0 = m_basisPhi[0].data();
+  const double* b1 = m_basisPhi[1].data();
+  const double* b2 = m_basisPhi[2].data();
+  double* phi = m_phi.data();
+  for (std::size_t q = 0; q < m_phi.size(); ++q) phi[q] += (a0 * b0[q] + a1 * b1[q]) + a2 * b2[q];
 }
 
 SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxIterations) {
@@ -524,10 +530,12 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   if (bNorm2 == 0.0) return stats;
   const double target2 = tolerance * tolerance * bNorm2;
 
-  // Warm start: the pressure that balanced advection last step (kept without its
-  // inflow part: that answered last step's inflow change, which is not repeated)
-  // plus the exact response to this step's inflow change.
-  addInflowResponse(inflowChange, 1.0);
+  // Warm start: the pressure that balanced advection last step (without its inflow
+  // part: that answered last step's inflow change, which is not repeated) plus the
+  // exact response to this step's inflow change; both in one pass, as the difference
+  // of the two changes.
+  addInflowResponse(inflowChange - m_pendingInflow);
+  m_pendingInflow = inflowChange;
   applyA(m_phi, m_t);
   for (std::size_t c = 0; c < m_r.size(); ++c) m_r[c] = m_rhs[c] - m_t[c];
   double rNorm2 = dot(m_r, m_r);
@@ -559,7 +567,6 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
       const double* gm = m_wGrad.data() + vel.wIndex(0, j, k);
       for (int i = 0; i < m_nx; ++i) w[i] -= gm[i] * (phi[c0 + static_cast<std::size_t>(i)] - phi[c0 + static_cast<std::size_t>(i) - m_sz]) * ihz;
     }
-  addInflowResponse(inflowChange, -1.0);
   return stats;
 }
 

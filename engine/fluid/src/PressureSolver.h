@@ -51,7 +51,7 @@ class PressureSolver {
   void stencil7(const T* d, const T* ox, const T* oy, const T* oz, const T* s, T* out) const;
   void applyA(const std::vector<double>& s, std::vector<double>& out) const;
   double dot(const std::vector<double>& a, const std::vector<double>& b) const;
-  void addInflowResponse(const Vec3& inflowChange, double sign);
+  void addInflowResponse(const Vec3& amount);
   // Single-precision CG on A e = r (the correction to m_phi), see solve().
   void applyAf(const float* s, float* out) const;
   void applyPreconditioner(const float* r, float* z);
@@ -82,6 +82,9 @@ class PressureSolver {
   std::vector<double> m_coarseL, m_coarseLt; // dense Cholesky factor (row-major, lower) and its transpose
   std::vector<double> m_coarseR, m_coarseX;
   std::array<std::vector<double>, 3> m_basisPhi;
+  // The inflow change whose response Σ_c change_c·φ_c is in m_phi now: the next step adds
+  // only the difference to its own change (one pass instead of adding and removing).
+  Vec3 m_pendingInflow = Vec3::Zero();
   std::vector<double> m_phi, m_rhs, m_r, m_t;
   std::vector<float> m_fr, m_fz, m_fs, m_ft, m_fe;  // the inner CG's residual, z, direction, A·direction, correction
   std::size_t m_fluidCount = 0;

@@ -71,25 +71,28 @@ namespace {
 
 // Copies one component (sx × sy × sz samples) into the padded lattice with one ghost
 // layer that repeats the nearest edge value (reading a ghost = clamping the index),
-// and returns the component's largest |value| (for the Courant test).
+// and returns the component's largest |value| after rounding (for the Courant test).
+// The largest is taken on the floats' bit patterns with the sign cleared: for finite
+// non-negative floats their order is the integers' order, and an integer maximum
+// vectorises where a floating-point one (NaN rules) does not.
+TAKO_FLUID_SIMD
 double padReplicate(const std::vector<double>& f, int sx, int sy, int sz, std::ptrdiff_t strideY, std::ptrdiff_t strideZ,
                     std::vector<float>& out) {
-  double biggest = 0.0;
+  std::uint32_t biggest = 0;
   for (int k = -1; k <= sz; ++k) {
     const int kk = std::clamp(k, 0, sz - 1);
     for (int j = -1; j <= sy; ++j) {
       const int jj = std::clamp(j, 0, sy - 1);
       const double* src = f.data() + static_cast<std::size_t>(sx) * static_cast<std::size_t>(jj + sy * kk);
       float* dst = out.data() + 1 + strideY * (j + 1) + strideZ * (k + 1);
-      for (int i = 0; i < sx; ++i) {
-        dst[i] = static_cast<float>(src[i]);
-        biggest = std::max(biggest, std::abs(src[i]));
-      }
+      for (int i = 0; i < sx; ++i) dst[i] = static_cast<float>(src[i]);
+      if (j == jj && k == kk)
+        for (int i = 0; i < sx; ++i) biggest = std::max(biggest, std::bit_cast<std::uint32_t>(dst[i]) & 0x7fffffffu);
       dst[-1] = dst[0];
       dst[sx] = dst[sx - 1];
     }
   }
-  return biggest;
+  return static_cast<double>(std::bit_cast<float>(biggest));
 }
 
 // Why: the Courant ≤ 1 semi-Lagrangian lookup (see sampleNear) for n consecutive
