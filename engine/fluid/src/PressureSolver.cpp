@@ -173,17 +173,30 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   toFloat([&](std::size_t c) { return prec[c]; }, m_prec);
   toFloat([&](std::size_t c) { return m_offY[c] * prec[c]; }, m_my);
   toFloat([&](std::size_t c) { return m_offZ[c] * prec[c]; }, m_mz);
-  toFloat([&](std::size_t c) { return c == 0 ? 0.0 : m_offX[c - 1] * prec[c - 1] * prec[c]; }, m_chainForward);
-  toFloat([&](std::size_t c) { return c == 0 ? 0.0 : m_offX[c] * prec[c] * prec[c]; }, m_chainBackward);
+  // The truncated Neumann series of each row's x-system (see applyPreconditioner):
+  // forward coefficient of v[c − t] is fx[c]·fx[c−1]·…·fx[c−t+1] with fx[c] =
+  // offX[c−1]·prec[c−1]·prec[c]; backward coefficient of v[c + t] is bx[c]·…·bx[c+t−1]
+  // with bx[c] = offX[c]·prec[c]² (the transposed system, scaled by prec). Both vanish
+  // across a row's ends, where offX is 0.
+  std::vector<double> fx(n, 0.0), bx(n, 0.0);
+  for (std::size_t c = 1; c < n; ++c) fx[c] = m_offX[c - 1] * prec[c - 1] * prec[c];
+  for (std::size_t c = 0; c < n; ++c) bx[c] = m_offX[c] * prec[c] * prec[c];
+  for (int t = 1; t <= kSeriesTerms; ++t) {
+    const std::size_t ts = static_cast<std::size_t>(t);
+    toFloat([&](std::size_t c) {
+      double product = 1.0;
+      for (std::size_t u = 0; u < ts; ++u) product *= c >= u ? fx[c - u] : 0.0;
+      return product;
+    }, m_seriesForward[ts - 1]);
+    toFloat([&](std::size_t c) {
+      double product = 1.0;
+      for (std::size_t u = 0; u < ts; ++u) product *= c + u < n ? bx[c + u] : 0.0;
+      return product;
+    }, m_seriesBackward[ts - 1]);
+  }
+  m_rowScratch.assign(static_cast<std::size_t>(m_nx + 2 * kSeriesTerms), 0.0f);
   for (auto* v : {&m_rhs, &m_r, &m_t}) v->assign(n, 0.0);
   for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe}) v->assign(n, 0.0f);
-  // The rows of each anti-diagonal j + k = d, for the preconditioner's wavefront sweeps.
-  m_wavefrontRows.clear();
-  m_wavefrontStart.assign(1, 0);
-  for (int d = 0; d <= m_ny + m_nz - 2; ++d) {
-    for (int k = std::max(0, d - (m_ny - 1)); k <= std::min(d, m_nz - 1); ++k) m_wavefrontRows.push_back(padded(0, d - k, k));
-    m_wavefrontStart.push_back(m_wavefrontRows.size());
-  }
   buildCoarse();
   // Why: keep the warm start across re-configuration only when the grid is unchanged.
   if (m_phi.size() != n) m_phi.assign(n, 0.0);
@@ -289,62 +302,64 @@ void PressureSolver::applyAf(const float* s, float* out) const {
 
 TAKO_FLUID_SIMD
 void PressureSolver::applyPreconditioner(const float* r, float* z) {
-  // Why: MIC(0) is L Lᵀ with L's off-diagonals A's lower couplings × prec; solve
-  // L q = r forward, then Lᵀ z = q backward (Bridson 2015, Fig. 5.8). Each row is
-  // split in two: the terms from the rows below/behind (independent along the row,
-  // so they vectorise), then the short recurrence along x. The forward result q is
-  // stored in z and the backward solve overwrites it in place (each z[c] reads q[c]
-  // before writing it, and only z of rows already final).
+  // Why: MIC(0) is T Tᵀ with T lower triangular (Bridson 2015, Fig. 5.8: solve T q = r
+  // forward, then Tᵀ z = q backward). Row by row, each solve splits in two: the terms
+  // from the rows below/behind (independent along the row, so they vectorise), then
+  // the row's own bidiagonal system along x, (I − F) q = v with F's subdiagonal
+  // fx = offX·prec·prec. Solving that by the recurrence q[c] = v[c] + fx[c]·q[c−1]
+  // is a chain of dependent multiply-adds, which cost most of the preconditioner.
+  // Instead the inverse is replaced by its Neumann series truncated after F^m,
+  // (I − F)⁻¹ ≈ I + F + … + F^m: a fixed stencil, vectorised like the first part. The
+  // coupling along x is weak next to the diagonal (fx ≈ 0.08 on the default h_y = h_x/2
+  // boxes, ≤ 0.25 on cubic cells), so the dropped terms are ≤ fx^(m+1) of the kept ones.
+  // The backward solve uses the transposed series, so the preconditioner stays
+  // symmetric positive definite, as CG requires (forward G = (B⁻¹ + L_yz)⁻¹ with B the
+  // truncated row inverses; backward Gᵀ). The forward result q is stored in z and the
+  // backward solve overwrites it in place (each row reads its own q first, and z only of
+  // rows already final).
   float* q = z;
   float* zp = z;
   const float* prec = m_prec.data();
   const float* my = m_my.data();
   const float* mz = m_mz.data();
-  const float* fx = m_chainForward.data();
-  const float* bx = m_chainBackward.data();
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
   const int nx = m_nx;
-  // Why: the x-recurrence of one row is a chain of dependent multiply-adds (its latency,
-  // not the arithmetic, set the cost). Rows on one anti-diagonal j + k = d depend only on
-  // rows of diagonal d − 1, so their chains are interleaved to run side by side. Every
-  // element gets the same operations in the same order as a row-by-row sweep.
-  const std::size_t* rows = m_wavefrontRows.data();
-  const std::size_t diagonals = m_wavefrontStart.size() - 1;
-  for (std::size_t d = 0; d < diagonals; ++d) {
-    const std::size_t first = m_wavefrontStart[d], last = m_wavefrontStart[d + 1];
-    for (std::size_t row = first; row < last; ++row) {
-      const std::size_t c0 = rows[row];
-      float* qr = q + c0;
+  float* v = m_rowScratch.data() + kSeriesTerms;  // one row, kSeriesTerms zeros on either side
+  const float* f1 = m_seriesForward[0].data();
+  const float* f2 = m_seriesForward[1].data();
+  const float* f3 = m_seriesForward[2].data();
+  const float* b1 = m_seriesBackward[0].data();
+  const float* b2 = m_seriesBackward[1].data();
+  const float* b3 = m_seriesBackward[2].data();
+  for (int k = 0; k < m_nz; ++k)
+    for (int j = 0; j < m_ny; ++j) {
+      const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
       const float* rr = r + c0;
       const float* pr = prec + c0;
-      const float* myb = my + c0 - m_sy;
-      const float* mzb = mz + c0 - m_sz;
-      const float* qyb = q + c0 - m_sy;
-      const float* qzb = q + c0 - m_sz;
-      for (int i = 0; i < nx; ++i) qr[i] = (rr[i] + myb[i] * qyb[i] + mzb[i] * qzb[i]) * pr[i];
+      const float* myb = my + c0 - sy;
+      const float* mzb = mz + c0 - sz;
+      const float* qyb = q + c0 - sy;
+      const float* qzb = q + c0 - sz;
+      for (int i = 0; i < nx; ++i) v[i] = (rr[i] + myb[i] * qyb[i] + mzb[i] * qzb[i]) * pr[i];
+      float* qr = q + c0;
+      const float* g1 = f1 + c0;
+      const float* g2 = f2 + c0;
+      const float* g3 = f3 + c0;
+      for (int i = 0; i < nx; ++i) qr[i] = v[i] + g1[i] * v[i - 1] + g2[i] * v[i - 2] + g3[i] * v[i - 3];
     }
-    for (int i = 0; i < nx; ++i)
-      for (std::size_t row = first; row < last; ++row) {
-        const std::size_t c = rows[row] + static_cast<std::size_t>(i);
-        q[c] += fx[c] * q[c - 1];
-      }
-  }
-  for (std::size_t d = diagonals; d-- > 0;) {
-    const std::size_t first = m_wavefrontStart[d], last = m_wavefrontStart[d + 1];
-    for (std::size_t row = first; row < last; ++row) {
-      const std::size_t c0 = rows[row];
+  for (int k = m_nz - 1; k >= 0; --k)
+    for (int j = m_ny - 1; j >= 0; --j) {
+      const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
       float* zr = zp + c0;
       const float* pr = prec + c0;
       const float* myr = my + c0;
       const float* mzr = mz + c0;
-      for (int i = 0; i < nx; ++i) zr[i] = (zr[i] + myr[i] * zr[i + sy] + mzr[i] * zr[i + sz]) * pr[i];
+      for (int i = 0; i < nx; ++i) v[i] = (zr[i] + myr[i] * zr[i + sy] + mzr[i] * zr[i + sz]) * pr[i];
+      const float* h1 = b1 + c0;
+      const float* h2 = b2 + c0;
+      const float* h3 = b3 + c0;
+      for (int i = 0; i < nx; ++i) zr[i] = v[i] + h1[i] * v[i + 1] + h2[i] * v[i + 2] + h3[i] * v[i + 3];
     }
-    for (int i = nx - 1; i >= 0; --i)
-      for (std::size_t row = first; row < last; ++row) {
-        const std::size_t c = rows[row] + static_cast<std::size_t>(i);
-        zp[c] += bx[c] * zp[c + 1];
-      }
-  }
   // Coarse correction: z += P Ac⁻¹ Pᵀ r.
   const int nc = m_cx * m_cy * m_cz;
   // Why: aggregates are runs of m_bx cells along x, so each run is summed in a

@@ -70,10 +70,12 @@ class PressureSolver {
   std::vector<double> m_diag, m_offX, m_offY, m_offZ, m_fluid;
   // The same operator and its MIC(0) factor in single precision, for the inner CG.
   std::vector<float> m_fDiag, m_fOffX, m_fOffY, m_fOffZ, m_fFluid;
-  std::vector<float> m_prec, m_my, m_mz, m_chainForward, m_chainBackward;
-  // Row starts (padded index of i = 0) grouped by anti-diagonal j + k: m_wavefrontRows
-  // [m_wavefrontStart[d], m_wavefrontStart[d + 1]) are the rows of diagonal d.
-  std::vector<std::size_t> m_wavefrontRows, m_wavefrontStart;
+  std::vector<float> m_prec, m_my, m_mz;
+  // Terms kept of the Neumann series for each row's x-system (see applyPreconditioner)
+  // and their coefficients, forward (v[c − t]) and backward (v[c + t]), t = 1..kSeriesTerms.
+  static constexpr int kSeriesTerms = 3;
+  std::array<std::vector<float>, kSeriesTerms> m_seriesForward, m_seriesBackward;
+  std::vector<float> m_rowScratch;
   void buildCoarse();
   // Two-level preconditioner: cells grouped into 4³ to 10³ aggregates; the
   // coarse operator Pᵀ A P (P piecewise constant on fluid cells) is factored densely.
