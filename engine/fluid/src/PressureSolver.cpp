@@ -9,19 +9,6 @@
 namespace tako::fluid {
 
 namespace {
-// Σ a[t]·b[t] for t in [from, to), with four partial sums so the adds do not wait on each other.
-double dotRange(const double* a, const double* b, int from, int to) {
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  int t = from;
-  for (; t + 4 <= to; t += 4) {
-    s0 += a[t] * b[t];
-    s1 += a[t + 1] * b[t + 1];
-    s2 += a[t + 2] * b[t + 2];
-    s3 += a[t + 3] * b[t + 3];
-  }
-  for (; t < to; ++t) s0 += a[t] * b[t];
-  return (s0 + s1) + (s2 + s3);
-}
 // Why: the 7-point product out = A s over one linear run of the padded grid, from the
 // first interior cell to the last, ghost cells between rows and planes included: a
 // ghost has zero coefficients, and so have the couplings reaching it from its interior
@@ -257,11 +244,34 @@ void PressureSolver::buildCoarse() {
       if (r == q) m_coarseL[static_cast<std::size_t>(r * nc + r)] = std::sqrt(std::max(sum, 1e-300));
       else m_coarseL[static_cast<std::size_t>(r * nc + q)] = sum / m_coarseL[static_cast<std::size_t>(q * nc + q)];
     }
-  m_coarseLt.assign(m_coarseL.size(), 0.0);
+  // Why: the preconditioner applies Ac⁻¹ every iteration; as an explicit (symmetric)
+  // inverse that is one dependency-free matrix–vector product instead of two
+  // triangular solves. Column a = L⁻ᵀ L⁻¹ e_a; stored symmetrised, in single precision
+  // like the rest of the preconditioner.
+  std::vector<double> inv(ac.size(), 0.0), y(static_cast<std::size_t>(nc));
+  const auto L = [&](int r, int q) { return m_coarseL[static_cast<std::size_t>(r * nc + q)]; };
+  for (int a = 0; a < nc; ++a) {
+    for (int r = 0; r < nc; ++r) {
+      double sum = r == a ? 1.0 : 0.0;
+      for (int t = a; t < r; ++t) sum -= L(r, t) * y[static_cast<std::size_t>(t)];
+      y[static_cast<std::size_t>(r)] = r < a ? 0.0 : sum / L(r, r);
+    }
+    for (int r = nc - 1; r >= 0; --r) {
+      double sum = y[static_cast<std::size_t>(r)];
+      for (int t = r + 1; t < nc; ++t) sum -= L(t, r) * y[static_cast<std::size_t>(t)];
+      y[static_cast<std::size_t>(r)] = sum / L(r, r);
+    }
+    for (int r = 0; r < nc; ++r) inv[static_cast<std::size_t>(r * nc + a)] = y[static_cast<std::size_t>(r)];
+  }
+  m_coarseInv.assign(inv.size(), 0.0f);
   for (int r = 0; r < nc; ++r)
-    for (int q = 0; q <= r; ++q) m_coarseLt[static_cast<std::size_t>(q * nc + r)] = m_coarseL[static_cast<std::size_t>(r * nc + q)];
-  m_coarseR.assign(static_cast<std::size_t>(nc) + 1, 0.0);
-  m_coarseX.assign(static_cast<std::size_t>(nc) + 1, 0.0);
+    for (int q = 0; q < nc; ++q)
+      m_coarseInv[static_cast<std::size_t>(r * nc + q)] =
+          static_cast<float>(0.5 * (inv[static_cast<std::size_t>(r * nc + q)] + inv[static_cast<std::size_t>(q * nc + r)]));
+  m_coarseL.clear();
+  m_coarseR.assign(static_cast<std::size_t>(nc), 0.0f);
+  m_coarseX.assign(static_cast<std::size_t>(nc), 0.0f);
+  m_coarseRows.assign(static_cast<std::size_t>(m_nx) * static_cast<std::size_t>(m_cy * m_cz), 0.0f);
 }
 
 TAKO_FLUID_SIMD
@@ -360,47 +370,48 @@ void PressureSolver::applyPreconditioner(const float* r, float* z) {
       const float* h3 = b3 + c0;
       for (int i = 0; i < nx; ++i) zr[i] = v[i] + h1[i] * v[i + 1] + h2[i] * v[i + 2] + h3[i] * v[i + 3];
     }
-  // Coarse correction: z += P Ac⁻¹ Pᵀ r.
+  // Coarse correction: z += P Ac⁻¹ Pᵀ r. Aggregates are blocks of m_bx × m_by × m_bz
+  // cells, so the restriction first adds whole rows into one accumulator row per
+  // block row (j / m_by, k / m_bz), vectorised along x, then sums each accumulator's
+  // runs of m_bx; the prolongation likewise expands each block row's coarse values
+  // into one row and adds it, masked to fluid cells, to every row of the block row.
   const int nc = m_cx * m_cy * m_cz;
-  // Why: aggregates are runs of m_bx cells along x, so each run is summed in a
-  // register (a scatter-add per cell would serialise on the shared coarse slot).
-  std::fill(m_coarseR.begin(), m_coarseR.end(), 0.0);
-  double* cr = m_coarseR.data();
+  const std::size_t rowLen = static_cast<std::size_t>(nx);
+  std::fill(m_coarseRows.begin(), m_coarseRows.end(), 0.0f);
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
       const float* rr = r + padded(0, j, k);
-      const int rowBase = m_cx * (j / m_by + m_cy * (k / m_bz));
-      for (int i0 = 0, a = rowBase; i0 < m_nx; i0 += m_bx, ++a) {
-        const int i1 = std::min(i0 + m_bx, m_nx);
-        double sum = 0.0;
-        for (int i = i0; i < i1; ++i) sum += static_cast<double>(rr[i]);
-        cr[a] += sum;
-      }
+      float* acc = m_coarseRows.data() + rowLen * static_cast<std::size_t>(j / m_by + m_cy * (k / m_bz));
+      for (int i = 0; i < nx; ++i) acc[i] += rr[i];
     }
-  for (int a = 0; a < nc; ++a) {
-    double sum = m_coarseR[static_cast<std::size_t>(a)];
-    const double* row = m_coarseL.data() + static_cast<std::size_t>(a) * static_cast<std::size_t>(nc);
-    sum -= dotRange(row, m_coarseX.data(), 0, a);
-    m_coarseX[static_cast<std::size_t>(a)] = sum / row[a];
+  float* cr = m_coarseR.data();
+  for (int block = 0; block < m_cy * m_cz; ++block) {
+    const float* acc = m_coarseRows.data() + rowLen * static_cast<std::size_t>(block);
+    for (int i0 = 0, a = m_cx * block; i0 < nx; i0 += m_bx, ++a) {
+      float sum = 0.0f;
+      for (int i = i0; i < std::min(i0 + m_bx, nx); ++i) sum += acc[i];
+      cr[a] = sum;
+    }
   }
-  for (int a = nc - 1; a >= 0; --a) {
-    double sum = m_coarseX[static_cast<std::size_t>(a)];
-    const double* row = m_coarseLt.data() + static_cast<std::size_t>(a) * static_cast<std::size_t>(nc);
-    sum -= dotRange(row, m_coarseX.data(), a + 1, nc);
-    m_coarseX[static_cast<std::size_t>(a)] = sum / m_coarseL[static_cast<std::size_t>(a * nc + a)];
+  // x = Ac⁻¹ r_c as a sum of the inverse's columns (contiguous: it is symmetric).
+  float* cx = m_coarseX.data();
+  std::fill_n(cx, nc, 0.0f);
+  for (int b = 0; b < nc; ++b) {
+    const float rb = cr[b];
+    const float* col = m_coarseInv.data() + static_cast<std::size_t>(b) * static_cast<std::size_t>(nc);
+    for (int a = 0; a < nc; ++a) cx[a] += col[a] * rb;
   }
-  const double* cx = m_coarseX.data();
+  for (int block = 0; block < m_cy * m_cz; ++block) {
+    float* row = m_coarseRows.data() + rowLen * static_cast<std::size_t>(block);
+    for (int i = 0; i < nx; ++i) row[i] = cx[m_cx * block + i / m_bx];
+  }
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
       const std::size_t c0 = padded(0, j, k);
       float* zr = zp + c0;
       const float* fl = m_fFluid.data() + c0;
-      const int rowBase = m_cx * (j / m_by + m_cy * (k / m_bz));
-      for (int i0 = 0, a = rowBase; i0 < m_nx; i0 += m_bx, ++a) {
-        const int i1 = std::min(i0 + m_bx, m_nx);
-        const float x = static_cast<float>(cx[a]);
-        for (int i = i0; i < i1; ++i) zr[i] += x * fl[i];
-      }
+      const float* row = m_coarseRows.data() + rowLen * static_cast<std::size_t>(j / m_by + m_cy * (k / m_bz));
+      for (int i = 0; i < nx; ++i) zr[i] += row[i] * fl[i];
     }
 }
 

@@ -78,11 +78,13 @@ class PressureSolver {
   std::vector<float> m_rowScratch;
   void buildCoarse();
   // Two-level preconditioner: cells grouped into 4³ to 10³ aggregates; the
-  // coarse operator Pᵀ A P (P piecewise constant on fluid cells) is factored densely.
+  // coarse operator Pᵀ A P (P piecewise constant on fluid cells) is inverted densely.
   int m_bx = 1, m_by = 1, m_bz = 1, m_cx = 1, m_cy = 1, m_cz = 1;
   std::vector<int> m_aggregate;            // per padded cell, −1 for ghosts and solids
-  std::vector<double> m_coarseL, m_coarseLt; // dense Cholesky factor (row-major, lower) and its transpose
-  std::vector<double> m_coarseR, m_coarseX;
+  std::vector<double> m_coarseL;             // dense Cholesky factor (row-major, lower), while building
+  std::vector<float> m_coarseInv;            // Ac⁻¹ (symmetric, nc × nc)
+  std::vector<float> m_coarseR, m_coarseX;   // coarse residual and correction
+  std::vector<float> m_coarseRows;           // one row of nx per block row (j / m_by, k / m_bz), scratch
   std::array<std::vector<double>, 3> m_basisPhi;
   // The inflow change whose response Σ_c change_c·φ_c is in m_phi now: the next step adds
   // only the difference to its own change (one pass instead of adding and removing).
