@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 
 namespace tako::fluid {
 
@@ -23,6 +24,20 @@ TAKO_FLUID_SIMD void stencil7Run(const T* __restrict d, const T* __restrict ox, 
     out[c] = d[c] * s[c] - ox[c] * s[c + 1] - ox[c - 1] * s[c - 1] - oy[c] * s[c + sy] - oy[c - sy] * s[c - sy] -
              oz[c] * s[c + sz] - oz[c - sz] * s[c - sz];
 }
+
+// Small fixed-width vectors (GCC/Clang vector extensions): four floats, four doubles.
+// Without AVX each operation becomes two SSE2 ones, with the same rounding per lane.
+using Float4 = float __attribute__((vector_size(16)));
+using Double4 = double __attribute__((vector_size(32)));
+inline Float4 load4(const float* p) {
+  Float4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
+// (Four doubles never cross a function boundary: without AVX that would change the ABI.)
+#define TAKO_WIDEN(v) __builtin_convertvector((v), Double4)
+#define TAKO_SUM_LANES(v) (((v)[0] + (v)[1]) + ((v)[2] + (v)[3]))
 
 // MIC(0) parameters (Bridson 2015, §5.4): the tuning τ and the safety fallback σ.
 // Bridson suggests τ = 0.97; on our warm-started, anisotropic (h_y = h_x / 2) systems
@@ -436,17 +451,44 @@ double PressureSolver::dot(const std::vector<double>& a, const std::vector<doubl
 TAKO_FLUID_SIMD
 double PressureSolver::dotf(const float* a, const float* b) const {
   // Why: the products of two floats are exact in double, and they are summed in double
-  // in a fixed order (four partial sums, as dot()), so CG's scalars keep full precision.
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  const std::size_t n = m_fr.size(), n4 = n - n % 4;
-  for (std::size_t c = 0; c < n4; c += 4) {
-    s0 += static_cast<double>(a[c]) * static_cast<double>(b[c]);
-    s1 += static_cast<double>(a[c + 1]) * static_cast<double>(b[c + 1]);
-    s2 += static_cast<double>(a[c + 2]) * static_cast<double>(b[c + 2]);
-    s3 += static_cast<double>(a[c + 3]) * static_cast<double>(b[c + 3]);
+  // in a fixed order (two accumulators of four lanes, then the lanes), so CG's scalars
+  // keep full precision and the result is the same in every build of the loop.
+  const std::size_t n = m_fr.size(), n8 = n - n % 8;
+  Double4 acc0{}, acc1{};
+  for (std::size_t c = 0; c < n8; c += 8) {
+    acc0 += TAKO_WIDEN(load4(a + c)) * TAKO_WIDEN(load4(b + c));
+    acc1 += TAKO_WIDEN(load4(a + c + 4)) * TAKO_WIDEN(load4(b + c + 4));
   }
-  for (std::size_t c = n4; c < n; ++c) s0 += static_cast<double>(a[c]) * static_cast<double>(b[c]);
-  return (s0 + s1) + (s2 + s3);
+  const Double4 both = acc0 + acc1;
+  double sum = TAKO_SUM_LANES(both);
+  for (std::size_t c = n8; c < n; ++c) sum += static_cast<double>(a[c]) * static_cast<double>(b[c]);
+  return sum;
+}
+
+TAKO_FLUID_SIMD
+double PressureSolver::updateCorrection(float alpha) {
+  // e += α s, r −= α t, and |r|² (as dotf) in one pass.
+  const std::size_t n = m_fr.size(), n4 = n - n % 4;
+  float* e = m_fe.data();
+  float* r = m_fr.data();
+  const float* s = m_fs.data();
+  const float* t = m_ft.data();
+  const Float4 a4 = {alpha, alpha, alpha, alpha};
+  Double4 acc{};
+  for (std::size_t c = 0; c < n4; c += 4) {
+    store4(e + c, load4(e + c) + a4 * load4(s + c));
+    const Float4 rc = load4(r + c) - a4 * load4(t + c);
+    store4(r + c, rc);
+    const Double4 rd = TAKO_WIDEN(rc);
+    acc += rd * rd;
+  }
+  double sum = TAKO_SUM_LANES(acc);
+  for (std::size_t c = n4; c < n; ++c) {
+    e[c] += alpha * s[c];
+    r[c] -= alpha * t[c];
+    sum += static_cast<double>(r[c]) * static_cast<double>(r[c]);
+  }
+  return sum;
 }
 
 TAKO_FLUID_SIMD
@@ -528,13 +570,8 @@ int PressureSolver::solveCorrection(double target2, int maxIterations) {
     applyAf(s, t);
     const double st = dotf(s, t);
     if (st <= 0.0 || sigma <= 0.0) break;
-    const float alpha = static_cast<float>(sigma / st);
-    for (std::size_t c = 0; c < n; ++c) {
-      e[c] += alpha * s[c];
-      r[c] -= alpha * t[c];
-    }
     iterations = it + 1;
-    if (dotf(r, r) <= target2) break;
+    if (updateCorrection(static_cast<float>(sigma / st)) <= target2) break;
     applyPreconditioner(r, z);
     const double sigmaNew = dotf(z, r);
     const float beta = static_cast<float>(sigmaNew / sigma);

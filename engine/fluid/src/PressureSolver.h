@@ -56,6 +56,7 @@ class PressureSolver {
   void applyAf(const float* s, float* out) const;
   void applyPreconditioner(const float* r, float* z);
   double dotf(const float* a, const float* b) const;
+  double updateCorrection(float alpha);
   int solveCorrection(double target2, int maxIterations);
   int solve(double target2, int maxIterations, double& rNorm2);
 
