@@ -55,6 +55,7 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   // belongs to the old basis, so it is taken out before the operator changes.
   addInflowResponse(-m_pendingInflow);
   m_pendingInflow = Vec3::Zero();
+  m_tValid = false;
   m_nx = g.nx;
   m_ny = g.ny;
   m_nz = g.nz;
@@ -493,15 +494,21 @@ double PressureSolver::updateCorrection(float alpha) {
 
 TAKO_FLUID_SIMD
 void PressureSolver::addInflowResponse(const Vec3& amount) {
-  // φ += Σ_c amount_c · φ_c, in one pass.
-  for (const auto& b : m_basisPhi)
-    if (b.size() != m_phi.size()) return;
+  // φ += Σ_c amount_c · φ_c, in one pass, and A φ (m_t) with it while it is valid.
+  for (std::size_t c = 0; c < 3; ++c)
+    if (m_basisPhi[c].size() != m_phi.size() || m_basisA[c].size() != m_phi.size()) return;
   const double a0 = amount.x(), a1 = amount.y(), a2 = amount.z();
   const double* b0 = m_basisPhi[0].data();
   const double* b1 = m_basisPhi[1].data();
   const double* b2 = m_basisPhi[2].data();
   double* phi = m_phi.data();
   for (std::size_t q = 0; q < m_phi.size(); ++q) phi[q] += (a0 * b0[q] + a1 * b1[q]) + a2 * b2[q];
+  if (!m_tValid) return;
+  const double* t0 = m_basisA[0].data();
+  const double* t1 = m_basisA[1].data();
+  const double* t2 = m_basisA[2].data();
+  double* t = m_t.data();
+  for (std::size_t q = 0; q < m_t.size(); ++q) t[q] += (a0 * t0[q] + a1 * t1[q]) + a2 * t2[q];
 }
 
 SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxIterations) {
@@ -521,7 +528,10 @@ void PressureSolver::setInflowBasis(const std::array<MacVelocity, 3>& basis) {
     // Why: the basis is reused every step, so it is solved far tighter than a step.
     if (bNorm2 > 0.0) solve(1e-20 * bNorm2, 100000, rNorm2);
     std::swap(phi, m_phi);
+    m_basisA[c].assign(phi.size(), 0.0);
+    applyA(phi, m_basisA[c]);
   }
+  m_tValid = false;
 }
 
 TAKO_FLUID_SIMD
@@ -597,9 +607,13 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   // part: that answered last step's inflow change, which is not repeated) plus the
   // exact response to this step's inflow change; both in one pass, as the difference
   // of the two changes.
+  // Why: m_t holds A φ from the end of the last solve (exact, in double), and the basis
+  // responses A φ_c are stored, so the warm start's A φ is updated in the same pass
+  // instead of being recomputed; it is recomputed after any change of the operator.
   addInflowResponse(inflowChange - m_pendingInflow);
   m_pendingInflow = inflowChange;
-  applyA(m_phi, m_t);
+  if (!m_tValid) applyA(m_phi, m_t);
+  m_tValid = true;
   for (std::size_t c = 0; c < m_r.size(); ++c) m_r[c] = m_rhs[c] - m_t[c];
   double rNorm2 = dot(m_r, m_r);
   stats.residualWarmStartRms = std::sqrt(rNorm2 / count);

@@ -90,6 +90,8 @@ class PressureSolver {
   // The inflow change whose response Σ_c change_c·φ_c is in m_phi now: the next step adds
   // only the difference to its own change (one pass instead of adding and removing).
   Vec3 m_pendingInflow = Vec3::Zero();
+  std::array<std::vector<double>, 3> m_basisA;  // A φ_c
+  bool m_tValid = false;                        // m_t = A m_phi (kept from the last solve)
   std::vector<double> m_phi, m_rhs, m_r, m_t;
   std::vector<float> m_fr, m_fz, m_fs, m_ft, m_fe;  // the inner CG's residual, z, direction, A·direction, correction
   std::size_t m_fluidCount = 0;
