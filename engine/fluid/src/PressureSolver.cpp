@@ -35,7 +35,13 @@ inline Float4 load4(const float* p) {
   return v;
 }
 inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
-// (Four doubles never cross a function boundary: without AVX that would change the ABI.)
+// Eight floats at any float address, read and written in place (the type may alias
+// float and needs only float alignment). Vectors of 32 bytes never cross a function
+// boundary by value: without AVX that would change the ABI.
+using Float8 = float __attribute__((vector_size(32), aligned(4), may_alias));
+inline Float8& at8(float* p) { return *reinterpret_cast<Float8*>(p); }
+inline const Float8& at8(const float* p) { return *reinterpret_cast<const Float8*>(p); }
+#define TAKO_SUM_LANES8(v) ((((v)[0] + (v)[1]) + ((v)[2] + (v)[3])) + (((v)[4] + (v)[5]) + ((v)[6] + (v)[7])))
 #define TAKO_WIDEN(v) __builtin_convertvector((v), Double4)
 #define TAKO_SUM_LANES(v) (((v)[0] + (v)[1]) + ((v)[2] + (v)[3]))
 
@@ -322,8 +328,33 @@ void PressureSolver::applyA(const std::vector<double>& s, std::vector<double>& o
   stencil7(m_diag.data(), m_offX.data(), m_offY.data(), m_offZ.data(), s.data(), out.data());
 }
 
-void PressureSolver::applyAf(const float* s, float* out) const {
-  stencil7(m_fDiag.data(), m_fOffX.data(), m_fOffY.data(), m_fOffZ.data(), s, out);
+TAKO_FLUID_SIMD
+double PressureSolver::applyAf(const float* s, float* out) const {
+  // The 7-point product in single precision over the same linear run as stencil7Run,
+  // and s·(A s) in the same pass (summed as dotf; ghosts add 0).
+  const std::ptrdiff_t first = static_cast<std::ptrdiff_t>(padded(0, 0, 0));
+  const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(padded(m_nx - 1, m_ny - 1, m_nz - 1));
+  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
+  const float* d = m_fDiag.data();
+  const float* ox = m_fOffX.data();
+  const float* oy = m_fOffY.data();
+  const float* oz = m_fOffZ.data();
+  Float8 acc{};
+  std::ptrdiff_t c = first;
+  for (; c + 8 <= last + 1; c += 8) {
+    const Float8 o = at8(d + c) * at8(s + c) - at8(ox + c) * at8(s + c + 1) - at8(ox + c - 1) * at8(s + c - 1) -
+                     at8(oy + c) * at8(s + c + sy) - at8(oy + c - sy) * at8(s + c - sy) - at8(oz + c) * at8(s + c + sz) -
+                     at8(oz + c - sz) * at8(s + c - sz);
+    at8(out + c) = o;
+    acc += at8(s + c) * o;
+  }
+  float sum = TAKO_SUM_LANES8(acc);
+  for (; c <= last; ++c) {
+    out[c] = d[c] * s[c] - ox[c] * s[c + 1] - ox[c - 1] * s[c - 1] - oy[c] * s[c + sy] - oy[c - sy] * s[c - sy] -
+             oz[c] * s[c + sz] - oz[c - sz] * s[c - sz];
+    sum += s[c] * out[c];
+  }
+  return static_cast<double>(sum);
 }
 
 TAKO_FLUID_SIMD
@@ -451,45 +482,45 @@ double PressureSolver::dot(const std::vector<double>& a, const std::vector<doubl
 
 TAKO_FLUID_SIMD
 double PressureSolver::dotf(const float* a, const float* b) const {
-  // Why: the products of two floats are exact in double, and they are summed in double
-  // in a fixed order (two accumulators of four lanes, then the lanes), so CG's scalars
-  // keep full precision and the result is the same in every build of the loop.
-  const std::size_t n = m_fr.size(), n8 = n - n % 8;
-  Double4 acc0{}, acc1{};
-  for (std::size_t c = 0; c < n8; c += 8) {
-    acc0 += TAKO_WIDEN(load4(a + c)) * TAKO_WIDEN(load4(b + c));
-    acc1 += TAKO_WIDEN(load4(a + c + 4)) * TAKO_WIDEN(load4(b + c + 4));
+  // Why: CG's inner products, in a fixed order (two accumulators of eight lanes, then
+  // the lanes), so the result is the same in every build of the loop. They are summed
+  // in single precision like the vectors: about 400 terms per lane give a relative
+  // error near 1e-5, which CG's step lengths tolerate; the residual that decides
+  // convergence is measured afresh in double (see solve()).
+  const std::size_t n = m_fr.size(), n16 = n - n % 16;
+  Float8 acc0{}, acc1{};
+  for (std::size_t c = 0; c < n16; c += 16) {
+    acc0 += at8(a + c) * at8(b + c);
+    acc1 += at8(a + c + 8) * at8(b + c + 8);
   }
-  const Double4 both = acc0 + acc1;
-  double sum = TAKO_SUM_LANES(both);
-  for (std::size_t c = n8; c < n; ++c) sum += static_cast<double>(a[c]) * static_cast<double>(b[c]);
-  return sum;
+  const Float8 both = acc0 + acc1;
+  float sum = TAKO_SUM_LANES8(both);
+  for (std::size_t c = n16; c < n; ++c) sum += a[c] * b[c];
+  return static_cast<double>(sum);
 }
 
 TAKO_FLUID_SIMD
 double PressureSolver::updateCorrection(float alpha) {
-  // e += α s, r −= α t, and |r|² (as dotf) in one pass.
-  const std::size_t n = m_fr.size(), n4 = n - n % 4;
+  // e += α s, r −= α t, and |r|² (summed as dotf) in one pass.
+  const std::size_t n = m_fr.size(), n8 = n - n % 8;
   float* e = m_fe.data();
   float* r = m_fr.data();
   const float* s = m_fs.data();
   const float* t = m_ft.data();
-  const Float4 a4 = {alpha, alpha, alpha, alpha};
-  Double4 acc{};
-  for (std::size_t c = 0; c < n4; c += 4) {
-    store4(e + c, load4(e + c) + a4 * load4(s + c));
-    const Float4 rc = load4(r + c) - a4 * load4(t + c);
-    store4(r + c, rc);
-    const Double4 rd = TAKO_WIDEN(rc);
-    acc += rd * rd;
+  Float8 acc{};
+  for (std::size_t c = 0; c < n8; c += 8) {
+    at8(e + c) += alpha * at8(s + c);
+    const Float8 rc = at8(r + c) - alpha * at8(t + c);
+    at8(r + c) = rc;
+    acc += rc * rc;
   }
-  double sum = TAKO_SUM_LANES(acc);
-  for (std::size_t c = n4; c < n; ++c) {
+  float sum = TAKO_SUM_LANES8(acc);
+  for (std::size_t c = n8; c < n; ++c) {
     e[c] += alpha * s[c];
     r[c] -= alpha * t[c];
-    sum += static_cast<double>(r[c]) * static_cast<double>(r[c]);
+    sum += r[c] * r[c];
   }
-  return sum;
+  return static_cast<double>(sum);
 }
 
 TAKO_FLUID_SIMD
@@ -577,8 +608,7 @@ int PressureSolver::solveCorrection(double target2, int maxIterations) {
   double sigma = dotf(z, r);
   int iterations = 0;
   for (int it = 0; it < maxIterations; ++it) {
-    applyAf(s, t);
-    const double st = dotf(s, t);
+    const double st = applyAf(s, t);
     if (st <= 0.0 || sigma <= 0.0) break;
     iterations = it + 1;
     if (updateCorrection(static_cast<float>(sigma / st)) <= target2) break;

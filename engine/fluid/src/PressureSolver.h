@@ -53,7 +53,7 @@ class PressureSolver {
   double dot(const std::vector<double>& a, const std::vector<double>& b) const;
   void addInflowResponse(const Vec3& amount);
   // Single-precision CG on A e = r (the correction to m_phi), see solve().
-  void applyAf(const float* s, float* out) const;
+  double applyAf(const float* s, float* out) const;  // returns s·(A s)
   void applyPreconditioner(const float* r, float* z);
   double dotf(const float* a, const float* b) const;
   double updateCorrection(float alpha);
