@@ -331,7 +331,7 @@ void PressureSolver::applyA(const std::vector<double>& s, std::vector<double>& o
 TAKO_FLUID_SIMD
 double PressureSolver::applyAf(const float* s, float* out) const {
   // The 7-point product in single precision over the same linear run as stencil7Run,
-  // and s·(A s) in the same pass (summed as dotf; ghosts add 0).
+  // and s·(A s) in the same pass (summed as in updateCorrection; ghosts add 0).
   const std::ptrdiff_t first = static_cast<std::ptrdiff_t>(padded(0, 0, 0));
   const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(padded(m_nx - 1, m_ny - 1, m_nz - 1));
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
@@ -358,7 +358,7 @@ double PressureSolver::applyAf(const float* s, float* out) const {
 }
 
 TAKO_FLUID_SIMD
-void PressureSolver::applyPreconditioner(const float* r, float* z) {
+double PressureSolver::applyPreconditioner(const float* r, float* z) {
   // Why: MIC(0) is T Tᵀ with T lower triangular (Bridson 2015, Fig. 5.8: solve T q = r
   // forward, then Tᵀ z = q backward). Row by row, each solve splits in two: the terms
   // from the rows below/behind (independent along the row, so they vectorise), then
@@ -452,14 +452,28 @@ void PressureSolver::applyPreconditioner(const float* r, float* z) {
     float* row = m_coarseRows.data() + rowLen * static_cast<std::size_t>(block);
     for (int i = 0; i < nx; ++i) row[i] = cx[m_cx * block + i / m_bx];
   }
+  // ... and z·r, CG's next σ, in the same pass (summed as in updateCorrection; z is final here).
+  Float8 acc{};
+  float tail = 0.0f;
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
       const std::size_t c0 = padded(0, j, k);
       float* zr = zp + c0;
+      const float* rr = r + c0;
       const float* fl = m_fFluid.data() + c0;
       const float* row = m_coarseRows.data() + rowLen * static_cast<std::size_t>(j / m_by + m_cy * (k / m_bz));
-      for (int i = 0; i < nx; ++i) zr[i] += row[i] * fl[i];
+      int i = 0;
+      for (; i + 8 <= nx; i += 8) {
+        const Float8 zi = at8(zr + i) + at8(row + i) * at8(fl + i);
+        at8(zr + i) = zi;
+        acc += zi * at8(rr + i);
+      }
+      for (; i < nx; ++i) {
+        zr[i] += row[i] * fl[i];
+        tail += zr[i] * rr[i];
+      }
     }
+  return static_cast<double>(TAKO_SUM_LANES8(acc) + tail);
 }
 
 TAKO_FLUID_SIMD
@@ -481,27 +495,12 @@ double PressureSolver::dot(const std::vector<double>& a, const std::vector<doubl
 }
 
 TAKO_FLUID_SIMD
-double PressureSolver::dotf(const float* a, const float* b) const {
-  // Why: CG's inner products, in a fixed order (two accumulators of eight lanes, then
-  // the lanes), so the result is the same in every build of the loop. They are summed
-  // in single precision like the vectors: about 400 terms per lane give a relative
-  // error near 1e-5, which CG's step lengths tolerate; the residual that decides
-  // convergence is measured afresh in double (see solve()).
-  const std::size_t n = m_fr.size(), n16 = n - n % 16;
-  Float8 acc0{}, acc1{};
-  for (std::size_t c = 0; c < n16; c += 16) {
-    acc0 += at8(a + c) * at8(b + c);
-    acc1 += at8(a + c + 8) * at8(b + c + 8);
-  }
-  const Float8 both = acc0 + acc1;
-  float sum = TAKO_SUM_LANES8(both);
-  for (std::size_t c = n16; c < n; ++c) sum += a[c] * b[c];
-  return static_cast<double>(sum);
-}
-
-TAKO_FLUID_SIMD
 double PressureSolver::updateCorrection(float alpha) {
-  // e += α s, r −= α t, and |r|² (summed as dotf) in one pass.
+  // e += α s, r −= α t, and |r|² in one pass. CG's inner products are summed in a
+  // fixed order (eight lanes, then the lanes), so the result is the same in every build
+  // of the loop, and in single precision like the vectors: a few hundred terms per lane
+  // give a relative error near 1e-5, which CG's step lengths tolerate; the residual that
+  // decides convergence is measured afresh in double (see solve()).
   const std::size_t n = m_fr.size(), n8 = n - n % 8;
   float* e = m_fe.data();
   float* r = m_fr.data();
@@ -603,17 +602,15 @@ int PressureSolver::solveCorrection(double target2, int maxIterations) {
     r[c] = static_cast<float>(m_r[c]);
     e[c] = 0.0f;
   }
-  applyPreconditioner(r, z);
+  double sigma = applyPreconditioner(r, z);
   std::copy(z, z + n, s);
-  double sigma = dotf(z, r);
   int iterations = 0;
   for (int it = 0; it < maxIterations; ++it) {
     const double st = applyAf(s, t);
     if (st <= 0.0 || sigma <= 0.0) break;
     iterations = it + 1;
     if (updateCorrection(static_cast<float>(sigma / st)) <= target2) break;
-    applyPreconditioner(r, z);
-    const double sigmaNew = dotf(z, r);
+    const double sigmaNew = applyPreconditioner(r, z);
     const float beta = static_cast<float>(sigmaNew / sigma);
     sigma = sigmaNew;
     for (std::size_t c = 0; c < n; ++c) s[c] = z[c] + beta * s[c];

@@ -54,8 +54,7 @@ class PressureSolver {
   void addInflowResponse(const Vec3& amount);
   // Single-precision CG on A e = r (the correction to m_phi), see solve().
   double applyAf(const float* s, float* out) const;  // returns s·(A s)
-  void applyPreconditioner(const float* r, float* z);
-  double dotf(const float* a, const float* b) const;
+  double applyPreconditioner(const float* r, float* z);  // returns z·r
   double updateCorrection(float alpha);
   int solveCorrection(double target2, int maxIterations);
   int solve(double target2, int maxIterations, double& rNorm2);
