@@ -644,34 +644,80 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   for (std::size_t c = 0; c < m_r.size(); ++c) m_r[c] = m_rhs[c] - m_t[c];
   double rNorm2 = dot(m_r, m_r);
   stats.residualWarmStartRms = std::sqrt(rNorm2 / count);
-  stats.iterations = solve(target2, maxIterations, rNorm2);
-  stats.residualAfterRms = std::sqrt(rNorm2 / count);
 
-  // u ← u − ∇φ on the faces where the gradient acts (ghost φ = 0 is the outflow's ambient pressure).
+  // Why: the rounds of solve(), but each round's residual is the divergence of the
+  // updated velocities, measured afresh (cheaper than A φ in double, and exactly what
+  // divergenceRms() reports); A φ = b + ∇·u then follows for the next warm start.
+  // The first round moves u by the whole φ (warm start and correction), later ones by
+  // their correction only.
+  int iterations = 0;
+  if (rNorm2 > target2 && maxIterations > 0) {
+    iterations += solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations);
+    double* phi = m_phi.data();
+    const float* e = m_fe.data();
+    for (std::size_t c = 0; c < m_phi.size(); ++c) phi[c] += static_cast<double>(e[c]);
+  }
+  applyGradient(vel, m_phi.data());
+  const auto measure = [&] {
+    computeDivergence(vel, m_r);
+    for (std::size_t c = 0; c < m_r.size(); ++c) {
+      m_r[c] = -m_r[c];
+      m_t[c] = m_rhs[c] - m_r[c];
+    }
+    rNorm2 = dot(m_r, m_r);
+  };
+  measure();
+  for (int round = 1; round < 100 && rNorm2 > target2 && iterations < maxIterations; ++round) {
+    const int done = solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations - iterations);
+    if (done == 0) break;
+    iterations += done;
+    double* phi = m_phi.data();
+    const float* e = m_fe.data();
+    for (std::size_t c = 0; c < m_phi.size(); ++c) phi[c] += static_cast<double>(e[c]);
+    applyGradient(vel, m_fe.data());
+    measure();
+  }
+  stats.iterations = iterations;
+  stats.residualAfterRms = std::sqrt(rNorm2 / count);
+  return stats;
+}
+
+template <typename T>
+TAKO_FLUID_SIMD void PressureSolver::applyGradient(MacVelocity& vel, const T* p) const {
+  // u ← u − ∇p on the faces where the gradient acts (ghost p = 0 is the outflow's
+  // ambient pressure), in double.
   const double ihx = 1.0 / m_cellM.x(), ihy = 1.0 / m_cellM.y(), ihz = 1.0 / m_cellM.z();
-  const double* phi = m_phi.data();
+  const auto at = [p](std::size_t c) { return static_cast<double>(p[c]); };
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
       const std::size_t c0 = padded(0, j, k);
       double* u = vel.u.data() + vel.uIndex(0, j, k);
       const double* gm = m_uGrad.data() + vel.uIndex(0, j, k);
-      for (int i = 0; i <= m_nx; ++i) u[i] -= gm[i] * (phi[c0 + static_cast<std::size_t>(i)] - phi[c0 + static_cast<std::size_t>(i) - 1]) * ihx;
+      for (int i = 0; i <= m_nx; ++i) {
+        const std::size_t c = c0 + static_cast<std::size_t>(i);
+        u[i] -= gm[i] * (at(c) - at(c - 1)) * ihx;
+      }
     }
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j <= m_ny; ++j) {
       const std::size_t c0 = padded(0, j, k);
       double* v = vel.v.data() + vel.vIndex(0, j, k);
       const double* gm = m_vGrad.data() + vel.vIndex(0, j, k);
-      for (int i = 0; i < m_nx; ++i) v[i] -= gm[i] * (phi[c0 + static_cast<std::size_t>(i)] - phi[c0 + static_cast<std::size_t>(i) - m_sy]) * ihy;
+      for (int i = 0; i < m_nx; ++i) {
+        const std::size_t c = c0 + static_cast<std::size_t>(i);
+        v[i] -= gm[i] * (at(c) - at(c - m_sy)) * ihy;
+      }
     }
   for (int k = 0; k <= m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
       const std::size_t c0 = padded(0, j, k);
       double* w = vel.w.data() + vel.wIndex(0, j, k);
       const double* gm = m_wGrad.data() + vel.wIndex(0, j, k);
-      for (int i = 0; i < m_nx; ++i) w[i] -= gm[i] * (phi[c0 + static_cast<std::size_t>(i)] - phi[c0 + static_cast<std::size_t>(i) - m_sz]) * ihz;
+      for (int i = 0; i < m_nx; ++i) {
+        const std::size_t c = c0 + static_cast<std::size_t>(i);
+        w[i] -= gm[i] * (at(c) - at(c - m_sz)) * ihz;
+      }
     }
-  return stats;
 }
 
 double PressureSolver::divergenceRms(const MacVelocity& vel) const {

@@ -85,9 +85,11 @@ double padReplicate(const std::vector<double>& f, int sx, int sy, int sz, std::p
       const int jj = std::clamp(j, 0, sy - 1);
       const double* src = f.data() + static_cast<std::size_t>(sx) * static_cast<std::size_t>(jj + sy * kk);
       float* dst = out.data() + 1 + strideY * (j + 1) + strideZ * (k + 1);
-      for (int i = 0; i < sx; ++i) dst[i] = static_cast<float>(src[i]);
-      if (j == jj && k == kk)
-        for (int i = 0; i < sx; ++i) biggest = std::max(biggest, std::bit_cast<std::uint32_t>(dst[i]) & 0x7fffffffu);
+      // (Ghost rows repeat interior ones, so they do not change the largest value.)
+      for (int i = 0; i < sx; ++i) {
+        dst[i] = static_cast<float>(src[i]);
+        biggest = std::max(biggest, std::bit_cast<std::uint32_t>(dst[i]) & 0x7fffffffu);
+      }
       dst[-1] = dst[0];
       dst[sx] = dst[sx - 1];
     }
