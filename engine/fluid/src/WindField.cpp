@@ -303,6 +303,21 @@ void WindField::classifySides() {
       for (const InflowFace& face : m_inflow[s][c]) prescribed[c][face.index] = 1;
   }
   for (const InnerFace& f : m_innerFaces) prescribed[f.axis][f.inner] = 1;
+  // Why: a z-plane of a component whose every face the boundary pass overwrites (the
+  // inflow planes and far-field walls on ±Z) need not be advected. Only without
+  // diffusion, which reads the advected values before the boundary pass.
+  const std::array<const std::vector<double>*, 3> keeps{&m_uKeep, &m_vKeep, &m_wKeep};
+  for (std::size_t c = 0; c < 3; ++c) {
+    const std::size_t planes = c == 2 ? static_cast<std::size_t>(m_vel.nz) + 1 : static_cast<std::size_t>(m_vel.nz);
+    const std::size_t perPlane = prescribed[c].size() / planes;
+    m_skipPlane[c].assign(planes, 0);
+    if (m_def.solver.viscosityM2ps > 0.0) continue;
+    for (std::size_t k = 0; k < planes; ++k) {
+      bool all = true;
+      for (std::size_t q = k * perPlane; q < (k + 1) * perPlane && all; ++q) all = prescribed[c][q] != 0 || (*keeps[c])[q] == 0.0;
+      m_skipPlane[c][k] = all ? 1 : 0;
+    }
+  }
   m_pressure->configure(m_vel, m_solid, m_outflow, prescribed);
   // The inflow basis: the face values a unit inflow component puts on the domain.
   std::array<MacVelocity, 3> basis{m_vel, m_vel, m_vel};
@@ -448,6 +463,7 @@ void WindField::advectNear(double dtS) {
   // One run per plane: from the plane's first face to its last, ghost columns between rows included.
   const auto component = [&](int c, int sx, int rows, int rowFrom, int rowTo, int planes, std::vector<double>& dst) {
     for (int k = 0; k < planes; ++k) {
+      if (m_skipPlane[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)] != 0) continue;
       const std::ptrdiff_t first = L.at(0, rowFrom, k), last = L.at(sx - 1, rowTo - 1, k);
       advectRun(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, last - first + 1, out);
       for (int j = rowFrom; j < rowTo; ++j) {

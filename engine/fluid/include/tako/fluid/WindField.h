@@ -134,6 +134,7 @@ class WindField {
   };
   Lattice m_lattice;
   std::vector<float> m_padU, m_padV, m_padW, m_padOut;
+  std::array<std::vector<std::uint8_t>, 3> m_skipPlane;  // per component and z-plane: 1 = all overwritten by the boundary
   std::array<bool, 6> m_outflow{};
   std::unique_ptr<PressureSolver> m_pressure;
   GustModel m_gusts;
