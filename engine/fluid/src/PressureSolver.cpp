@@ -182,28 +182,12 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   toFloat([&](std::size_t c) { return prec[c]; }, m_prec);
   toFloat([&](std::size_t c) { return m_offY[c] * prec[c]; }, m_my);
   toFloat([&](std::size_t c) { return m_offZ[c] * prec[c]; }, m_mz);
-  // The truncated Neumann series of each row's x-system (see applyPreconditioner):
-  // forward coefficient of v[c − t] is fx[c]·fx[c−1]·…·fx[c−t+1] with fx[c] =
-  // offX[c−1]·prec[c−1]·prec[c]; backward coefficient of v[c + t] is bx[c]·…·bx[c+t−1]
-  // with bx[c] = offX[c]·prec[c]² (the transposed system, scaled by prec). Both vanish
-  // across a row's ends, where offX is 0.
-  std::vector<double> fx(n, 0.0), bx(n, 0.0);
-  for (std::size_t c = 1; c < n; ++c) fx[c] = m_offX[c - 1] * prec[c - 1] * prec[c];
-  for (std::size_t c = 0; c < n; ++c) bx[c] = m_offX[c] * prec[c] * prec[c];
-  for (int t = 1; t <= kSeriesTerms; ++t) {
-    const std::size_t ts = static_cast<std::size_t>(t);
-    toFloat([&](std::size_t c) {
-      double product = 1.0;
-      for (std::size_t u = 0; u < ts; ++u) product *= c >= u ? fx[c - u] : 0.0;
-      return product;
-    }, m_seriesForward[ts - 1]);
-    toFloat([&](std::size_t c) {
-      double product = 1.0;
-      for (std::size_t u = 0; u < ts; ++u) product *= c + u < n ? bx[c + u] : 0.0;
-      return product;
-    }, m_seriesBackward[ts - 1]);
-  }
-  m_rowScratch.assign(static_cast<std::size_t>(m_nx + 2 * kSeriesTerms), 0.0f);
+  // The coefficients of each row's x-system (see applyPreconditioner): forward fx[c] =
+  // offX[c−1]·prec[c−1]·prec[c], backward bx[c] = offX[c]·prec[c]² (the transposed
+  // system, scaled by prec). Both are 0 at a row's ends, where offX is.
+  toFloat([&](std::size_t c) { return c == 0 ? 0.0 : m_offX[c - 1] * prec[c - 1] * prec[c]; }, m_chainForward);
+  toFloat([&](std::size_t c) { return m_offX[c] * prec[c] * prec[c]; }, m_chainBackward);
+  m_rowScratch.assign(static_cast<std::size_t>(m_nx + 6), 0.0f);
   for (auto* v : {&m_rhs, &m_r, &m_t}) v->assign(n, 0.0);
   for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe}) v->assign(n, 0.0f);
   buildCoarse();
@@ -365,10 +349,12 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   // the row's own bidiagonal system along x, (I − F) q = v with F's subdiagonal
   // fx = offX·prec·prec. Solving that by the recurrence q[c] = v[c] + fx[c]·q[c−1]
   // is a chain of dependent multiply-adds, which cost most of the preconditioner.
-  // Instead the inverse is replaced by its Neumann series truncated after F^m,
-  // (I − F)⁻¹ ≈ I + F + … + F^m: a fixed stencil, vectorised like the first part. The
+  // Instead the inverse is replaced by its Neumann series truncated after F³,
+  // (I − F)⁻¹ ≈ I + F + F² + F³: a fixed stencil, vectorised like the first part. The
   // coupling along x is weak next to the diagonal (fx ≈ 0.08 on the default h_y = h_x/2
-  // boxes, ≤ 0.25 on cubic cells), so the dropped terms are ≤ fx^(m+1) of the kept ones.
+  // boxes, ≤ 0.25 on cubic cells), so the dropped terms are ≤ fx⁴ of the kept ones
+  // (4e-5 and 4e-3). With two terms CG needed more iterations (3.18 instead of 3.15
+  // per step at 16³ flat-field, tako-bench-fluid) and the step was slower.
   // The backward solve uses the transposed series, so the preconditioner stays
   // symmetric positive definite, as CG requires (forward G = (B⁻¹ + L_yz)⁻¹ with B the
   // truncated row inverses; backward Gᵀ). The forward result q is stored in z and the
@@ -381,13 +367,9 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   const float* mz = m_mz.data();
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
   const int nx = m_nx;
-  float* v = m_rowScratch.data() + kSeriesTerms;  // one row, kSeriesTerms zeros on either side
-  const float* f1 = m_seriesForward[0].data();
-  const float* f2 = m_seriesForward[1].data();
-  const float* f3 = m_seriesForward[2].data();
-  const float* b1 = m_seriesBackward[0].data();
-  const float* b2 = m_seriesBackward[1].data();
-  const float* b3 = m_seriesBackward[2].data();
+  float* v = m_rowScratch.data() + 3;  // one row, three zeros on either side
+  const float* fx = m_chainForward.data();
+  const float* bx = m_chainBackward.data();
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
       const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
@@ -399,10 +381,9 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
       const float* qzb = q + c0 - sz;
       for (int i = 0; i < nx; ++i) v[i] = (rr[i] + myb[i] * qyb[i] + mzb[i] * qzb[i]) * pr[i];
       float* qr = q + c0;
-      const float* g1 = f1 + c0;
-      const float* g2 = f2 + c0;
-      const float* g3 = f3 + c0;
-      for (int i = 0; i < nx; ++i) qr[i] = v[i] + g1[i] * v[i - 1] + g2[i] * v[i - 2] + g3[i] * v[i - 3];
+      // In Horner form: v[c] + fx[c]·(v[c−1] + fx[c−1]·(v[c−2] + fx[c−2]·v[c−3])).
+      const float* g = fx + c0;
+      for (int i = 0; i < nx; ++i) qr[i] = v[i] + g[i] * (v[i - 1] + g[i - 1] * (v[i - 2] + g[i - 2] * v[i - 3]));
     }
   for (int k = m_nz - 1; k >= 0; --k)
     for (int j = m_ny - 1; j >= 0; --j) {
@@ -412,10 +393,8 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
       const float* myr = my + c0;
       const float* mzr = mz + c0;
       for (int i = 0; i < nx; ++i) v[i] = (zr[i] + myr[i] * zr[i + sy] + mzr[i] * zr[i + sz]) * pr[i];
-      const float* h1 = b1 + c0;
-      const float* h2 = b2 + c0;
-      const float* h3 = b3 + c0;
-      for (int i = 0; i < nx; ++i) zr[i] = v[i] + h1[i] * v[i + 1] + h2[i] * v[i + 2] + h3[i] * v[i + 3];
+      const float* h = bx + c0;
+      for (int i = 0; i < nx; ++i) zr[i] = v[i] + h[i] * (v[i + 1] + h[i + 1] * (v[i + 2] + h[i + 2] * v[i + 3]));
     }
   // Coarse correction: z += P Ac⁻¹ Pᵀ r. Aggregates are blocks of m_bx × m_by × m_bz
   // cells, so the restriction first adds whole rows into one accumulator row per

@@ -73,11 +73,9 @@ class PressureSolver {
   // The same operator and its MIC(0) factor in single precision, for the inner CG.
   std::vector<float> m_fDiag, m_fOffX, m_fOffY, m_fOffZ, m_fFluid;
   std::vector<float> m_prec, m_my, m_mz;
-  // Terms kept of the Neumann series for each row's x-system (see applyPreconditioner)
-  // and their coefficients, forward (v[c − t]) and backward (v[c + t]), t = 1..kSeriesTerms.
-  static constexpr int kSeriesTerms = 3;
-  std::array<std::vector<float>, kSeriesTerms> m_seriesForward, m_seriesBackward;
-  std::vector<float> m_rowScratch;
+  // Each row's x-system (see applyPreconditioner): forward and backward couplings.
+  std::vector<float> m_chainForward, m_chainBackward;
+  std::vector<float> m_rowScratch;  // one row with three zeros on either side
   void buildCoarse();
   // Two-level preconditioner: cells grouped into 4³ to 10³ aggregates; the
   // coarse operator Pᵀ A P (P piecewise constant on fluid cells) is inverted densely.
