@@ -3,7 +3,10 @@
 // fields with solid cells, Neumann (prescribed-velocity) and Dirichlet (outflow,
 // p = 0) boundaries, solved by conjugate gradients with a modified incomplete
 // Cholesky preconditioner, MIC(0) (Bridson, "Fluid Simulation for Computer
-// Graphics", 2nd ed., §5.4), warm-started from the previous step's pressure.
+// Graphics", 2nd ed., §5.4; its row solves by a truncated Neumann series) plus a
+// coarse space, warm-started from the previous step's pressure. Mixed precision: the
+// pressure and the residual that decides convergence are double, the CG iterations
+// on each correction single (iterative refinement); see docs/wind.md.
 
 #include "tako/core/StateHash.h"
 #include "tako/fluid/MacVelocity.h"
