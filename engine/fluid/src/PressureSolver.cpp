@@ -1,25 +1,50 @@
 #include "PressureSolver.h"
 
+#include "Simd.h"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 
 namespace tako::fluid {
 
 namespace {
-// Σ a[t]·b[t] for t in [from, to), with four partial sums so the adds do not wait on each other.
-double dotRange(const double* a, const double* b, int from, int to) {
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  int t = from;
-  for (; t + 4 <= to; t += 4) {
-    s0 += a[t] * b[t];
-    s1 += a[t + 1] * b[t + 1];
-    s2 += a[t + 2] * b[t + 2];
-    s3 += a[t + 3] * b[t + 3];
-  }
-  for (; t < to; ++t) s0 += a[t] * b[t];
-  return (s0 + s1) + (s2 + s3);
+// Why: the 7-point product out = A s over one linear run of the padded grid, from the
+// first interior cell to the last, ghost cells between rows and planes included: a
+// ghost has zero coefficients, and so have the couplings reaching it from its interior
+// neighbours, so its result is 0 (ghosts stay 0) and every interior cell gets exactly
+// the row-by-row expression. One long loop instead of n² rows of n cells. Signed strides:
+// `c - sy` in size_t would wrap (undefined pointer arithmetic, found by clang's UBSan).
+template <typename T>
+TAKO_FLUID_SIMD void stencil7Run(const T* __restrict d, const T* __restrict ox, const T* __restrict oy, const T* __restrict oz,
+                                 const T* __restrict s, T* __restrict out, std::ptrdiff_t first, std::ptrdiff_t last,
+                                 std::ptrdiff_t sy, std::ptrdiff_t sz) {
+  for (std::ptrdiff_t c = first; c <= last; ++c)
+    out[c] = d[c] * s[c] - ox[c] * s[c + 1] - ox[c - 1] * s[c - 1] - oy[c] * s[c + sy] - oy[c - sy] * s[c - sy] -
+             oz[c] * s[c + sz] - oz[c - sz] * s[c - sz];
 }
+
+// Small fixed-width vectors (GCC/Clang vector extensions): four floats, four doubles.
+// Without AVX each operation becomes two SSE2 ones, with the same rounding per lane.
+using Float4 = float __attribute__((vector_size(16)));
+using Double4 = double __attribute__((vector_size(32)));
+inline Float4 load4(const float* p) {
+  Float4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
+// Eight floats at any float address, read and written in place (the type may alias
+// float and needs only float alignment). Vectors of 32 bytes never cross a function
+// boundary by value: without AVX that would change the ABI.
+using Float8 = float __attribute__((vector_size(32), aligned(4), may_alias));
+inline Float8& at8(float* p) { return *reinterpret_cast<Float8*>(p); }
+inline const Float8& at8(const float* p) { return *reinterpret_cast<const Float8*>(p); }
+#define TAKO_SUM_LANES8(v) ((((v)[0] + (v)[1]) + ((v)[2] + (v)[3])) + (((v)[4] + (v)[5]) + ((v)[6] + (v)[7])))
+#define TAKO_WIDEN(v) __builtin_convertvector((v), Double4)
+#define TAKO_SUM_LANES(v) (((v)[0] + (v)[1]) + ((v)[2] + (v)[3]))
+
 // MIC(0) parameters (Bridson 2015, §5.4): the tuning τ and the safety fallback σ.
 // Bridson suggests τ = 0.97; on our warm-started, anisotropic (h_y = h_x / 2) systems
 // τ = 0.93 needs fewer iterations: 3.1 instead of 4.5 per step at 16³ flat-field, 3.2
@@ -32,6 +57,11 @@ constexpr double kMicSigma = 0.25;
 void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint8_t>& solidCells,
                                const std::array<bool, 6>& outflow,
                                const std::array<std::vector<std::uint8_t>, 3>& prescribed) {
+  // The warm start keeps the response to the last inflow change (see project()); it
+  // belongs to the old basis, so it is taken out before the operator changes.
+  addInflowResponse(-m_pendingInflow);
+  m_pendingInflow = Vec3::Zero();
+  m_tValid = false;
   m_nx = g.nx;
   m_ny = g.ny;
   m_nz = g.nz;
@@ -123,43 +153,43 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
       }
 
   // MIC(0) factor (Bridson 2015, Fig. 5.7), in natural order; ghost cells stay 0.
-  m_prec.assign(n, 0.0);
+  std::vector<double> prec(n, 0.0);
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j)
       for (int i = 0; i < m_nx; ++i) {
         const std::size_t c = padded(i, j, k);
         if (m_fluid[c] == 0.0) continue;
         const std::size_t a = c - 1, b = c - m_sy, d = c - m_sz;
-        const double pa = m_prec[a], pb = m_prec[b], pd = m_prec[d];
+        const double pa = prec[a], pb = prec[b], pd = prec[d];
         double e = m_diag[c] - (m_offX[a] * pa) * (m_offX[a] * pa) - (m_offY[b] * pb) * (m_offY[b] * pb) -
                    (m_offZ[d] * pd) * (m_offZ[d] * pd) -
                    kMicTau * (m_offX[a] * (m_offY[a] + m_offZ[a]) * pa * pa + m_offY[b] * (m_offX[b] + m_offZ[b]) * pb * pb +
                               m_offZ[d] * (m_offX[d] + m_offY[d]) * pd * pd);
         if (e < kMicSigma * m_diag[c]) e = m_diag[c];
-        m_prec[c] = 1.0 / std::sqrt(e);
+        prec[c] = 1.0 / std::sqrt(e);
       }
-  m_mx.assign(n, 0.0);
-  m_my.assign(n, 0.0);
-  m_mz.assign(n, 0.0);
-  for (std::size_t c = 0; c < n; ++c) {
-    m_mx[c] = m_offX[c] * m_prec[c];
-    m_my[c] = m_offY[c] * m_prec[c];
-    m_mz[c] = m_offZ[c] * m_prec[c];
-  }
-  m_chainForward.assign(n, 0.0);
-  m_chainBackward.assign(n, 0.0);
-  for (std::size_t c = 1; c < n; ++c) {
-    m_chainForward[c] = m_mx[c - 1] * m_prec[c];
-    m_chainBackward[c] = m_mx[c] * m_prec[c];
-  }
-  for (auto* v : {&m_rhs, &m_r, &m_z, &m_s, &m_t, &m_q}) v->assign(n, 0.0);
-  // The rows of each anti-diagonal j + k = d, for the preconditioner's wavefront sweeps.
-  m_wavefrontRows.clear();
-  m_wavefrontStart.assign(1, 0);
-  for (int d = 0; d <= m_ny + m_nz - 2; ++d) {
-    for (int k = std::max(0, d - (m_ny - 1)); k <= std::min(d, m_nz - 1); ++k) m_wavefrontRows.push_back(padded(0, d - k, k));
-    m_wavefrontStart.push_back(m_wavefrontRows.size());
-  }
+  // Why: the inner CG works in single precision (see solve()), so the operator and the
+  // factor it uses are stored as floats: half the memory, twice the values per vector.
+  const auto toFloat = [n](const auto& f, std::vector<float>& out) {
+    out.resize(n);
+    for (std::size_t c = 0; c < n; ++c) out[c] = static_cast<float>(f(c));
+  };
+  toFloat([&](std::size_t c) { return m_diag[c]; }, m_fDiag);
+  toFloat([&](std::size_t c) { return m_offX[c]; }, m_fOffX);
+  toFloat([&](std::size_t c) { return m_offY[c]; }, m_fOffY);
+  toFloat([&](std::size_t c) { return m_offZ[c]; }, m_fOffZ);
+  toFloat([&](std::size_t c) { return m_fluid[c]; }, m_fFluid);
+  toFloat([&](std::size_t c) { return prec[c]; }, m_prec);
+  toFloat([&](std::size_t c) { return m_offY[c] * prec[c]; }, m_my);
+  toFloat([&](std::size_t c) { return m_offZ[c] * prec[c]; }, m_mz);
+  // The coefficients of each row's x-system (see applyPreconditioner): forward fx[c] =
+  // offX[c−1]·prec[c−1]·prec[c], backward bx[c] = offX[c]·prec[c]² (the transposed
+  // system, scaled by prec). Both are 0 at a row's ends, where offX is.
+  toFloat([&](std::size_t c) { return c == 0 ? 0.0 : m_offX[c - 1] * prec[c - 1] * prec[c]; }, m_chainForward);
+  toFloat([&](std::size_t c) { return m_offX[c] * prec[c] * prec[c]; }, m_chainBackward);
+  m_rowScratch.assign(static_cast<std::size_t>(m_nx + 6), 0.0f);
+  for (auto* v : {&m_rhs, &m_r, &m_t}) v->assign(n, 0.0);
+  for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe}) v->assign(n, 0.0f);
   buildCoarse();
   // Why: keep the warm start across re-configuration only when the grid is unchanged.
   if (m_phi.size() != n) m_phi.assign(n, 0.0);
@@ -220,13 +250,37 @@ void PressureSolver::buildCoarse() {
       if (r == q) m_coarseL[static_cast<std::size_t>(r * nc + r)] = std::sqrt(std::max(sum, 1e-300));
       else m_coarseL[static_cast<std::size_t>(r * nc + q)] = sum / m_coarseL[static_cast<std::size_t>(q * nc + q)];
     }
-  m_coarseLt.assign(m_coarseL.size(), 0.0);
+  // Why: the preconditioner applies Ac⁻¹ every iteration; as an explicit (symmetric)
+  // inverse that is one dependency-free matrix–vector product instead of two
+  // triangular solves. Column a = L⁻ᵀ L⁻¹ e_a; stored symmetrised, in single precision
+  // like the rest of the preconditioner.
+  std::vector<double> inv(ac.size(), 0.0), y(static_cast<std::size_t>(nc));
+  const auto L = [&](int r, int q) { return m_coarseL[static_cast<std::size_t>(r * nc + q)]; };
+  for (int a = 0; a < nc; ++a) {
+    for (int r = 0; r < nc; ++r) {
+      double sum = r == a ? 1.0 : 0.0;
+      for (int t = a; t < r; ++t) sum -= L(r, t) * y[static_cast<std::size_t>(t)];
+      y[static_cast<std::size_t>(r)] = r < a ? 0.0 : sum / L(r, r);
+    }
+    for (int r = nc - 1; r >= 0; --r) {
+      double sum = y[static_cast<std::size_t>(r)];
+      for (int t = r + 1; t < nc; ++t) sum -= L(t, r) * y[static_cast<std::size_t>(t)];
+      y[static_cast<std::size_t>(r)] = sum / L(r, r);
+    }
+    for (int r = 0; r < nc; ++r) inv[static_cast<std::size_t>(r * nc + a)] = y[static_cast<std::size_t>(r)];
+  }
+  m_coarseInv.assign(inv.size(), 0.0f);
   for (int r = 0; r < nc; ++r)
-    for (int q = 0; q <= r; ++q) m_coarseLt[static_cast<std::size_t>(q * nc + r)] = m_coarseL[static_cast<std::size_t>(r * nc + q)];
-  m_coarseR.assign(static_cast<std::size_t>(nc) + 1, 0.0);
-  m_coarseX.assign(static_cast<std::size_t>(nc) + 1, 0.0);
+    for (int q = 0; q < nc; ++q)
+      m_coarseInv[static_cast<std::size_t>(r * nc + q)] =
+          static_cast<float>(0.5 * (inv[static_cast<std::size_t>(r * nc + q)] + inv[static_cast<std::size_t>(q * nc + r)]));
+  m_coarseL.clear();
+  m_coarseR.assign(static_cast<std::size_t>(nc), 0.0f);
+  m_coarseX.assign(static_cast<std::size_t>(nc), 0.0f);
+  m_coarseRows.assign(static_cast<std::size_t>(m_nx) * static_cast<std::size_t>(m_cy * m_cz), 0.0f);
 }
 
+TAKO_FLUID_SIMD
 void PressureSolver::computeDivergence(const MacVelocity& g, std::vector<double>& out) const {
   const double ihx = 1.0 / m_cellM.x(), ihy = 1.0 / m_cellM.y(), ihz = 1.0 / m_cellM.z();
   const double* u = g.u.data();
@@ -247,128 +301,161 @@ void PressureSolver::computeDivergence(const MacVelocity& g, std::vector<double>
     }
 }
 
-void PressureSolver::applyA(const std::vector<double>& s, std::vector<double>& out) const {
-  const double* sp = s.data();
-  // Signed strides: `i - m_sy` in size_t would wrap to a huge offset (undefined pointer
-  // arithmetic, found by clang's UBSan), even though the cell it names is in range.
-  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j) {
-      const std::size_t c0 = padded(0, j, k);
-      const double* d = m_diag.data() + c0;
-      const double* ox = m_offX.data() + c0;
-      const double* oy = m_offY.data() + c0;
-      const double* oz = m_offZ.data() + c0;
-      const double* oyb = m_offY.data() + c0 - m_sy;
-      const double* ozb = m_offZ.data() + c0 - m_sz;
-      const double* sc = sp + c0;
-      double* o = out.data() + c0;
-      for (int i = 0; i < m_nx; ++i)
-        o[i] = d[i] * sc[i] - ox[i] * sc[i + 1] - ox[i - 1] * sc[i - 1] - oy[i] * sc[i + sy] - oyb[i] * sc[i - sy] -
-               oz[i] * sc[i + sz] - ozb[i] * sc[i - sz];
-    }
+template <typename T>
+void PressureSolver::stencil7(const T* d, const T* ox, const T* oy, const T* oz, const T* s, T* out) const {
+  const std::ptrdiff_t first = static_cast<std::ptrdiff_t>(padded(0, 0, 0));
+  const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(padded(m_nx - 1, m_ny - 1, m_nz - 1));
+  stencil7Run(d, ox, oy, oz, s, out, first, last, static_cast<std::ptrdiff_t>(m_sy), static_cast<std::ptrdiff_t>(m_sz));
 }
 
-void PressureSolver::applyPreconditioner(const std::vector<double>& r, std::vector<double>& z) {
-  // Why: MIC(0) is L Lᵀ with L's off-diagonals A's lower couplings × prec; solve
-  // L q = r forward, then Lᵀ z = q backward (Bridson 2015, Fig. 5.8). Each row is
-  // split in two: the terms from the rows below/behind (independent along the row,
-  // so they vectorise), then the short recurrence along x.
-  double* q = m_q.data();
-  double* zp = z.data();
-  const double* prec = m_prec.data();
-  const double* my = m_my.data();
-  const double* mz = m_mz.data();
-  const double* fx = m_chainForward.data();
-  const double* bx = m_chainBackward.data();
+void PressureSolver::applyA(const std::vector<double>& s, std::vector<double>& out) const {
+  stencil7(m_diag.data(), m_offX.data(), m_offY.data(), m_offZ.data(), s.data(), out.data());
+}
+
+TAKO_FLUID_SIMD
+double PressureSolver::applyAf(const float* s, float* out) const {
+  // The 7-point product in single precision over the same linear run as stencil7Run,
+  // and s·(A s) in the same pass (summed as in updateCorrection; ghosts add 0).
+  const std::ptrdiff_t first = static_cast<std::ptrdiff_t>(padded(0, 0, 0));
+  const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(padded(m_nx - 1, m_ny - 1, m_nz - 1));
+  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
+  const float* d = m_fDiag.data();
+  const float* ox = m_fOffX.data();
+  const float* oy = m_fOffY.data();
+  const float* oz = m_fOffZ.data();
+  Float8 acc{};
+  std::ptrdiff_t c = first;
+  for (; c + 8 <= last + 1; c += 8) {
+    const Float8 o = at8(d + c) * at8(s + c) - at8(ox + c) * at8(s + c + 1) - at8(ox + c - 1) * at8(s + c - 1) -
+                     at8(oy + c) * at8(s + c + sy) - at8(oy + c - sy) * at8(s + c - sy) - at8(oz + c) * at8(s + c + sz) -
+                     at8(oz + c - sz) * at8(s + c - sz);
+    at8(out + c) = o;
+    acc += at8(s + c) * o;
+  }
+  float sum = TAKO_SUM_LANES8(acc);
+  for (; c <= last; ++c) {
+    out[c] = d[c] * s[c] - ox[c] * s[c + 1] - ox[c - 1] * s[c - 1] - oy[c] * s[c + sy] - oy[c - sy] * s[c - sy] -
+             oz[c] * s[c + sz] - oz[c - sz] * s[c - sz];
+    sum += s[c] * out[c];
+  }
+  return static_cast<double>(sum);
+}
+
+TAKO_FLUID_SIMD
+double PressureSolver::applyPreconditioner(const float* r, float* z) {
+  // Why: MIC(0) is T Tᵀ with T lower triangular (Bridson 2015, Fig. 5.8: solve T q = r
+  // forward, then Tᵀ z = q backward). Row by row, each solve splits in two: the terms
+  // from the rows below/behind (independent along the row, so they vectorise), then
+  // the row's own bidiagonal system along x, (I − F) q = v with F's subdiagonal
+  // fx = offX·prec·prec. Solving that by the recurrence q[c] = v[c] + fx[c]·q[c−1]
+  // is a chain of dependent multiply-adds, which cost most of the preconditioner.
+  // Instead the inverse is replaced by its Neumann series truncated after F³,
+  // (I − F)⁻¹ ≈ I + F + F² + F³: a fixed stencil, vectorised like the first part. The
+  // coupling along x is weak next to the diagonal (fx ≈ 0.08 on the default h_y = h_x/2
+  // boxes, ≤ 0.25 on cubic cells), so the dropped terms are ≤ fx⁴ of the kept ones
+  // (4e-5 and 4e-3). With two terms CG needed more iterations (3.18 instead of 3.15
+  // per step at 16³ flat-field, tako-bench-fluid) and the step was slower.
+  // The backward solve uses the transposed series, so the preconditioner stays
+  // symmetric positive definite, as CG requires (forward G = (B⁻¹ + L_yz)⁻¹ with B the
+  // truncated row inverses; backward Gᵀ). The forward result q is stored in z and the
+  // backward solve overwrites it in place (each row reads its own q first, and z only of
+  // rows already final).
+  float* q = z;
+  float* zp = z;
+  const float* prec = m_prec.data();
+  const float* my = m_my.data();
+  const float* mz = m_mz.data();
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
   const int nx = m_nx;
-  // Why: the x-recurrence of one row is a chain of dependent multiply-adds (its latency,
-  // not the arithmetic, set the cost). Rows on one anti-diagonal j + k = d depend only on
-  // rows of diagonal d − 1, so their chains are interleaved to run side by side. Every
-  // element gets the same operations in the same order as a row-by-row sweep.
-  const std::size_t* rows = m_wavefrontRows.data();
-  const std::size_t diagonals = m_wavefrontStart.size() - 1;
-  for (std::size_t d = 0; d < diagonals; ++d) {
-    const std::size_t first = m_wavefrontStart[d], last = m_wavefrontStart[d + 1];
-    for (std::size_t row = first; row < last; ++row) {
-      const std::size_t c0 = rows[row];
-      double* qr = q + c0;
-      const double* rr = r.data() + c0;
-      const double* pr = prec + c0;
-      const double* myb = my + c0 - m_sy;
-      const double* mzb = mz + c0 - m_sz;
-      const double* qyb = q + c0 - m_sy;
-      const double* qzb = q + c0 - m_sz;
-      for (int i = 0; i < nx; ++i) qr[i] = (rr[i] + myb[i] * qyb[i] + mzb[i] * qzb[i]) * pr[i];
-    }
-    for (int i = 0; i < nx; ++i)
-      for (std::size_t row = first; row < last; ++row) {
-        const std::size_t c = rows[row] + static_cast<std::size_t>(i);
-        q[c] += fx[c] * q[c - 1];
-      }
-  }
-  for (std::size_t d = diagonals; d-- > 0;) {
-    const std::size_t first = m_wavefrontStart[d], last = m_wavefrontStart[d + 1];
-    for (std::size_t row = first; row < last; ++row) {
-      const std::size_t c0 = rows[row];
-      double* zr = zp + c0;
-      const double* qr = q + c0;
-      const double* pr = prec + c0;
-      const double* myr = my + c0;
-      const double* mzr = mz + c0;
-      for (int i = 0; i < nx; ++i) zr[i] = (qr[i] + myr[i] * zr[i + sy] + mzr[i] * zr[i + sz]) * pr[i];
-    }
-    for (int i = nx - 1; i >= 0; --i)
-      for (std::size_t row = first; row < last; ++row) {
-        const std::size_t c = rows[row] + static_cast<std::size_t>(i);
-        zp[c] += bx[c] * zp[c + 1];
-      }
-  }
-  // Coarse correction: z += P Ac⁻¹ Pᵀ r.
-  const int nc = m_cx * m_cy * m_cz;
-  // Why: aggregates are runs of m_bx cells along x, so each run is summed in a
-  // register (a scatter-add per cell would serialise on the shared coarse slot).
-  std::fill(m_coarseR.begin(), m_coarseR.end(), 0.0);
-  double* cr = m_coarseR.data();
+  float* v = m_rowScratch.data() + 3;  // one row, three zeros on either side
+  const float* fx = m_chainForward.data();
+  const float* bx = m_chainBackward.data();
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
-      const double* rr = r.data() + padded(0, j, k);
-      const int rowBase = m_cx * (j / m_by + m_cy * (k / m_bz));
-      for (int i0 = 0, a = rowBase; i0 < m_nx; i0 += m_bx, ++a) {
-        const int i1 = std::min(i0 + m_bx, m_nx);
-        double sum = 0.0;
-        for (int i = i0; i < i1; ++i) sum += rr[i];
-        cr[a] += sum;
-      }
+      const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
+      const float* rr = r + c0;
+      const float* pr = prec + c0;
+      const float* myb = my + c0 - sy;
+      const float* mzb = mz + c0 - sz;
+      const float* qyb = q + c0 - sy;
+      const float* qzb = q + c0 - sz;
+      for (int i = 0; i < nx; ++i) v[i] = (rr[i] + myb[i] * qyb[i] + mzb[i] * qzb[i]) * pr[i];
+      float* qr = q + c0;
+      // In Horner form: v[c] + fx[c]·(v[c−1] + fx[c−1]·(v[c−2] + fx[c−2]·v[c−3])).
+      const float* g = fx + c0;
+      for (int i = 0; i < nx; ++i) qr[i] = v[i] + g[i] * (v[i - 1] + g[i - 1] * (v[i - 2] + g[i - 2] * v[i - 3]));
     }
-  for (int a = 0; a < nc; ++a) {
-    double sum = m_coarseR[static_cast<std::size_t>(a)];
-    const double* row = m_coarseL.data() + static_cast<std::size_t>(a) * static_cast<std::size_t>(nc);
-    sum -= dotRange(row, m_coarseX.data(), 0, a);
-    m_coarseX[static_cast<std::size_t>(a)] = sum / row[a];
+  for (int k = m_nz - 1; k >= 0; --k)
+    for (int j = m_ny - 1; j >= 0; --j) {
+      const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
+      float* zr = zp + c0;
+      const float* pr = prec + c0;
+      const float* myr = my + c0;
+      const float* mzr = mz + c0;
+      for (int i = 0; i < nx; ++i) v[i] = (zr[i] + myr[i] * zr[i + sy] + mzr[i] * zr[i + sz]) * pr[i];
+      const float* h = bx + c0;
+      for (int i = 0; i < nx; ++i) zr[i] = v[i] + h[i] * (v[i + 1] + h[i + 1] * (v[i + 2] + h[i + 2] * v[i + 3]));
+    }
+  // Coarse correction: z += P Ac⁻¹ Pᵀ r. Aggregates are blocks of m_bx × m_by × m_bz
+  // cells, so the restriction first adds whole rows into one accumulator row per
+  // block row (j / m_by, k / m_bz), vectorised along x, then sums each accumulator's
+  // runs of m_bx; the prolongation likewise expands each block row's coarse values
+  // into one row and adds it, masked to fluid cells, to every row of the block row.
+  const int nc = m_cx * m_cy * m_cz;
+  const std::size_t rowLen = static_cast<std::size_t>(nx);
+  std::fill(m_coarseRows.begin(), m_coarseRows.end(), 0.0f);
+  for (int k = 0; k < m_nz; ++k)
+    for (int j = 0; j < m_ny; ++j) {
+      const float* rr = r + padded(0, j, k);
+      float* acc = m_coarseRows.data() + rowLen * static_cast<std::size_t>(j / m_by + m_cy * (k / m_bz));
+      for (int i = 0; i < nx; ++i) acc[i] += rr[i];
+    }
+  float* cr = m_coarseR.data();
+  for (int block = 0; block < m_cy * m_cz; ++block) {
+    const float* acc = m_coarseRows.data() + rowLen * static_cast<std::size_t>(block);
+    for (int i0 = 0, a = m_cx * block; i0 < nx; i0 += m_bx, ++a) {
+      float sum = 0.0f;
+      for (int i = i0; i < std::min(i0 + m_bx, nx); ++i) sum += acc[i];
+      cr[a] = sum;
+    }
   }
-  for (int a = nc - 1; a >= 0; --a) {
-    double sum = m_coarseX[static_cast<std::size_t>(a)];
-    const double* row = m_coarseLt.data() + static_cast<std::size_t>(a) * static_cast<std::size_t>(nc);
-    sum -= dotRange(row, m_coarseX.data(), a + 1, nc);
-    m_coarseX[static_cast<std::size_t>(a)] = sum / m_coarseL[static_cast<std::size_t>(a * nc + a)];
+  // x = Ac⁻¹ r_c as a sum of the inverse's columns (contiguous: it is symmetric).
+  float* cx = m_coarseX.data();
+  std::fill_n(cx, nc, 0.0f);
+  for (int b = 0; b < nc; ++b) {
+    const float rb = cr[b];
+    const float* col = m_coarseInv.data() + static_cast<std::size_t>(b) * static_cast<std::size_t>(nc);
+    for (int a = 0; a < nc; ++a) cx[a] += col[a] * rb;
   }
-  const double* cx = m_coarseX.data();
+  for (int block = 0; block < m_cy * m_cz; ++block) {
+    float* row = m_coarseRows.data() + rowLen * static_cast<std::size_t>(block);
+    for (int i = 0; i < nx; ++i) row[i] = cx[m_cx * block + i / m_bx];
+  }
+  // ... and z·r, CG's next σ, in the same pass (summed as in updateCorrection; z is final here).
+  Float8 acc{};
+  float tail = 0.0f;
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
       const std::size_t c0 = padded(0, j, k);
-      double* zr = zp + c0;
-      const double* fl = m_fluid.data() + c0;
-      const int rowBase = m_cx * (j / m_by + m_cy * (k / m_bz));
-      for (int i0 = 0, a = rowBase; i0 < m_nx; i0 += m_bx, ++a) {
-        const int i1 = std::min(i0 + m_bx, m_nx);
-        const double x = cx[a];
-        for (int i = i0; i < i1; ++i) zr[i] += x * fl[i];
+      float* zr = zp + c0;
+      const float* rr = r + c0;
+      const float* fl = m_fFluid.data() + c0;
+      const float* row = m_coarseRows.data() + rowLen * static_cast<std::size_t>(j / m_by + m_cy * (k / m_bz));
+      int i = 0;
+      for (; i + 8 <= nx; i += 8) {
+        const Float8 zi = at8(zr + i) + at8(row + i) * at8(fl + i);
+        at8(zr + i) = zi;
+        acc += zi * at8(rr + i);
+      }
+      for (; i < nx; ++i) {
+        zr[i] += row[i] * fl[i];
+        tail += zr[i] * rr[i];
       }
     }
+  return static_cast<double>(TAKO_SUM_LANES8(acc) + tail);
 }
 
+TAKO_FLUID_SIMD
 double PressureSolver::dot(const std::vector<double>& a, const std::vector<double>& b) const {
   // Why: a fixed summation order (ghosts included, they are zero) keeps results bit-identical.
   // Four interleaved partial sums break the add latency chain; n is a multiple of 4 or the tail is added last.
@@ -386,14 +473,51 @@ double PressureSolver::dot(const std::vector<double>& a, const std::vector<doubl
   return (s0 + s1) + (s2 + s3);
 }
 
-void PressureSolver::addInflowResponse(const Vec3& inflowChange, double sign) {
-  for (std::size_t c = 0; c < 3; ++c) {
-    const double a = sign * inflowChange[static_cast<Eigen::Index>(c)];
-    if (a == 0.0 || m_basisPhi[c].size() != m_phi.size()) continue;
-    const double* b = m_basisPhi[c].data();
-    double* phi = m_phi.data();
-    for (std::size_t q = 0; q < m_phi.size(); ++q) phi[q] += a * b[q];
+TAKO_FLUID_SIMD
+double PressureSolver::updateCorrection(float alpha) {
+  // e += α s, r −= α t, and |r|² in one pass. CG's inner products are summed in a
+  // fixed order (eight lanes, then the lanes), so the result is the same in every build
+  // of the loop, and in single precision like the vectors: a few hundred terms per lane
+  // give a relative error near 1e-5, which CG's step lengths tolerate; the residual that
+  // decides convergence is measured afresh in double (see solve()).
+  const std::size_t n = m_fr.size(), n8 = n - n % 8;
+  float* e = m_fe.data();
+  float* r = m_fr.data();
+  const float* s = m_fs.data();
+  const float* t = m_ft.data();
+  Float8 acc{};
+  for (std::size_t c = 0; c < n8; c += 8) {
+    at8(e + c) += alpha * at8(s + c);
+    const Float8 rc = at8(r + c) - alpha * at8(t + c);
+    at8(r + c) = rc;
+    acc += rc * rc;
   }
+  float sum = TAKO_SUM_LANES8(acc);
+  for (std::size_t c = n8; c < n; ++c) {
+    e[c] += alpha * s[c];
+    r[c] -= alpha * t[c];
+    sum += r[c] * r[c];
+  }
+  return static_cast<double>(sum);
+}
+
+TAKO_FLUID_SIMD
+void PressureSolver::addInflowResponse(const Vec3& amount) {
+  // φ += Σ_c amount_c · φ_c, in one pass, and A φ (m_t) with it while it is valid.
+  for (std::size_t c = 0; c < 3; ++c)
+    if (m_basisPhi[c].size() != m_phi.size() || m_basisA[c].size() != m_phi.size()) return;
+  const double a0 = amount.x(), a1 = amount.y(), a2 = amount.z();
+  const double* b0 = m_basisPhi[0].data();
+  const double* b1 = m_basisPhi[1].data();
+  const double* b2 = m_basisPhi[2].data();
+  double* phi = m_phi.data();
+  for (std::size_t q = 0; q < m_phi.size(); ++q) phi[q] += (a0 * b0[q] + a1 * b1[q]) + a2 * b2[q];
+  if (!m_tValid) return;
+  const double* t0 = m_basisA[0].data();
+  const double* t1 = m_basisA[1].data();
+  const double* t2 = m_basisA[2].data();
+  double* t = m_t.data();
+  for (std::size_t q = 0; q < m_t.size(); ++q) t[q] += (a0 * t0[q] + a1 * t1[q]) + a2 * t2[q];
 }
 
 SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxIterations) {
@@ -413,45 +537,67 @@ void PressureSolver::setInflowBasis(const std::array<MacVelocity, 3>& basis) {
     // Why: the basis is reused every step, so it is solved far tighter than a step.
     if (bNorm2 > 0.0) solve(1e-20 * bNorm2, 100000, rNorm2);
     std::swap(phi, m_phi);
+    m_basisA[c].assign(phi.size(), 0.0);
+    applyA(phi, m_basisA[c]);
   }
+  m_tValid = false;
 }
 
+TAKO_FLUID_SIMD
 int PressureSolver::solve(double target2, int maxIterations, double& rNorm2) {
-  // Preconditioned conjugate gradients (Bridson 2015, Fig. 4.1) from m_phi with
-  // residual m_r; stops when |r|² ≤ target2.
+  // Mixed-precision iterative refinement: the residual m_r = b − A φ is kept in double
+  // with the exact operator; single-precision CG finds a correction e with A e ≈ m_r,
+  // φ += e, and the residual is measured afresh in double. Each round's float CG goes
+  // down to the target (with 2 % margin for its rounding) or to 1e-4 of where it
+  // started (as far as single precision safely goes), so the 1e-3 steps take one round
+  // and the tight solves (start-up 1e-8, inflow basis 1e-10) a few. What the caller
+  // gets as rNorm2 is always the double residual: the divergence left, exactly.
   int iterations = 0;
-  if (rNorm2 <= target2) return 0;
-  applyPreconditioner(m_r, m_z);
-  m_s = m_z;
-  double sigma = dot(m_z, m_r);
-  const std::size_t n = m_r.size();
-  for (int it = 0; it < maxIterations; ++it) {
-    applyA(m_s, m_t);
-    const double st = dot(m_s, m_t);
-    if (st <= 0.0) break;
-    const double alpha = sigma / st;
+  for (int round = 0; round < 100 && rNorm2 > target2 && iterations < maxIterations; ++round) {
+    const int done = solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations - iterations);
+    if (done == 0) break;
+    iterations += done;
     double* phi = m_phi.data();
-    double* r = m_r.data();
-    const double* s = m_s.data();
-    const double* t = m_t.data();
-    for (std::size_t c = 0; c < n; ++c) {
-      phi[c] += alpha * s[c];
-      r[c] -= alpha * t[c];
-    }
+    const float* e = m_fe.data();
+    for (std::size_t c = 0; c < m_phi.size(); ++c) phi[c] += static_cast<double>(e[c]);
+    applyA(m_phi, m_t);
+    for (std::size_t c = 0; c < m_r.size(); ++c) m_r[c] = m_rhs[c] - m_t[c];
     rNorm2 = dot(m_r, m_r);
-    iterations = it + 1;
-    if (rNorm2 <= target2) break;
-    applyPreconditioner(m_r, m_z);
-    const double sigmaNew = dot(m_z, m_r);
-    const double beta = sigmaNew / sigma;
-    sigma = sigmaNew;
-    double* sp = m_s.data();
-    const double* z = m_z.data();
-    for (std::size_t c = 0; c < n; ++c) sp[c] = z[c] + beta * sp[c];
   }
   return iterations;
 }
 
+TAKO_FLUID_SIMD
+int PressureSolver::solveCorrection(double target2, int maxIterations) {
+  // Preconditioned conjugate gradients (Bridson 2015, Fig. 4.1) in single precision on
+  // A e = r from e = 0; stops when the recurrence residual |r|² ≤ target2.
+  const std::size_t n = m_r.size();
+  float* r = m_fr.data();
+  float* e = m_fe.data();
+  float* z = m_fz.data();
+  float* s = m_fs.data();
+  float* t = m_ft.data();
+  for (std::size_t c = 0; c < n; ++c) {
+    r[c] = static_cast<float>(m_r[c]);
+    e[c] = 0.0f;
+  }
+  double sigma = applyPreconditioner(r, z);
+  std::copy(z, z + n, s);
+  int iterations = 0;
+  for (int it = 0; it < maxIterations; ++it) {
+    const double st = applyAf(s, t);
+    if (st <= 0.0 || sigma <= 0.0) break;
+    iterations = it + 1;
+    if (updateCorrection(static_cast<float>(sigma / st)) <= target2) break;
+    const double sigmaNew = applyPreconditioner(r, z);
+    const float beta = static_cast<float>(sigmaNew / sigma);
+    sigma = sigmaNew;
+    for (std::size_t c = 0; c < n; ++c) s[c] = z[c] + beta * s[c];
+  }
+  return iterations;
+}
+
+TAKO_FLUID_SIMD
 SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxIterations, const Vec3& inflowChange) {
   SolverStats stats;
   // A φ = −∇·u*: afterwards ∇·(u* − ∇φ) = −(b − A φ), so the CG residual IS the divergence left.
@@ -463,43 +609,94 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   if (bNorm2 == 0.0) return stats;
   const double target2 = tolerance * tolerance * bNorm2;
 
-  // Warm start: the pressure that balanced advection last step (kept without its
-  // inflow part: that answered last step's inflow change, which is not repeated)
-  // plus the exact response to this step's inflow change.
-  addInflowResponse(inflowChange, 1.0);
-  applyA(m_phi, m_t);
+  // Warm start: the pressure that balanced advection last step (without its inflow
+  // part: that answered last step's inflow change, which is not repeated) plus the
+  // exact response to this step's inflow change; both in one pass, as the difference
+  // of the two changes.
+  // Why: m_t holds A φ from the end of the last solve (exact, in double), and the basis
+  // responses A φ_c are stored, so the warm start's A φ is updated in the same pass
+  // instead of being recomputed; it is recomputed after any change of the operator.
+  addInflowResponse(inflowChange - m_pendingInflow);
+  m_pendingInflow = inflowChange;
+  if (!m_tValid) applyA(m_phi, m_t);
+  m_tValid = true;
   for (std::size_t c = 0; c < m_r.size(); ++c) m_r[c] = m_rhs[c] - m_t[c];
   double rNorm2 = dot(m_r, m_r);
   stats.residualWarmStartRms = std::sqrt(rNorm2 / count);
-  stats.iterations = solve(target2, maxIterations, rNorm2);
-  stats.residualAfterRms = std::sqrt(rNorm2 / count);
 
-  // u ← u − ∇φ on the faces where the gradient acts (ghost φ = 0 is the outflow's ambient pressure).
+  // Why: the rounds of solve(), but each round's residual is the divergence of the
+  // updated velocities, measured afresh (cheaper than A φ in double, and exactly what
+  // divergenceRms() reports); A φ = b + ∇·u then follows for the next warm start.
+  // The first round moves u by the whole φ (warm start and correction), later ones by
+  // their correction only.
+  int iterations = 0;
+  if (rNorm2 > target2 && maxIterations > 0) {
+    iterations += solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations);
+    double* phi = m_phi.data();
+    const float* e = m_fe.data();
+    for (std::size_t c = 0; c < m_phi.size(); ++c) phi[c] += static_cast<double>(e[c]);
+  }
+  applyGradient(vel, m_phi.data());
+  const auto measure = [&] {
+    computeDivergence(vel, m_r);
+    for (std::size_t c = 0; c < m_r.size(); ++c) {
+      m_r[c] = -m_r[c];
+      m_t[c] = m_rhs[c] - m_r[c];
+    }
+    rNorm2 = dot(m_r, m_r);
+  };
+  measure();
+  for (int round = 1; round < 100 && rNorm2 > target2 && iterations < maxIterations; ++round) {
+    const int done = solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations - iterations);
+    if (done == 0) break;
+    iterations += done;
+    double* phi = m_phi.data();
+    const float* e = m_fe.data();
+    for (std::size_t c = 0; c < m_phi.size(); ++c) phi[c] += static_cast<double>(e[c]);
+    applyGradient(vel, m_fe.data());
+    measure();
+  }
+  stats.iterations = iterations;
+  stats.residualAfterRms = std::sqrt(rNorm2 / count);
+  return stats;
+}
+
+template <typename T>
+TAKO_FLUID_SIMD void PressureSolver::applyGradient(MacVelocity& vel, const T* p) const {
+  // u ← u − ∇p on the faces where the gradient acts (ghost p = 0 is the outflow's
+  // ambient pressure), in double.
   const double ihx = 1.0 / m_cellM.x(), ihy = 1.0 / m_cellM.y(), ihz = 1.0 / m_cellM.z();
-  const double* phi = m_phi.data();
+  const auto at = [p](std::size_t c) { return static_cast<double>(p[c]); };
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
       const std::size_t c0 = padded(0, j, k);
       double* u = vel.u.data() + vel.uIndex(0, j, k);
       const double* gm = m_uGrad.data() + vel.uIndex(0, j, k);
-      for (int i = 0; i <= m_nx; ++i) u[i] -= gm[i] * (phi[c0 + static_cast<std::size_t>(i)] - phi[c0 + static_cast<std::size_t>(i) - 1]) * ihx;
+      for (int i = 0; i <= m_nx; ++i) {
+        const std::size_t c = c0 + static_cast<std::size_t>(i);
+        u[i] -= gm[i] * (at(c) - at(c - 1)) * ihx;
+      }
     }
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j <= m_ny; ++j) {
       const std::size_t c0 = padded(0, j, k);
       double* v = vel.v.data() + vel.vIndex(0, j, k);
       const double* gm = m_vGrad.data() + vel.vIndex(0, j, k);
-      for (int i = 0; i < m_nx; ++i) v[i] -= gm[i] * (phi[c0 + static_cast<std::size_t>(i)] - phi[c0 + static_cast<std::size_t>(i) - m_sy]) * ihy;
+      for (int i = 0; i < m_nx; ++i) {
+        const std::size_t c = c0 + static_cast<std::size_t>(i);
+        v[i] -= gm[i] * (at(c) - at(c - m_sy)) * ihy;
+      }
     }
   for (int k = 0; k <= m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
       const std::size_t c0 = padded(0, j, k);
       double* w = vel.w.data() + vel.wIndex(0, j, k);
       const double* gm = m_wGrad.data() + vel.wIndex(0, j, k);
-      for (int i = 0; i < m_nx; ++i) w[i] -= gm[i] * (phi[c0 + static_cast<std::size_t>(i)] - phi[c0 + static_cast<std::size_t>(i) - m_sz]) * ihz;
+      for (int i = 0; i < m_nx; ++i) {
+        const std::size_t c = c0 + static_cast<std::size_t>(i);
+        w[i] -= gm[i] * (at(c) - at(c - m_sz)) * ihz;
+      }
     }
-  addInflowResponse(inflowChange, -1.0);
-  return stats;
 }
 
 double PressureSolver::divergenceRms(const MacVelocity& vel) const {

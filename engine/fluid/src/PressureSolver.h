@@ -3,7 +3,10 @@
 // fields with solid cells, Neumann (prescribed-velocity) and Dirichlet (outflow,
 // p = 0) boundaries, solved by conjugate gradients with a modified incomplete
 // Cholesky preconditioner, MIC(0) (Bridson, "Fluid Simulation for Computer
-// Graphics", 2nd ed., §5.4), warm-started from the previous step's pressure.
+// Graphics", 2nd ed., §5.4; its row solves by a truncated Neumann series) plus a
+// coarse space, warm-started from the previous step's pressure. Mixed precision: the
+// pressure and the residual that decides convergence are double, the CG iterations
+// on each correction single (iterative refinement); see docs/wind.md.
 
 #include "tako/core/StateHash.h"
 #include "tako/fluid/MacVelocity.h"
@@ -47,10 +50,18 @@ class PressureSolver {
     return static_cast<std::size_t>((i + 1) + m_px * ((j + 1) + m_py * (k + 1)));
   }
   void computeDivergence(const MacVelocity& vel, std::vector<double>& out) const;
+  template <typename T>
+  void stencil7(const T* d, const T* ox, const T* oy, const T* oz, const T* s, T* out) const;
   void applyA(const std::vector<double>& s, std::vector<double>& out) const;
-  void applyPreconditioner(const std::vector<double>& r, std::vector<double>& z);
+  template <typename T>
+  void applyGradient(MacVelocity& vel, const T* p) const;
   double dot(const std::vector<double>& a, const std::vector<double>& b) const;
-  void addInflowResponse(const Vec3& inflowChange, double sign);
+  void addInflowResponse(const Vec3& amount);
+  // Single-precision CG on A e = r (the correction to m_phi), see solve().
+  double applyAf(const float* s, float* out) const;  // returns s·(A s)
+  double applyPreconditioner(const float* r, float* z);  // returns z·r
+  double updateCorrection(float alpha);
+  int solveCorrection(double target2, int maxIterations);
   int solve(double target2, int maxIterations, double& rNorm2);
 
   int m_nx = 0, m_ny = 0, m_nz = 0, m_px = 0, m_py = 0, m_pz = 0;
@@ -62,19 +73,29 @@ class PressureSolver {
   std::vector<double> m_uGrad, m_vGrad, m_wGrad;
   // The operator on the padded cell grid: diagonal and the +X/+Y/+Z couplings (≥ 0).
   std::vector<double> m_diag, m_offX, m_offY, m_offZ, m_fluid;
-  std::vector<double> m_prec, m_mx, m_my, m_mz, m_chainForward, m_chainBackward;
-  // Row starts (padded index of i = 0) grouped by anti-diagonal j + k: m_wavefrontRows
-  // [m_wavefrontStart[d], m_wavefrontStart[d + 1]) are the rows of diagonal d.
-  std::vector<std::size_t> m_wavefrontRows, m_wavefrontStart;
+  // The same operator and its MIC(0) factor in single precision, for the inner CG.
+  std::vector<float> m_fDiag, m_fOffX, m_fOffY, m_fOffZ, m_fFluid;
+  std::vector<float> m_prec, m_my, m_mz;
+  // Each row's x-system (see applyPreconditioner): forward and backward couplings.
+  std::vector<float> m_chainForward, m_chainBackward;
+  std::vector<float> m_rowScratch;  // one row with three zeros on either side
   void buildCoarse();
   // Two-level preconditioner: cells grouped into 4³ to 10³ aggregates; the
-  // coarse operator Pᵀ A P (P piecewise constant on fluid cells) is factored densely.
+  // coarse operator Pᵀ A P (P piecewise constant on fluid cells) is inverted densely.
   int m_bx = 1, m_by = 1, m_bz = 1, m_cx = 1, m_cy = 1, m_cz = 1;
   std::vector<int> m_aggregate;            // per padded cell, −1 for ghosts and solids
-  std::vector<double> m_coarseL, m_coarseLt; // dense Cholesky factor (row-major, lower) and its transpose
-  std::vector<double> m_coarseR, m_coarseX;
+  std::vector<double> m_coarseL;             // dense Cholesky factor (row-major, lower), while building
+  std::vector<float> m_coarseInv;            // Ac⁻¹ (symmetric, nc × nc)
+  std::vector<float> m_coarseR, m_coarseX;   // coarse residual and correction
+  std::vector<float> m_coarseRows;           // one row of nx per block row (j / m_by, k / m_bz), scratch
   std::array<std::vector<double>, 3> m_basisPhi;
-  std::vector<double> m_phi, m_rhs, m_r, m_z, m_s, m_t, m_q;
+  // The inflow change whose response Σ_c change_c·φ_c is in m_phi now: the next step adds
+  // only the difference to its own change (one pass instead of adding and removing).
+  Vec3 m_pendingInflow = Vec3::Zero();
+  std::array<std::vector<double>, 3> m_basisA;  // A φ_c
+  bool m_tValid = false;                        // m_t = A m_phi (kept from the last solve)
+  std::vector<double> m_phi, m_rhs, m_r, m_t;
+  std::vector<float> m_fr, m_fz, m_fs, m_ft, m_fe;  // the inner CG's residual, z, direction, A·direction, correction
   std::size_t m_fluidCount = 0;
 };
 
