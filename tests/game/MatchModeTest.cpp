@@ -234,31 +234,40 @@ TEST(MatchMode, PauseStepAndRestartOnTheRunnersThread) {
   runner.stop();
 }
 
-// The whole game through a real finish: the duel played to its cut (82 s), the results
-// come up three seconds after it with the winner, and a replay starts the match again.
+// The whole game through a real finish: the duel played to its cut (when that is depends
+// on every digit of the wind; the match is chaotic), the results come up three seconds
+// after it with the winner, and a replay starts the match again.
 TEST(MatchMode, TheGameShowsTheResultsAfterTheDuelAndReplays) {
   GameOptions o = smallMatch("duel.json");
   auto game = Game::create(o);
   ASSERT_TRUE(game.ok()) << game.error().describe();
   Game& g = **game;
-  g.advanceSimulation(84.0);
-  g.runLockstep(1);
+  // Half a second at a time until the match is decided: found at most 0.5 s + a frame
+  // after the deciding step, well inside the 3 s the cut kite is watched for.
+  for (int i = 0; i < 400 && !g.matchState().finished; ++i) {
+    g.advanceSimulation(0.5);
+    g.runLockstep(1);
+  }
   ASSERT_TRUE(g.matchState().finished);
   EXPECT_FALSE(g.resultsShown()) << "not yet: the cut kite is still being watched";
   EXPECT_TRUE(g.shownResults().rows.empty());
-  g.runLockstep(120);  // 2 s more
+  g.runLockstep(210);  // 3.5 s more: past the 3 s wait however soon the finish was found
   ASSERT_TRUE(g.resultsShown());
-  EXPECT_EQ(g.shownResults().title, "red wins");
+  const int winner = g.matchState().winner;
+  ASSERT_TRUE(winner == 0 || winner == 1) << "the duel ends with a cut, not a draw";
+  const int loser = 1 - winner;
+  const std::string winnerName = winner == 0 ? "red" : "blue";
+  EXPECT_EQ(g.shownResults().title, winnerName + " wins");
   ASSERT_EQ(g.shownResults().rows.size(), 2u);
-  EXPECT_EQ(g.shownResults().rows[1].state, "cut");
-  EXPECT_EQ(g.shownMatchHud().players[1].status, "CUT");
-  EXPECT_EQ(g.shownMatchHud().players[0].status, "WINNER");
+  EXPECT_EQ(g.shownResults().rows[static_cast<std::size_t>(loser)].state, "cut");
+  EXPECT_EQ(g.shownMatchHud().players[static_cast<std::size_t>(loser)].status, "CUT");
+  EXPECT_EQ(g.shownMatchHud().players[static_cast<std::size_t>(winner)].status, "WINNER");
   ASSERT_TRUE(g.replayMatch().ok());
   g.runLockstep(2);
   EXPECT_FALSE(g.matchState().finished);
   EXPECT_FALSE(g.resultsShown());
   EXPECT_LT(g.matchState().timeS, 0.1);
-  EXPECT_EQ(g.shownMatchHud().players[1].status, "flying");
+  EXPECT_EQ(g.shownMatchHud().players[static_cast<std::size_t>(loser)].status, "flying");
   EXPECT_EQ(g.renderer().glErrorCount(), 0u);
 }
 
