@@ -257,7 +257,10 @@ TEST(StringContact, StringsThatNeverTouchAreNeverCut) {
   const KiteHandle a = world->addKite(body, bridleAt(body, Vec3(5.75, 5.0, 0.0))).value();
   world->setKiteHeld(a, true);
   ASSERT_TRUE(world->attachString(a, Vec3(4.25, 5.0, 0.0), line).ok());
-  const KiteHandle b = world->addKite(body, bridleAt(body, Vec3(5.0, 5.0, 2.0))).value();
+  // B starts with its line straight out along +z (attachString lays a line straight from
+  // hand to bridle: a 7 m line laid over 1 m would start folded 7 times, and unfold in
+  // loops that reach back past the hand).
+  const KiteHandle b = world->addKite(body, bridleAt(body, Vec3(5.0, 5.0, 7.9))).value();
   LineDef lineB;
   lineB.lengthM = 7.0;
   lineB.segmentLengthM = 0.25;
@@ -269,7 +272,7 @@ TEST(StringContact, StringsThatNeverTouchAreNeverCut) {
     world->setHandTarget(b, Vec3(5.0 + 0.5 * std::sin(4.0 * t), 5.0, 1.0));
     world->applyKiteLoads(b, Vec3(0.0, 0.0, 5.0) - 2.0 * world->kiteState(b).velocityWorldMps, Vec3::Zero());
     ASSERT_TRUE(world->step(kDt).ok());
-    ASSERT_TRUE(world->contacts().empty());
+    ASSERT_TRUE(world->contacts().empty()) << "step " << i;
   }
   EXPECT_FALSE(world->lineWear(a).cut);
   EXPECT_DOUBLE_EQ(world->lineWear(a).maxWearFraction, 0.0);

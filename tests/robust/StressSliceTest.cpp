@@ -103,16 +103,45 @@ TEST(StressSlice, NineSeedsFlyEveryKiteOverEveryEnvironment) {
   }
 }
 
-// Found by the stress matrix (seed 106): reeling a slack 125 m line in at 8.4 m/s with a
-// 0.5 ms step, no wind, makes the string's second node run away (> 1000 m/s) after 1.4 s
-// of reeling; the same case at 1 ms flies. engine/physics' reel, not a loader, so it is
-// left to its owner; enable this test when it is fixed.
-TEST(StressSlice, DISABLED_Seed106ReelInAtHalfAMillisecondStaysFinite) {
-  const StressCase c = makeCase(106, catalog());
-  const CaseResult r = runCase(c);
+// The three cases the stress matrix found diverging while reeling in (docs/robustness.md),
+// flown from their committed scenario files whatever the generator becomes, through every
+// check of runCase (finite, 1 % strain, hand speed, reel limits, airspeed and tension bounds):
+//  106: reeling a slack 125 m line in at 8.4 m/s, 0.5 ms steps, no wind; the line coiled
+//       at the hand and the segment merge threw node 1 out at 1000 m/s (the merged rest
+//       length now starts at the nodes' distance);
+// 1045: the line reeled to two segments in a 25 m/s gale at 4 ms steps; the ends' anchor
+//       gaps grew to metres and the kite ran away (the end nodes are now held within half a
+//       segment of hand and bridle);
+// 1149: a yank drove the hand 3 m into the hill and node 1 ran away (a hand target inside
+//       the ground is now lifted to its clearance).
+class ReelInCase : public ::testing::TestWithParam<int> {};
+
+TEST_P(ReelInCase, FliesThroughEveryCheck) {
+  const std::string path = std::string(TAKO_SOURCE_DIR) + "/tests/robust/cases/stress-" +
+                           std::to_string(GetParam()) + ".json";
+  auto text = json::parseFile(path);
+  ASSERT_TRUE(text.ok()) << text.error().describe();
+  auto c = caseFromScenarioJson(*text, path);
+  ASSERT_TRUE(c.ok()) << c.error().describe();
+  ASSERT_EQ(c->seed, static_cast<std::uint64_t>(GetParam()));
+  // The file is the case: written again, it is the same scenario.
+  EXPECT_EQ(json::Json::parse(toScenarioJson(*c).dump()), *text);
+  const CaseResult r = runCase(*c);
   std::string why;
   for (const auto& f : r.failures) why += "\n  " + f;
-  EXPECT_TRUE(r.passed()) << describe(c) << why;
+  EXPECT_TRUE(r.passed()) << describe(*c) << why;
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_GT(r.simTimeS, 0.999 * c->durationS);
+  EXPECT_LE(r.maxStrain, kStrainLimit);
+}
+
+INSTANTIATE_TEST_SUITE_P(StressSlice, ReelInCase, ::testing::Values(106, 1045, 1149));
+
+// A case file that is not one says why.
+TEST(StressCases, AScenarioThatIsNotACaseFailsWithItsReason) {
+  auto c = caseFromScenarioJson(json::Json::parse(R"({"seed": 1, "dt_s": 0.001})"), "<not a case>");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().describe().find("<not a case>"), std::string::npos) << c.error().describe();
 }
 
 }  // namespace

@@ -172,6 +172,62 @@ json::OrderedJson toScenarioJson(const StressCase& c) {
            {"kites", J::array({kite})}};
 }
 
+Result<StressCase> caseFromScenarioJson(const json::Json& j, const std::string& file) {
+  // The inverse of toScenarioJson, field for field; nlohmann's lookups throw on a missing
+  // field or a wrong type, and that becomes the error.
+  try {
+    StressCase c;
+    c.seed = j.at("seed").get<std::uint64_t>();
+    c.durationS = j.at("duration_s").get<double>();
+    c.dtS = j.at("dt_s").get<double>();
+    c.windSubsteps = j.at("wind_substeps").get<int>();
+    c.environment = j.at("environment").get<std::string>();
+    const json::Json& wind = j.at("wind");
+    c.windSpeedMps = wind.at("speed_mps").get<double>();
+    c.windDirectionDeg = wind.at("direction_deg").get<double>();
+    c.gustAmplitude = wind.at("gust_amplitude").get<double>();
+    c.gustTimeScaleS = wind.at("gust_time_scale_s").get<double>();
+    const json::Json& kites = j.at("kites");
+    if (kites.size() != 1) return makeError(file, "kites", "a stress case flies one kite");
+    const json::Json& kite = kites.at(0);
+    c.kite = kite.at("kite").get<std::string>();
+    c.lineLengthM = kite.at("line_length_m").get<double>();
+    c.launchElevationDeg = kite.at("launch").at("elevation_deg").get<double>();
+    c.launchAzimuthDeg = kite.at("launch").at("azimuth_deg").get<double>();
+    int reels = 0;
+    for (const json::Json& control : kite.value("control", json::Json::array())) {
+      const std::string type = control.at("type").get<std::string>();
+      const double startS = control.at("start_s").get<double>(), durationS = control.at("duration_s").get<double>();
+      if (type == "reel") {
+        const double rate = control.at("rate_mps").get<double>();
+        if (rate > 0.0 && reels == 0) {
+          c.reelRateMps = rate;
+          c.reelOutStartS = startS;
+          c.reelOutDurationS = durationS;
+        } else if (rate < 0.0 && reels == 1 && rate == -c.reelRateMps) {
+          c.reelInStartS = startS;
+          c.reelInDurationS = durationS;
+        } else {
+          return makeError(file, "kites[0].control", "expected one reel out and then one reel in at the same rate");
+        }
+        ++reels;
+      } else if (type == "pull") {
+        Yank y;
+        y.startS = startS;
+        y.durationS = durationS;
+        for (std::size_t i = 0; i < 3; ++i) y.velocity[i] = control.at("velocity_mps").at(i).get<double>();
+        c.yanks.push_back(y);
+      } else {
+        return makeError(file, "kites[0].control", "unexpected control type '" + type + "'");
+      }
+    }
+    if (reels == 1) return makeError(file, "kites[0].control", "a reel out without its reel in");
+    return c;
+  } catch (const std::exception& e) {
+    return makeError(file, "", std::string("not a stress case: ") + e.what());
+  }
+}
+
 std::string describe(const StressCase& c) {
   std::string s = "seed " + std::to_string(c.seed) + ": " + c.kite + " over " + c.environment + ", wind " +
                   fmt(1, c.windSpeedMps) + " m/s toward " + fmt(0, c.windDirectionDeg) + " deg, gusts " +

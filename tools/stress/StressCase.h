@@ -68,6 +68,11 @@ StressCase makeCase(std::uint64_t seed, const Catalog& catalog, const CaseOption
 /// The case as a scenario file (content/scenarios format), replayable with `./tako sim`.
 json::OrderedJson toScenarioJson(const StressCase& c);
 
+/// The case a scenario file written by toScenarioJson holds (tests/robust/cases/: the
+/// failing cases kept whatever the generator becomes). Errors: a field is missing or of the
+/// wrong type, or the file holds controls toScenarioJson never writes.
+Result<StressCase> caseFromScenarioJson(const json::Json& scenario, const std::string& file);
+
 /// What one run gave, and which checks failed.
 struct CaseResult {
   bool built = false;                 ///< the scenario resolved and the world was built

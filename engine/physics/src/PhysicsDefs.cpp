@@ -75,6 +75,8 @@ Status validate(const PhysicsWorldDef& def) {
   if (def.projectionIterations < 1 || def.projectionIterations > 100)
     return fieldError("PhysicsWorldDef", "projectionIterations", "expected 1 to 100");
   if (!positive(def.maxHandSpeedMps)) return fieldError("PhysicsWorldDef", "maxHandSpeedMps", "expected a positive speed");
+  if (!std::isfinite(def.handGroundClearanceM) || def.handGroundClearanceM < 0.0 || def.handGroundClearanceM > 10.0)
+    return fieldError("PhysicsWorldDef", "handGroundClearanceM", "expected 0 to 10 m");
   if (!std::isfinite(def.tensionFilterTimeS) || def.tensionFilterTimeS < 0.0)
     return fieldError("PhysicsWorldDef", "tensionFilterTimeS", "expected a non-negative time");
   if (!positive(def.groundedSpeedMps)) return fieldError("PhysicsWorldDef", "groundedSpeedMps", "expected a positive speed");

@@ -35,6 +35,9 @@ constexpr int kTerrainUserIndex = -2;
 
 constexpr double kSensorMassKg = 0.001;   // STACK.md: a 1 g sphere between rope and kite
 constexpr double kSensorRadiusM = 0.01;
+// A string's end node may sit at most this fraction of a segment from the hand or bridle
+// it hangs on (docs/physics.md, "Ends").
+constexpr double kMaxEndGapFraction = 0.5;
 constexpr double kContactDistanceM = 0.005;  // a manifold point this close counts as touching
 // How far beyond touching a string pair is kept as a candidate for the step's contact
 // rounds (m): what the rest of the step may still move a node (≤ 5 cm at 1 kHz and 50 m/s).
@@ -83,6 +86,9 @@ struct Rope {
   double segmentLengthM = 0.0;
   double maxStrain = 0.01;
   double maxLengthM = 0.0;
+  // Line a reel-in merge took in beyond the reel's command (the slack of a bent hand
+  // pair, see updateReel), paid back over the following reel steps (m).
+  double reelDebtM = 0.0;
   // Which ends are held: a whole string has both; after a cut, the flyer's piece keeps the
   // hand end and the kite's piece the kite end. A tail hangs from the kite at its front.
   bool handEnd = false;
@@ -213,6 +219,9 @@ struct PhysicsWorld::Impl {
   void setNodeMasses(Rope& rope, std::size_t chainIndex);
   void relink(Rope& rope);
   void updateReel(Kite& kite, double dtS);
+  void holdStringEnds(Rope& rope, double dtS);
+  // The point, raised to handGroundClearanceM above the terrain where it is lower (m, world).
+  Vec3 aboveGround(const Vec3& pointWorldM) const;
   void readTension(Kite& kite, double dtS);
   void filterTotals(Kite& kite, double dtS);
   void groundRope(Rope& rope);
@@ -656,16 +665,34 @@ void PhysicsWorld::applyRopeDrag(RopeHandle rope, std::span<const Vec3> windWorl
   for (std::size_t i = 0; i < n; ++i) r->body->addForce(toBt(r->forces[i]), r->chain[i]);
 }
 
+Vec3 PhysicsWorld::Impl::aboveGround(const Vec3& pointWorldM) const {
+  if (terrain.empty()) return pointWorldM;
+  const double lowestM = terrain.heightAt(pointWorldM.x(), pointWorldM.z()) + def.handGroundClearanceM;
+  return pointWorldM.y() >= lowestM ? pointWorldM : Vec3(pointWorldM.x(), lowestM, pointWorldM.z());
+}
+
 void PhysicsWorld::Impl::updateReel(Kite& kite, double dtS) {
   if (kite.stringRope < 0 || kite.reelRateMps == 0.0) return;
   Rope& rope = *ropes[static_cast<std::size_t>(kite.stringRope)];
   double totalM = 0.0;
   for (double l : rope.restLengthsM) totalM += l;
   double deltaM = kite.reelRateMps * dtS;
-  // Pay out up to the reel's capacity; reel in down to two half segments.
-  if (deltaM > 0.0) deltaM = std::min(deltaM, rope.maxLengthM - totalM);
+  // What a merge took in beyond the command is paid back at up to half the reel's step:
+  // reeling in runs slower, paying out faster, until the line is what was commanded.
+  const double repayM = std::min(rope.reelDebtM, 0.5 * std::abs(deltaM));
+  deltaM += repayM;
+  rope.reelDebtM -= repayM;
+  // Pay out up to the reel's capacity; reel in down to two half segments. At either limit
+  // the line is what the limit says, and nothing is owed.
+  if (deltaM > 0.0 && deltaM >= rope.maxLengthM - totalM) {
+    deltaM = rope.maxLengthM - totalM;
+    rope.reelDebtM = 0.0;
+  }
   const double minFirstM = 0.5 * rope.segmentLengthM;
-  if (deltaM < 0.0 && rope.chain.size() <= 3) deltaM = std::max(deltaM, minFirstM - rope.restLengthsM[0]);
+  if (deltaM < 0.0 && rope.chain.size() <= 3 && deltaM <= minFirstM - rope.restLengthsM[0]) {
+    deltaM = std::max(deltaM, minFirstM - rope.restLengthsM[0]);
+    rope.reelDebtM = 0.0;
+  }
   if (deltaM == 0.0) return;
   rope.restLengthsM[0] += deltaM;
   btSoftBody* sb = rope.body;
@@ -697,9 +724,21 @@ void PhysicsWorld::Impl::updateReel(Kite& kite, double dtS) {
     }
     topologyChanged = true;
   } else if (rope.restLengthsM[0] < minFirstM && rope.chain.size() > 3) {
-    // Merge the hand segment into the next one and park the node between them.
+    // Merge the hand segment into the next one and park the node between them. Bullet's
+    // links hold their rest length both ways (a slack line bends at its nodes, it never
+    // shortens), so the merged link must start at the distance its two ends are apart:
+    // r0 + r1 when hand, node 1 and node 2 are in line, less when the line is bent or
+    // coiled at the hand. A rest length of r0 + r1 across a bent pair would push node 2
+    // out by the difference in one step (seed 106: node 2 coiled 0.41 m from the hand, a
+    // merged rest length of 1.19 m, node 1 thrown at 1000 m/s). The bend's excess,
+    // r0 + r1 − d ≤ 2·r0 < one segment, is slack line next to the hand: the reel takes it
+    // in with the node, and owes it back (reelDebtM) so that the line's length follows the
+    // reel's command. A stretched pair (d > r0 + r1) keeps r0 + r1 and its tension.
     const int removed = rope.chain[1];
-    rope.restLengthsM[1] += rope.restLengthsM[0];
+    const double apartM = static_cast<double>((sb->m_nodes[rope.chain[2]].m_x - sb->m_nodes[rope.chain[0]].m_x).length());
+    const double pairM = rope.restLengthsM[1] + rope.restLengthsM[0];
+    rope.restLengthsM[1] = std::clamp(apartM, std::min(minFirstM, pairM), pairM);
+    rope.reelDebtM += pairM - rope.restLengthsM[1];
     rope.restLengthsM.erase(rope.restLengthsM.begin());
     // The merged segment is as worn as the more worn of the two.
     if (rope.wearNm.size() > 1) {
@@ -792,6 +831,33 @@ void PhysicsWorld::Impl::groundRope(Rope& rope) {
     }
     node.m_v = toBt(v);
   }
+}
+
+void PhysicsWorld::Impl::holdStringEnds(Rope& rope, double dtS) {
+  // The string's end nodes hang on their sensors through Bullet's soft anchors, which act
+  // as springs: a few centimetres at 1 kHz under a pull of 25 N (the tension sensors read
+  // exactly that). The projection holds the segments, not these gaps, so nothing bounds
+  // them. On a line reeled to two segments in a gale at 4 ms steps (stress seed 1045) they
+  // grew from 6 cm to metres in two seconds, the line slid off the hand and the kite ran
+  // away. Each end node is kept within half a segment of what it hangs on, its velocity
+  // corrected by Δx/dt as the projection's are; in ordinary flight (gaps ≤ 5 cm of 25 cm
+  // allowed) this never acts, and no golden summary moved.
+  if (!rope.isString || rope.chain.size() < 2) return;
+  Kite& kite = *kites[rope.kite];
+  const double maxGapM = kMaxEndGapFraction * rope.segmentLengthM;
+  const btScalar invDt = static_cast<btScalar>(1.0 / dtS);
+  auto hold = [&](int nodeIndex, const Vec3& attachmentWorldM) {
+    btSoftBody::Node& node = rope.body->m_nodes[nodeIndex];
+    const Vec3 gap = toVec(node.m_x) - attachmentWorldM;
+    const double gapM = gap.norm();
+    if (!(gapM > maxGapM)) return;
+    const Vec3 held = attachmentWorldM + gap * (maxGapM / gapM);
+    const btVector3 delta = toBt(held) - node.m_x;
+    node.m_x = toBt(held);
+    node.m_v += delta * invDt;
+  };
+  if (rope.handEnd) hold(rope.chain.front(), kite.handPositionWorldM);
+  if (rope.kiteEnd) hold(rope.chain.back(), bridleWorld(kite));
 }
 
 void PhysicsWorld::Impl::limitExtension(Rope& rope, double dtS) {
@@ -995,10 +1061,20 @@ StepStatus PhysicsWorld::step(double dtS) {
   // Inputs: the hand moves toward its target at a clamped speed, the reel pays out or in.
   for (auto& k : w.kites) {
     if (k->stringRope < 0) continue;
-    const Vec3 toTarget = k->handTargetWorldM - k->handPositionWorldM;
+    // A hand inside the ground cannot hold a line: its first node would be pushed out by
+    // the ground pass every step while its link pulls it back in, and the string's end
+    // ran away (stress seed 1149, a yank into the hill). The target is lifted to the
+    // ground's clearance, and so is the hand where its way there crosses a bump.
+    const Vec3 target = w.aboveGround(k->handTargetWorldM);
+    const Vec3 toTarget = target - k->handPositionWorldM;
     const double maxMoveM = w.def.maxHandSpeedMps * dtS;
     const double distM = toTarget.norm();
-    k->handPositionWorldM += distM > maxMoveM ? Vec3(toTarget * (maxMoveM / distM)) : toTarget;
+    Vec3 moved = w.aboveGround(k->handPositionWorldM +
+                               (distM > maxMoveM ? Vec3(toTarget * (maxMoveM / distM)) : toTarget));
+    // Lifting may lengthen the move on a slope: the hand still moves at most maxMoveM.
+    const Vec3 move = moved - k->handPositionWorldM;
+    if (move.norm() > maxMoveM) moved = k->handPositionWorldM + move * (maxMoveM / move.norm());
+    k->handPositionWorldM = moved;
     k->handJoint->setPivotB(toBt(k->handPositionWorldM));
     w.updateReel(*k, dtS);
     k->kiteFeedback = btJointFeedback();
@@ -1030,6 +1106,7 @@ StepStatus PhysicsWorld::step(double dtS) {
     w.strain.thisStep = 0.0;
     for (auto& r : w.ropes) {
       w.groundRope(*r);
+      w.holdStringEnds(*r, dtS);
       w.limitExtension(*r, dtS);
     }
     for (auto& k : w.kites)

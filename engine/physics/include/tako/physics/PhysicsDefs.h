@@ -73,6 +73,9 @@ struct PhysicsWorldDef {
   bool extensionProjection = true;  ///< run the fast projection after Bullet's step
   int projectionIterations = 8;   ///< most iterations of the fast projection per rope per step
   double maxHandSpeedMps = 20.0;  ///< the hand end moves toward its target at most this fast (m/s)
+  /// The hand end never goes lower than this above the terrain under it (m): a hand target
+  /// inside the ground is lifted to this height (docs/physics.md, "Inputs").
+  double handGroundClearanceM = 0.05;
   double tensionFilterTimeS = 0.01;  ///< time constant of the one-pole tension filter (s); its delay
   double groundedSpeedMps = 0.3;     ///< below this CG speed (m/s) a kite in ground contact may be grounded
   double groundedAngularSpeedRadps = 1.0;  ///< ... and below this angular speed (rad/s)
