@@ -107,6 +107,45 @@ TEST_F(EnvironmentLoaderFiles, BadFieldsReportTheFile) {
   EXPECT_NE(env.error().describe().find("env.json"), std::string::npos);
 }
 
+// A flyer the physics' float positions cannot hold (the content fuzzing's x = 1e300 m)
+// is refused, naming the field; 10 km is still accepted.
+TEST_F(EnvironmentLoaderFiles, AFlyerFarFromTheOriginIsRefused) {
+  auto withFlyer = [&](const std::string& flyer) {
+    return loadEnvironmentFile(write("env.json", R"({"name":"t","flyer":)" + flyer +
+                                                     R"(,"terrain":{"type":"flat"},"wind":{"speed_mps":5}})"));
+  };
+  auto far = withFlyer(R"({"x_m":1e300,"z_m":0})");
+  ASSERT_FALSE(far.ok());
+  EXPECT_NE(far.error().describe().find("flyer.x_m"), std::string::npos) << far.error().describe();
+  EXPECT_NE(far.error().describe().find("env.json"), std::string::npos) << far.error().describe();
+  auto farZ = withFlyer(R"({"x_m":0,"z_m":-20000})");
+  ASSERT_FALSE(farZ.ok());
+  EXPECT_NE(farZ.error().describe().find("flyer.z_m"), std::string::npos) << farZ.error().describe();
+  EXPECT_TRUE(withFlyer(R"({"x_m":10000,"z_m":-10000})").ok());
+}
+
+// A grid and iteration cap whose worst wind step would take minutes is refused, and the
+// message says how many iterations the grid allows; the parser's own ranges still hold.
+TEST_F(EnvironmentLoaderFiles, ASolverThatCouldTakeMinutesAStepIsRefused) {
+  auto withSolver = [&](const std::string& solver) {
+    return loadEnvironmentFile(write("env.json", R"({"name":"t","solver":)" + solver +
+                                                     R"(,"terrain":{"type":"flat"},"wind":{"speed_mps":5}})"));
+  };
+  auto slow = withSolver(R"({"cells":128,"max_iterations":100000})");
+  ASSERT_FALSE(slow.ok());
+  const std::string msg = slow.error().describe();
+  EXPECT_NE(msg.find("solver.max_iterations"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("max_iterations <= 64"), std::string::npos) << msg;  // 2^27 / 128^3
+  // 128 cells at the default 200 iterations is over the budget too; at 64 it is inside.
+  EXPECT_FALSE(withSolver(R"({"cells":128})").ok());
+  EXPECT_TRUE(withSolver(R"({"cells":128,"max_iterations":64})").ok());
+  EXPECT_FALSE(withSolver(R"({"cells":64,"max_iterations":513})").ok());
+  EXPECT_TRUE(withSolver(R"({"cells":64,"max_iterations":512})").ok());
+  // The paper's 16 cells may iterate up to 2^27 / 16^3 = 32768 times.
+  EXPECT_TRUE(withSolver(R"({"cells":16,"max_iterations":32768})").ok());
+  EXPECT_FALSE(withSolver(R"({"cells":16,"max_iterations":32769})").ok());
+}
+
 TEST(EnvironmentLoader, UnknownOrUnsafeNames) {
   EXPECT_FALSE(loadEnvironment("no-such-place").ok());
   EXPECT_FALSE(loadEnvironment("../environments/hill").ok());

@@ -5,6 +5,8 @@
 
 #include <stb_image.h>
 
+#include <cmath>
+#include <cstdint>
 #include <memory>
 #include <system_error>
 #include <vector>
@@ -47,6 +49,33 @@ Result<Heightfield> decodeHeightmap(const fluid::EnvironmentDef& def, const std:
                                       file.string());
 }
 
+// Why: Bullet stores positions in float (Debian's build); its step is 1 mm at 10 km from
+// the origin, already the stretch of a 10 cm rope segment at the 1 % limit, and a flyer
+// at 1e300 m loaded as a world no float can hold.
+constexpr double kMaxFlyerDistanceM = 1e4;
+// Why: a wind step's worst case is cells³ × max_iterations conjugate-gradient cell
+// updates, about 13 ns each on the reference machine (tako-bench-fluid BM_WindStepHill/64:
+// 57.6 ms CPU for 7.9 iterations on 64³, half of it the solve). 128 cells with the
+// parser's 100 000 iterations could take 45 minutes a step; 2^27 cell-iterations (64³ at
+// 512 iterations, 128³ at 64) bounds it to ≈ 2 s. Flights converge in 5–8 iterations.
+constexpr std::int64_t kMaxSolverCellIterations = std::int64_t{1} << 27;
+
+Status checkEnvironment(const fluid::EnvironmentDef& def, const std::string& file) {
+  if (std::abs(def.flyerXM) > kMaxFlyerDistanceM || std::abs(def.flyerZM) > kMaxFlyerDistanceM)
+    return makeError(file, std::abs(def.flyerXM) > kMaxFlyerDistanceM ? "flyer.x_m" : "flyer.z_m",
+                     "expected the flyer within 10 km of the origin (the physics holds positions in float: 1 mm "
+                     "steps at 10 km)");
+  const std::int64_t cells = def.solver.cells;
+  const std::int64_t cellIterations = cells * cells * cells * def.solver.maxIterations;
+  if (cellIterations > kMaxSolverCellIterations)
+    return makeError(file, "solver.max_iterations",
+                     std::to_string(cells) + "^3 cells x " + std::to_string(def.solver.maxIterations) +
+                         " iterations could take seconds to minutes a wind step; expected cells^3 x max_iterations "
+                         "<= 2^27 (at " + std::to_string(cells) + " cells, max_iterations <= " +
+                         std::to_string(kMaxSolverCellIterations / (cells * cells * cells)) + ")");
+  return Status::success();
+}
+
 }  // namespace
 
 Result<Environment> loadEnvironmentFile(const std::filesystem::path& path) {
@@ -58,6 +87,7 @@ Result<Environment> loadEnvironmentFile(const std::filesystem::path& path) {
   env.file = path;
   if (root) env.def = fluid::parseEnvironmentDef(*root);
   TAKO_TRY(reader.finish());
+  TAKO_TRY(checkEnvironment(env.def, path.string()));
   if (env.def.terrain.kind == fluid::TerrainKind::Heightmap) {
     auto terrain = decodeHeightmap(env.def, path);
     if (!terrain.ok()) return terrain.error();
