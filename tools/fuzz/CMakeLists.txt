@@ -13,13 +13,13 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 add_library(tako_fuzz_targets STATIC
-  FuzzSupport.cpp ContentTarget.cpp CoefficientTarget.cpp HeightmapTarget.cpp OscTarget.cpp)
+  FuzzSupport.cpp ContentTarget.cpp CoefficientTarget.cpp HeightmapTarget.cpp OscTarget.cpp MeshTarget.cpp)
 target_link_libraries(tako_fuzz_targets PUBLIC tako::assets tako::haptics)
 target_include_directories(tako_fuzz_targets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 tako_set_flags(tako_fuzz_targets)
 
 # NAME=function: the program tako-fuzz-NAME, its corpus tests/fuzz/corpus/NAME.
-foreach(pair content=contentFile coefficients=coefficientTable heightmap=heightmapImage osc=oscMessages)
+foreach(pair content=contentFile coefficients=coefficientTable heightmap=heightmapImage osc=oscMessages meshes=meshFile)
   string(REPLACE "=" ";" parts ${pair})
   list(GET parts 0 name)
   list(GET parts 1 function)

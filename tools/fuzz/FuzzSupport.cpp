@@ -15,6 +15,7 @@ std::span<const Target> targets() {
       {"coefficients", coefficientTable},
       {"heightmap", heightmapImage},
       {"osc", oscMessages},
+      {"meshes", meshFile},
   };
   return kTargets;
 }

@@ -24,6 +24,10 @@ int coefficientTable(const std::uint8_t* data, std::size_t size);
 /// A heightmap image (PNG or anything stb reads) behind an environment file
 /// (assets::loadEnvironmentFile with terrain.type "heightmap").
 int heightmapImage(const std::uint8_t* data, std::size_t size);
+/// A mesh file through the import path: the first byte picks the format (glb, gltf, obj,
+/// fbx: assimp chooses its reader by extension), the rest is the file, read by
+/// assets::readMeshFile, assets::readKiteGlb and assets::buildImportedKite.
+int meshFile(const std::uint8_t* data, std::size_t size);
 /// OSC datagrams: decoded (haptics::decodeOsc) and sent over loopback UDP to a
 /// haptics::OscDevice, whose sample and limits must stay safe. The first byte splits the
 /// rest into 1–4 datagrams, so sequences (hello, state, bye) are reached too.

@@ -65,10 +65,21 @@ Image Image::solid(int w, int h, const Vec4& c) {
   return img;
 }
 
+// Why: 8192 pixels a side (256 MB as RGBA) is far past any kite texture (the importer
+// writes at most 2048) and bounds what one image may cost.
+constexpr int kMaxDecodedSidePx = 8192;
+
 Result<Image> decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& label) {
   if (bytes == nullptr || size == 0) return makeError(label, "", "the image is empty");
   if (size > static_cast<std::size_t>(1) << 30) return makeError(label, "", "the image is larger than 1 GiB");
   int w = 0, h = 0, channels = 0;
+  // Why: the header is read before the pixels, so a few bytes claiming a huge picture
+  // (a texture inside a mesh file: the heightmap loader met a 79 KB PNG of 9000 × 9000)
+  // are refused before stb allocates width × height × 4 bytes.
+  if (stbi_info_from_memory(bytes, static_cast<int>(size), &w, &h, &channels) != 0 &&
+      (w > kMaxDecodedSidePx || h > kMaxDecodedSidePx))
+    return makeError(label, "", "the image is " + std::to_string(w) + " x " + std::to_string(h) +
+                                    " pixels; at most " + std::to_string(kMaxDecodedSidePx) + " a side are read");
   std::unique_ptr<stbi_uc, void (*)(void*)> pixels(
       stbi_load_from_memory(bytes, static_cast<int>(size), &w, &h, &channels, 4), stbi_image_free);
   if (!pixels) {

@@ -5,6 +5,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <system_error>
@@ -68,6 +69,21 @@ SourceMaterial readMaterial(const aiScene& scene, const aiMaterial& m, const std
   return out;
 }
 
+// Why: a colour is a fraction of full intensity. Files may hold anything in their
+// floats (the mesh fuzz target found colours of 1e30 and NaN accepted, which the baker
+// turns into out-of-range texels); each component is kept within [0, 1], a non-finite one
+// taken as 1 (no tint), and the file is told about once.
+double unitColour(double c, bool& changed) {
+  const double kept = std::isfinite(c) ? std::clamp(c, 0.0, 1.0) : 1.0;
+  changed = changed || kept != c;
+  return kept;
+}
+
+Vec4 unitColour(const Vec4& c, bool& changed) {
+  return Vec4(unitColour(c.x(), changed), unitColour(c.y(), changed), unitColour(c.z(), changed),
+              unitColour(c.w(), changed));
+}
+
 }  // namespace
 
 Result<SourceMesh> readMeshFile(const std::filesystem::path& path) {
@@ -92,6 +108,8 @@ Result<SourceMesh> readMeshFile(const std::filesystem::path& path) {
   }
   for (unsigned i = 0; i < scene->mNumMaterials; ++i) out.materials.push_back(readMaterial(*scene, *scene->mMaterials[i], path, out.warnings));
   if (out.materials.empty()) out.materials.emplace_back();
+  bool colourClamped = false, uvReplaced = false;
+  for (SourceMaterial& m : out.materials) m.baseColour = unitColour(m.baseColour, colourClamped);
   for (unsigned mi = 0; mi < scene->mNumMeshes; ++mi) {
     const aiMesh& mesh = *scene->mMeshes[mi];
     if ((mesh.mPrimitiveTypes & aiPrimitiveType_TRIANGLE) == 0 || mesh.mNumFaces == 0) continue;
@@ -111,13 +129,21 @@ Result<SourceMesh> readMeshFile(const std::filesystem::path& path) {
       out.normals.push_back(n.normalized());
       if (uvs) {
         const aiVector3D& t = mesh.mTextureCoords[0][v];
-        out.uv.emplace_back(static_cast<double>(t.x), static_cast<double>(t.y));
+        Vec2 uv(static_cast<double>(t.x), static_cast<double>(t.y));
+        // Why: a non-finite texture coordinate would index the texture nowhere.
+        if (!uv.allFinite()) {
+          uv = Vec2::Zero();
+          uvReplaced = true;
+        }
+        out.uv.push_back(uv);
       } else {
         out.uv.emplace_back(0.0, 0.0);
       }
       if (colours) {
         const aiColor4D& c = mesh.mColors[0][v];
-        out.colours.emplace_back(static_cast<double>(c.r), static_cast<double>(c.g), static_cast<double>(c.b), static_cast<double>(c.a));
+        out.colours.push_back(unitColour(
+            Vec4(static_cast<double>(c.r), static_cast<double>(c.g), static_cast<double>(c.b), static_cast<double>(c.a)),
+            colourClamped));
       } else {
         out.colours.push_back(Vec4::Ones());
       }
@@ -132,6 +158,8 @@ Result<SourceMesh> readMeshFile(const std::filesystem::path& path) {
       out.triangleMaterial.push_back(material);
     }
   }
+  if (colourClamped) out.warnings.push_back(path.string() + ": colours outside 0..1 (or not numbers) were clamped");
+  if (uvReplaced) out.warnings.push_back(path.string() + ": texture coordinates that were not numbers became (0, 0)");
   if (out.indices.empty())
     return makeError(path.string(), "", "the file has no faces (no triangles in any of its " + std::to_string(scene->mNumMeshes) +
                                             " meshes): a kite needs a surface");
