@@ -139,5 +139,43 @@ TEST(PhysicsRobustness, ReelingInALineFoldedAtTheHandThrowsNoNode) {
   EXPECT_LE(world->strain().run, line.maxStrain + 1e-6);
 }
 
+// Past the terrain grid's edge the ground continues at the edge's height for the ropes
+// (Heightfield::heightAt clamps there): a line hung over the edge of a 20 m grid at 2 m
+// lies on 2 m beyond it, and is not thrown when it slides back over the edge (stress
+// seed 3286: a node lifted 1.4 m in one step, 1800 m/s).
+TEST(PhysicsRobustness, RopesLieOnTheGroundPastTheGridsEdge) {
+  const Heightfield ground = Heightfield::flat(-10.0, -10.0, 20.0, 20.0, 1.0, 2.0);
+  auto world = makeWorld(ground);
+  const KiteBodyDef kiteDef;
+  // The hand inside the grid, the kite held 1 m above the ground past the grid's edge
+  // (x = 10), the 18 m line laid straight between them; then the hand walks 4 m toward the
+  // kite and back, so the slack line lies on the ground on both sides of the edge and
+  // slides over it.
+  const Vec3 hand(-4.0, 3.0, 0.0);
+  const Vec3 bridle(13.9, 3.0, 0.0);
+  const KiteHandle kite = world->addKite(kiteDef, Pose{bridle - kiteDef.bridlePointBodyM, Quat::Identity()}).value();
+  world->setKiteHeld(kite, true);
+  LineDef line;
+  line.lengthM = 18.0;
+  const RopeHandle rope = world->attachString(kite, hand, line).value();
+  double fastest = 0.0, lowestM = 1e9;
+  for (int i = 0; i < 8000; ++i) {
+    const double t = i * 0.001;
+    world->setHandTarget(kite, Vec3(-2.0 + 2.0 * std::sin(0.8 * t - 1.5708), 3.0, 0.0));
+    stillAirDrag(*world, rope);
+    const StepStatus s = world->step(0.001);
+    ASSERT_TRUE(s.ok()) << s.message << " at step " << i;
+    std::vector<Vec3> x(world->ropeNodeCount(rope));
+    world->ropeNodePositions(rope, x);
+    for (const Vec3& p : x) lowestM = std::min(lowestM, p.y());
+    if (i > 1000) fastest = std::max(fastest, fastestNodeMps(*world, rope));
+  }
+  // Float storage of the node positions (Bullet is float): 1e-5 m at 2 m.
+  EXPECT_GE(lowestM, 2.0 - 1e-5);
+  // After the first second (the line's fall onto the ground) the hand moves at most
+  // 1.6 m/s and the line slides after it; 20 m/s leaves room for a whip of its slack.
+  EXPECT_LT(fastest, 20.0);
+}
+
 }  // namespace
 }  // namespace tako::physics

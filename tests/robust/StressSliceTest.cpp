@@ -103,7 +103,7 @@ TEST(StressSlice, NineSeedsFlyEveryKiteOverEveryEnvironment) {
   }
 }
 
-// The three cases the stress matrix found diverging while reeling in (docs/robustness.md),
+// The cases the stress matrix found diverging (docs/robustness.md), the first three while reeling in,
 // flown from their committed scenario files whatever the generator becomes, through every
 // check of runCase (finite, 1 % strain, hand speed, reel limits, airspeed and tension bounds):
 //  106: reeling a slack 125 m line in at 8.4 m/s, 0.5 ms steps, no wind; the line coiled
@@ -113,10 +113,14 @@ TEST(StressSlice, NineSeedsFlyEveryKiteOverEveryEnvironment) {
 //       gaps grew to metres and the kite ran away (the end nodes are now held within half a
 //       segment of hand and bridle);
 // 1149: a yank drove the hand 3 m into the hill and node 1 ran away (a hand target inside
-//       the ground is now lifted to its clearance).
-class ReelInCase : public ::testing::TestWithParam<int> {};
+//       the ground is now lifted to its clearance);
+// and one found by the second matrix (seeds 3000–3319), without reeling:
+// 3286: a 105 m line blown past the edge of the 128 m coast sank below the ground there,
+//       and a node coming back over the edge was lifted 1.4 m in one step (the ground now
+//       continues at the edge's height for the ropes).
+class FoundCase : public ::testing::TestWithParam<int> {};
 
-TEST_P(ReelInCase, FliesThroughEveryCheck) {
+TEST_P(FoundCase, FliesThroughEveryCheck) {
   const std::string path = std::string(TAKO_SOURCE_DIR) + "/tests/robust/cases/stress-" +
                            std::to_string(GetParam()) + ".json";
   auto text = json::parseFile(path);
@@ -135,7 +139,7 @@ TEST_P(ReelInCase, FliesThroughEveryCheck) {
   EXPECT_LE(r.maxStrain, kStrainLimit);
 }
 
-INSTANTIATE_TEST_SUITE_P(StressSlice, ReelInCase, ::testing::Values(106, 1045, 1149));
+INSTANTIATE_TEST_SUITE_P(StressSlice, FoundCase, ::testing::Values(106, 1045, 1149, 3286));
 
 // A case file that is not one says why.
 TEST(StressCases, AScenarioThatIsNotACaseFailsWithItsReason) {

@@ -808,14 +808,16 @@ void PhysicsWorld::Impl::groundRope(Rope& rope) {
   if (terrain.empty()) return;
   // Bullet's soft-rigid contact ignores concave shapes (its signed-distance field is
   // for convex ones), so rope nodes meet the ground here: pushed up to the surface,
-  // their inward velocity removed and their sliding slowed by Coulomb friction.
-  const double maxX = terrain.originXM() + terrain.sizeXM(), maxZ = terrain.originZM() + terrain.sizeZM();
+  // their inward velocity removed and their sliding slowed by Coulomb friction. Past the
+  // grid's edge the ground continues at the edge's height (Heightfield::heightAt): a line
+  // lying out there used to sink below it, and a node coming back over the edge 1.4 m
+  // under the surface was lifted in one step and thrown at 1800 m/s (stress seed 3286,
+  // a 105 m line blown past the 128 m coast).
   const std::size_t first = (rope.isString && rope.handEnd) ? 1 : 0;  // the hand end is driven, not grounded
   for (std::size_t i = first; i < rope.chain.size(); ++i) {
     btSoftBody::Node& node = rope.body->m_nodes[rope.chain[i]];
     if (node.m_im <= 0 || static_cast<double>(node.m_x.y()) >= terrainMaxM) continue;
     const double x = static_cast<double>(node.m_x.x()), z = static_cast<double>(node.m_x.z());
-    if (x < terrain.originXM() || x > maxX || z < terrain.originZM() || z > maxZ) continue;
     const double groundM = terrain.heightAt(x, z);
     if (static_cast<double>(node.m_x.y()) >= groundM) continue;
     node.m_x.setY(static_cast<btScalar>(groundM));
