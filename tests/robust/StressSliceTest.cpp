@@ -141,6 +141,24 @@ TEST_P(FoundCase, FliesThroughEveryCheck) {
 
 INSTANTIATE_TEST_SUITE_P(StressSlice, FoundCase, ::testing::Values(106, 1045, 1149, 3286));
 
+// Found by the final matrix (seeds 4000–4319) and not fixed: the rectangle on 101 m of line
+// in a 25 m/s gale over the coast, whose terrain grid is 128 m across, is blown past the
+// grid's edge and falls through the world there (Bullet's heightfield ends at the edge,
+// while the ropes' ground continues at the edge's height); its line's end, held on the
+// ground and pulled after the sinking kite, runs away at 5.2 s. Enable once the kite's
+// ground also continues past the edge (docs/robustness.md).
+TEST(StressSlice, DISABLED_Seed4105KiteBlownPastTheCoastsEdge) {
+  const std::string path = std::string(TAKO_SOURCE_DIR) + "/tests/robust/cases/stress-4105.json";
+  auto text = json::parseFile(path);
+  ASSERT_TRUE(text.ok()) << text.error().describe();
+  auto c = caseFromScenarioJson(*text, path);
+  ASSERT_TRUE(c.ok()) << c.error().describe();
+  const CaseResult r = runCase(*c);
+  std::string why;
+  for (const auto& f : r.failures) why += "\n  " + f;
+  EXPECT_TRUE(r.passed()) << describe(*c) << why;
+}
+
 // A case file that is not one says why.
 TEST(StressCases, AScenarioThatIsNotACaseFailsWithItsReason) {
   auto c = caseFromScenarioJson(json::Json::parse(R"({"seed": 1, "dt_s": 0.001})"), "<not a case>");
