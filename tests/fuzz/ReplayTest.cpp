@@ -52,6 +52,21 @@ double peakResidentMb() {
 
 fs::path fuzzDir() { return fs::path(TAKO_SOURCE_DIR) / "tests" / "fuzz"; }
 
+// Under AddressSanitizer freed blocks stay resident in its quarantine (256 MB by default,
+// ASAN_OPTIONS quarantine_size_mb), so the peak may exceed the bound by that much (the
+// meshes corpus read 372 MB there); the inputs the bound is for need 643 MB or more.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kSanitizerQuarantineMb = 256.0;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr double kSanitizerQuarantineMb = 256.0;
+#else
+constexpr double kSanitizerQuarantineMb = 0.0;
+#endif
+#else
+constexpr double kSanitizerQuarantineMb = 0.0;
+#endif
+
 class FuzzTarget : public ::testing::TestWithParam<Target> {};
 
 TEST_P(FuzzTarget, ReplaysTheCorpusAndEveryCrashFound) {
@@ -64,7 +79,7 @@ TEST_P(FuzzTarget, ReplaysTheCorpusAndEveryCrashFound) {
   // Memory is a finding too: crashes/heightmap/oversized-9000x9000.png (79 KB) made the
   // heightmap loader allocate 800 MB before refusing it. Every input here is small and
   // declares (or is) a small image; 256 MB is far above what any of them needs (≈ 10 MB).
-  EXPECT_LT(peakResidentMb(), 256.0);
+  EXPECT_LT(peakResidentMb(), 256.0 + kSanitizerQuarantineMb);
 }
 
 // Tokens a mutation splices in: the edges where loaders break (huge, tiny, negative,
