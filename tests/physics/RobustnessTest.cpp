@@ -177,5 +177,31 @@ TEST(PhysicsRobustness, RopesLieOnTheGroundPastTheGridsEdge) {
   EXPECT_LT(fastest, 20.0);
 }
 
+// A kite that comes down past the terrain grid's edge lands there (stress seed 4105: a
+// kite blown past the coast's edge fell through the world, and its line ran away). Dropped
+// from 3 m, 10 m beyond the edge of a grid at 2 m, it comes to rest on the ground that
+// continues at the edge's height, and is grounded there as on the terrain; inside the grid
+// it rests on the heightfield the same way. Its CG then lies within 0.3 m above the ground
+// (half the kite's thickness and Bullet's margins, or its spars' depth lying flat).
+TEST(PhysicsRobustness, AKiteLandsOnTheGroundPastTheGridsEdge) {
+  const Heightfield ground = Heightfield::flat(-10.0, -10.0, 20.0, 20.0, 1.0, 2.0);
+  for (const double x : {20.0, 0.0}) {
+    auto world = makeWorld(ground);
+    const KiteBodyDef kiteDef;
+    // Lying flat (the sail's normal up): rotate the body's +Z onto world +Y.
+    const Quat flat(Eigen::AngleAxisd(-kPi / 2, Vec3::UnitX()));
+    const KiteHandle kite = world->addKite(kiteDef, Pose{Vec3(x, 3.0, 0.0), flat}).value();
+    for (int i = 0; i < 6000; ++i) {
+      const StepStatus s = world->step(0.001);
+      ASSERT_TRUE(s.ok()) << s.message << " at step " << i;
+    }
+    const KiteState k = world->kiteState(kite);
+    const double floorM = 2.0;
+    EXPECT_GT(k.pose.positionWorldM.y(), floorM - 0.05) << "x " << x;
+    EXPECT_LT(k.pose.positionWorldM.y(), floorM + 0.3) << "x " << x;
+    EXPECT_TRUE(k.grounded) << "x " << x;
+  }
+}
+
 }  // namespace
 }  // namespace tako::physics

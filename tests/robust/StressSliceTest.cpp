@@ -117,7 +117,12 @@ TEST(StressSlice, NineSeedsFlyEveryKiteOverEveryEnvironment) {
 // and one found by the second matrix (seeds 3000–3319), without reeling:
 // 3286: a 105 m line blown past the edge of the 128 m coast sank below the ground there,
 //       and a node coming back over the edge was lifted 1.4 m in one step (the ground now
-//       continues at the edge's height for the ropes).
+//       continues at the edge's height for the ropes);
+// and one found by the third matrix (seeds 4000–4319):
+// 4105: a kite on a 101 m line in a 25 m/s gale over the coast was blown past the grid's
+//       edge and fell through the world (Bullet's heightfield ends there); its line's end,
+//       held on the ground and pulled after the sinking kite, ran away at 5.2 s (a floor
+//       under the lowest ground now continues the kite's ground).
 class FoundCase : public ::testing::TestWithParam<int> {};
 
 TEST_P(FoundCase, FliesThroughEveryCheck) {
@@ -139,25 +144,7 @@ TEST_P(FoundCase, FliesThroughEveryCheck) {
   EXPECT_LE(r.maxStrain, kStrainLimit);
 }
 
-INSTANTIATE_TEST_SUITE_P(StressSlice, FoundCase, ::testing::Values(106, 1045, 1149, 3286));
-
-// Found by the final matrix (seeds 4000–4319) and not fixed: the rectangle on 101 m of line
-// in a 25 m/s gale over the coast, whose terrain grid is 128 m across, is blown past the
-// grid's edge and falls through the world there (Bullet's heightfield ends at the edge,
-// while the ropes' ground continues at the edge's height); its line's end, held on the
-// ground and pulled after the sinking kite, runs away at 5.2 s. Enable once the kite's
-// ground also continues past the edge (docs/robustness.md).
-TEST(StressSlice, DISABLED_Seed4105KiteBlownPastTheCoastsEdge) {
-  const std::string path = std::string(TAKO_SOURCE_DIR) + "/tests/robust/cases/stress-4105.json";
-  auto text = json::parseFile(path);
-  ASSERT_TRUE(text.ok()) << text.error().describe();
-  auto c = caseFromScenarioJson(*text, path);
-  ASSERT_TRUE(c.ok()) << c.error().describe();
-  const CaseResult r = runCase(*c);
-  std::string why;
-  for (const auto& f : r.failures) why += "\n  " + f;
-  EXPECT_TRUE(r.passed()) << describe(*c) << why;
-}
+INSTANTIATE_TEST_SUITE_P(StressSlice, FoundCase, ::testing::Values(106, 1045, 1149, 3286, 4105));
 
 // A case file that is not one says why.
 TEST(StressCases, AScenarioThatIsNotACaseFailsWithItsReason) {

@@ -140,6 +140,7 @@ struct Kite {
   bool totalsPrimed = false;
   // Ground state.
   bool inContact = false;
+  bool onGroundPastEdge = false;  // held up on the ground past the terrain grid's edge this step
   bool grounded = false;
   double groundedTimerS = 0.0;
 };
@@ -225,6 +226,7 @@ struct PhysicsWorld::Impl {
   void readTension(Kite& kite, double dtS);
   void filterTotals(Kite& kite, double dtS);
   void groundRope(Rope& rope);
+  void groundKitePastTheEdge(Kite& kite);
   void limitExtension(Rope& rope, double dtS);
   void detectGround(double dtS);
   bool contactThisStep() const;
@@ -835,6 +837,40 @@ void PhysicsWorld::Impl::groundRope(Rope& rope) {
   }
 }
 
+void PhysicsWorld::Impl::groundKitePastTheEdge(Kite& kite) {
+  // Bullet's heightfield ends at the grid's edge, and a kite blown past it fell through the
+  // world (stress seed 4105: a 101 m line in a 25 m/s gale over the 128 m coast; its line,
+  // held on the ground, then ran away). Past the edge the kite's ground continues at the
+  // edge's height, as the ropes' does (Heightfield::heightAt): its lowest point is lifted
+  // onto it, its downward velocity removed and its sliding slowed by Coulomb friction.
+  // Only there: a Bullet body for it (a plane under the field) changed landings inside the
+  // grid that never touched it (the no-wind golden moved), so this is done by hand.
+  kite.onGroundPastEdge = false;
+  if (terrain.empty()) return;
+  const Vec3 cg = toVec(kite.body->getCenterOfMassPosition());
+  const bool inside = cg.x() >= terrain.originXM() && cg.x() <= terrain.originXM() + terrain.sizeXM() &&
+                      cg.z() >= terrain.originZM() && cg.z() <= terrain.originZM() + terrain.sizeZM();
+  if (inside) return;
+  btVector3 lo, hi;
+  kite.body->getAabb(lo, hi);
+  const double groundM = terrain.heightAt(cg.x(), cg.z());
+  const double depthM = groundM - static_cast<double>(lo.y());
+  if (!(depthM > 0.0)) return;
+  btTransform t = kite.body->getWorldTransform();
+  t.setOrigin(t.getOrigin() + btVector3(0, static_cast<btScalar>(depthM), 0));
+  kite.body->setWorldTransform(t);
+  if (kite.body->getMotionState() != nullptr) kite.body->getMotionState()->setWorldTransform(t);
+  Vec3 v = toVec(kite.body->getLinearVelocity());
+  if (v.y() < 0.0) {
+    const double vn = -v.y();
+    v.y() = 0.0;
+    const double speedT = v.norm(), dropT = def.groundFriction * vn;
+    v = speedT > dropT ? Vec3(v * (1.0 - dropT / speedT)) : Vec3::Zero();
+  }
+  kite.body->setLinearVelocity(toBt(v));
+  kite.onGroundPastEdge = true;
+}
+
 void PhysicsWorld::Impl::holdStringEnds(Rope& rope, double dtS) {
   // The string's end nodes hang on their sensors through Bullet's soft anchors, which act
   // as springs: a few centimetres at 1 kHz under a pull of 25 N (the tension sensors read
@@ -1000,6 +1036,8 @@ void PhysicsWorld::Impl::detectGround(double dtS) {
     for (int p = 0; p < m->getNumContacts(); ++p)
       if (static_cast<double>(m->getContactPoint(p).getDistance()) < kContactDistanceM) kites[static_cast<std::size_t>(kiteIndex)]->inContact = true;
   }
+  for (auto& k : kites)
+    if (k->onGroundPastEdge) k->inContact = true;
   // Grounded: lying still on the ground for a while, not bouncing or sliding through.
   for (auto& k : kites) {
     const double speed = toVec(k->body->getLinearVelocity()).norm();
@@ -1100,6 +1138,7 @@ StepStatus PhysicsWorld::step(double dtS) {
     TAKO_PROFILE_SCOPE("physics.bullet");
     w.world->stepSimulation(static_cast<btScalar>(dtS), 0, static_cast<btScalar>(dtS));
   }
+  for (auto& k : w.kites) w.groundKitePastTheEdge(*k);
   // Eq. 5 and §3.5: the tensions are read before the shortening pass.
   for (auto& k : w.kites) w.readTension(*k, dtS);
   {
