@@ -147,13 +147,9 @@ Status Game::init() {
   return Status::success();
 }
 
-Status Game::startFlight(const GameOptions& options) {
-  auto flight = buildWorld(options);
-  if (!flight) return flight.error();
-  for (const auto& w : flight->warnings) warn(w);
-  auto world = sim::World::create(flight->def);
-  if (!world) return world.error();
-  m_flight = std::move(*flight);
+// What the view needs of a new flight or match (m_flight.def): its terrain, the kites'
+// looks, the overlays' kites and their coefficient curves.
+void Game::showFlight() {
   m_renderer->setTerrain(m_flight.def.terrain, [&] {
     render::TerrainStyle style;
     // The coast's sea: the flat ground at the lowest level.
@@ -167,6 +163,16 @@ Status Game::startFlight(const GameOptions& options) {
     auto curves = debug::makeCurves(kite, m_flight.def.tables);
     m_curves.push_back(curves ? *curves : debug::CoefficientCurves{});
   }
+}
+
+Status Game::startFlight(const GameOptions& options) {
+  auto flight = buildWorld(options);
+  if (!flight) return flight.error();
+  for (const auto& w : flight->warnings) warn(w);
+  auto world = sim::World::create(flight->def);
+  if (!world) return world.error();
+  m_flight = std::move(*flight);
+  showFlight();
   // The device's centre is the first flyer's hand at launch, relative to where they stand.
   const Vec3 flyer = (*world)->flyerPositionM();
   const Vec3 handStart = m_flight.def.scenario.kites.empty() ? Vec3(0.0, 1.5, 0.0) : m_flight.def.scenario.kites[0].handM;
@@ -312,18 +318,7 @@ Status Game::startMatch() {
   if (!match) return match.error();
   m_flight = FreeFlightWorld{};
   m_flight.def = m_match.world;
-  m_renderer->setTerrain(m_flight.def.terrain, [&] {
-    render::TerrainStyle style;
-    if (m_flight.def.scenario.environment.name == "coast") style.waterLevelM = m_flight.def.terrain.minHeightM() + 0.05;
-    return style;
-  }());
-  applyKiteLooks();
-  m_overlayContext.kites = m_flight.def.kites;
-  m_curves.clear();
-  for (const auto& kite : m_flight.def.kites) {
-    auto curves = debug::makeCurves(kite, m_flight.def.tables);
-    m_curves.push_back(curves ? *curves : debug::CoefficientCurves{});
-  }
+  showFlight();
   // Each person's servo loop: its mapping centred on their own flyer's hand.
   const Vec3 flyer = (*match)->world().flyerPositionM();
   std::vector<HandLink> links;

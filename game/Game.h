@@ -122,6 +122,7 @@ class Game {
   Status init();
   Status startFlight(const GameOptions& options);
   void applyKiteLooks();
+  void showFlight();
   void frame(double nowS, bool lockstep);
   void handleEvents(bool& quit);
   void checkDevice(double nowS);
