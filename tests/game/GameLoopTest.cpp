@@ -4,6 +4,7 @@
 #include "Game.h"
 
 #include <SDL2/SDL.h>
+#include "support/VirtualController.h"
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -72,13 +73,7 @@ TEST(GameLoop, MissingDeviceAndBadNamesFallBack) {
 TEST(GameLoop, ControllerUnpluggedMidFlightHandsTheLineToTheMouse) {
   ASSERT_EQ(SDL_InitSubSystem(SDL_INIT_JOYSTICK | SDL_INIT_GAMECONTROLLER), 0) << SDL_GetError();
   // A virtual game controller (SDL 2.24+), plugged in before the game starts.
-  SDL_VirtualJoystickDesc desc;
-  SDL_zero(desc);
-  desc.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
-  desc.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
-  desc.naxes = SDL_CONTROLLER_AXIS_MAX;
-  desc.nbuttons = SDL_CONTROLLER_BUTTON_MAX;
-  const int index = SDL_JoystickAttachVirtualEx(&desc);
+  const int index = test::attachVirtualGameController();
   ASSERT_GE(index, 0) << SDL_GetError();
   GameOptions o = small();
   o.device = "controller";
