@@ -130,25 +130,54 @@ void SegmentGrid::findPairs(std::span<const BroadPhaseBox> boxes, double cellSiz
       for (std::int64_t y = y0; y <= y1; ++y)
         for (std::int64_t z = z0; z <= z1; ++z) m_entries.push_back({cellKey(x, y, z), static_cast<std::uint32_t>(i)});
   }
-  std::sort(m_entries.begin(), m_entries.end());
+  // Group the entries by cell in an open-addressing hash table (at most half full), each
+  // cell holding a list of its entries: linear in the entries, where sorting them cost
+  // O(E log E) and was most of the broad phase. The order in which cells and boxes are
+  // visited does not matter: each pair is reported in one cell only, and the pairs are
+  // sorted at the end, so the result is the same set in the same order.
+  std::size_t capacity = 16;
+  int shift = 60;
+  while (capacity < 2 * m_entries.size()) {
+    capacity *= 2;
+    --shift;
+  }
+  m_slotCell.assign(capacity, kEmptySlot);
+  m_slotHead.resize(capacity);
+  m_next.resize(m_entries.size());
+  m_usedSlots.clear();
+  for (std::size_t e = 0; e < m_entries.size(); ++e) {
+    const std::uint64_t key = m_entries[e].cell;
+    // Fibonacci hashing: the top bits of key × 2^64/φ.
+    std::size_t slot = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift);
+    while (m_slotCell[slot] != kEmptySlot && m_slotCell[slot] != key) slot = (slot + 1) & (capacity - 1);
+    if (m_slotCell[slot] == kEmptySlot) {
+      m_slotCell[slot] = key;
+      m_next[e] = kEndOfList;
+      m_usedSlots.push_back(static_cast<std::uint32_t>(slot));
+    } else {
+      m_next[e] = m_slotHead[slot];
+    }
+    m_slotHead[slot] = static_cast<std::uint32_t>(e);
+  }
   // Within each cell, every pair from different groups whose boxes overlap; a pair is
   // kept only in the cell of its overlap's low corner, so it is reported once.
-  for (std::size_t begin = 0; begin < m_entries.size();) {
-    std::size_t end = begin + 1;
-    while (end < m_entries.size() && m_entries[end].cell == m_entries[begin].cell) ++end;
-    for (std::size_t a = begin; a < end; ++a) {
-      const BroadPhaseBox& ba = boxes[m_entries[a].box];
-      for (std::size_t b = a + 1; b < end; ++b) {
-        const BroadPhaseBox& bb = boxes[m_entries[b].box];
+  for (const std::uint32_t slot : m_usedSlots) {
+    const std::uint64_t cell = m_slotCell[slot];
+    m_cellBoxes.clear();
+    for (std::uint32_t e = m_slotHead[slot]; e != kEndOfList; e = m_next[e]) m_cellBoxes.push_back(m_entries[e].box);
+    if (m_cellBoxes.size() < 2) continue;
+    for (std::size_t a = 0; a < m_cellBoxes.size(); ++a) {
+      const BroadPhaseBox& ba = boxes[m_cellBoxes[a]];
+      for (std::size_t b = a + 1; b < m_cellBoxes.size(); ++b) {
+        const BroadPhaseBox& bb = boxes[m_cellBoxes[b]];
         if (ba.group == bb.group || !overlap(ba, bb)) continue;
         const std::uint64_t low = cellKey(cellIndex(std::max(ba.minM.x(), bb.minM.x()), inverseCell),
                                           cellIndex(std::max(ba.minM.y(), bb.minM.y()), inverseCell),
                                           cellIndex(std::max(ba.minM.z(), bb.minM.z()), inverseCell));
-        if (low != m_entries[begin].cell) continue;
-        pairsOut.emplace_back(std::min(m_entries[a].box, m_entries[b].box), std::max(m_entries[a].box, m_entries[b].box));
+        if (low != cell) continue;
+        pairsOut.emplace_back(std::min(m_cellBoxes[a], m_cellBoxes[b]), std::max(m_cellBoxes[a], m_cellBoxes[b]));
       }
     }
-    begin = end;
   }
   std::sort(pairsOut.begin(), pairsOut.end());
 }

@@ -45,10 +45,10 @@ struct BroadPhaseBox {
 };
 
 /// A uniform grid over boxes. Each box is entered into every cell it overlaps; the
-/// entries are sorted by cell, and each pair of boxes from different groups that share a
-/// cell is reported once (in the cell holding the low corner of their overlap). The cost
-/// is O(B log B) for B boxes of about the cell's size, independent of how many pairs of
-/// boxes are far apart.
+/// entries are grouped by cell in a hash table, and each pair of boxes from different
+/// groups that share a cell is reported once (in the cell holding the low corner of their
+/// overlap). The cost is O(B) for B boxes of about the cell's size, plus the pairs found,
+/// independent of how many pairs of boxes are far apart.
 class SegmentGrid {
  public:
   /// Finds the overlapping pairs (i < j, indices into `boxes`) of boxes from different
@@ -62,9 +62,16 @@ class SegmentGrid {
   struct Entry {
     std::uint64_t cell;
     std::uint32_t box;
-    bool operator<(const Entry& o) const { return cell != o.cell ? cell < o.cell : box < o.box; }
   };
-  std::vector<Entry> m_entries;  // reused between calls
+  static constexpr std::uint64_t kEmptySlot = ~std::uint64_t{0};  // no cell key has its top bit set
+  static constexpr std::uint32_t kEndOfList = ~std::uint32_t{0};
+  // All reused between calls.
+  std::vector<Entry> m_entries;             // (cell, box) for every cell a box overlaps
+  std::vector<std::uint64_t> m_slotCell;    // hash table: the cell in each slot, or kEmptySlot
+  std::vector<std::uint32_t> m_slotHead;    // hash table: the slot's first entry
+  std::vector<std::uint32_t> m_next;        // per entry: the next entry of its cell
+  std::vector<std::uint32_t> m_usedSlots;   // slots holding a cell, in order of first use
+  std::vector<std::uint32_t> m_cellBoxes;   // the boxes of the cell being paired
 };
 
 /// How strings wear each other: per segment, wear grows by the other line's
