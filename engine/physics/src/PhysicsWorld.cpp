@@ -174,8 +174,9 @@ struct PhysicsWorld::Impl {
   std::vector<double> pairLambda;  // per pair: the normal impulse of this step's rounds so far (kg m)
   std::vector<const btSoftBody*> contactBodies;  // the soft bodies of this step's string pairs, sorted
   bool pairsFound = false;         // this step's pairs were found before the step
-  std::vector<BroadPhaseBox> candidateBoxes, chunkBoxes;  // every box; chunks of them
-  std::vector<std::uint32_t> candidateRope, candidateSegment, chunkFirst;
+  std::vector<Vec3> nodeLo, nodeHi;  // per string node: its box over the step (m, world)
+  std::vector<BroadPhaseBox> chunkBoxes;  // a few segments of a string, or a kite
+  std::vector<std::uint32_t> chunkRope, chunkSegment, chunkNode;  // per chunk: rope (or UINT32_MAX), first segment (or kite), first node
   std::vector<unsigned char> chunkNear;
   SegmentGrid chunkGrid;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> chunkPairs;
@@ -1237,30 +1238,51 @@ void PhysicsWorld::Impl::findContactPairs(double dtS) {
   // its velocity takes it in the step (so that a crossing within the step is found), and
   // one per kite around its sail now and then; all grown by a contact radius and a
   // margin for what the step's forces and solve may add (a few centimetres at 1 kHz).
-  candidateBoxes.clear();
-  candidateRope.clear();
-  candidateSegment.clear();
   const Vec3 grow = Vec3::Constant(radiusM + kContactPairMarginM);
   const btScalar dt = static_cast<btScalar>(dtS);
-  auto add = [&](const BroadPhaseBox& box, std::uint32_t rope, std::uint32_t segment) {
-    candidateBoxes.push_back(box);
-    candidateRope.push_back(rope);
-    candidateSegment.push_back(segment);
-  };
+  // Per string node: the box of where it is and where its velocity takes it. A segment's
+  // box is its two nodes' boxes, a chunk's its nodes' boxes (min and max are exact, so
+  // these are the same numbers as boxing each segment's four points).
+  nodeLo.clear();
+  nodeHi.clear();
+  chunkBoxes.clear();
+  chunkRope.clear();
+  chunkSegment.clear();
+  chunkNode.clear();
   for (std::size_t r = 0; r < ropes.size(); ++r) {
     const Rope& rope = *ropes[r];
-    if (!rope.isString) continue;
-    for (std::size_t j = 0; j + 1 < rope.chain.size(); ++j) {
-      const btSoftBody::Node& a = rope.body->m_nodes[rope.chain[j]];
-      const btSoftBody::Node& b = rope.body->m_nodes[rope.chain[j + 1]];
-      const Vec3 a0 = toVec(a.m_x), b0 = toVec(b.m_x), a1 = toVec(a.m_x + a.m_v * dt), b1 = toVec(b.m_x + b.m_v * dt);
+    if (!rope.isString || rope.chain.size() < 2) continue;
+    const std::uint32_t firstNode = static_cast<std::uint32_t>(nodeLo.size());
+    for (const int index : rope.chain) {
+      const btSoftBody::Node& node = rope.body->m_nodes[index];
+      const Vec3 now = toVec(node.m_x), next = toVec(node.m_x + node.m_v * dt);
+      nodeLo.push_back(now.cwiseMin(next));
+      nodeHi.push_back(now.cwiseMax(next));
+    }
+    // Two levels: a chunk is kContactChunk consecutive segments of a string (or one kite);
+    // the chunks go through the grid first, and only the segments of chunks that meet
+    // another kite's chunk go through it again. Lines flying apart, or crossing at one
+    // place, put a handful of segments into the fine grid.
+    const std::uint32_t segments = static_cast<std::uint32_t>(rope.chain.size() - 1);
+    for (std::uint32_t first = 0; first < segments; first += kContactChunk) {
+      const std::uint32_t last = std::min(first + kContactChunk, segments);  // one past the chunk's last segment
       BroadPhaseBox box;
-      box.minM = a0.cwiseMin(b0).cwiseMin(a1).cwiseMin(b1) - grow;
-      box.maxM = a0.cwiseMax(b0).cwiseMax(a1).cwiseMax(b1) + grow;
+      box.minM = nodeLo[firstNode + first];
+      box.maxM = nodeHi[firstNode + first];
+      for (std::uint32_t m = first + 1; m <= last; ++m) {
+        box.minM = box.minM.cwiseMin(nodeLo[firstNode + m]);
+        box.maxM = box.maxM.cwiseMax(nodeHi[firstNode + m]);
+      }
+      box.minM -= grow;
+      box.maxM += grow;
       box.group = rope.kite;
-      add(box, static_cast<std::uint32_t>(r), static_cast<std::uint32_t>(j));
+      chunkBoxes.push_back(box);
+      chunkRope.push_back(static_cast<std::uint32_t>(r));
+      chunkSegment.push_back(first);
+      chunkNode.push_back(firstNode + first);
     }
   }
+  // A kite's box around its sail now and then, a chunk of its own.
   for (std::size_t k = 0; k < kites.size(); ++k) {
     const Kite& kite = *kites[k];
     const Vec3 h = kite.def.collisionHalfExtentsM;
@@ -1271,43 +1293,41 @@ void PhysicsWorld::Impl::findContactPairs(double dtS) {
     box.minM = now.cwiseMin(next) - extent - grow;
     box.maxM = now.cwiseMax(next) + extent + grow;
     box.group = static_cast<std::uint32_t>(k);
-    add(box, UINT32_MAX, static_cast<std::uint32_t>(k));
+    chunkBoxes.push_back(box);
+    chunkRope.push_back(UINT32_MAX);
+    chunkSegment.push_back(static_cast<std::uint32_t>(k));
+    chunkNode.push_back(0);
   }
-  // Two levels: boxes are grouped in chunks (kContactChunk consecutive segments of a
-  // string, or one kite), the chunks go through the grid first, and only the boxes of
-  // chunks that meet another kite's chunk go through it again. Lines flying apart, or
-  // crossing at one place, put a handful of segments into the fine grid.
-  chunkBoxes.clear();
-  chunkFirst.clear();
-  for (std::size_t i = 0; i < candidateBoxes.size(); ++i) {
-    const bool startsChunk = i == 0 || candidateRope[i] != candidateRope[i - 1] || candidateRope[i] == UINT32_MAX ||
-                             candidateSegment[i] % kContactChunk == 0;
-    if (startsChunk) {
-      chunkBoxes.push_back(candidateBoxes[i]);
-      chunkFirst.push_back(static_cast<std::uint32_t>(i));
-    } else {
-      chunkBoxes.back().minM = chunkBoxes.back().minM.cwiseMin(candidateBoxes[i].minM);
-      chunkBoxes.back().maxM = chunkBoxes.back().maxM.cwiseMax(candidateBoxes[i].maxM);
-    }
-  }
-  chunkFirst.push_back(static_cast<std::uint32_t>(candidateBoxes.size()));
   double largestChunkM = 0.0;
   for (const BroadPhaseBox& c : chunkBoxes) largestChunkM = std::max(largestChunkM, (c.maxM - c.minM).maxCoeff());
   chunkGrid.findPairs(chunkBoxes, std::max(largestChunkM, 0.1), chunkPairs);
   chunkNear.assign(chunkBoxes.size(), 0);
   for (const auto& [a, b] : chunkPairs) chunkNear[a] = chunkNear[b] = 1;
+  // The fine boxes, in the chunks' order: each near chunk's segments, or its kite.
   boxes.clear();
   boxRope.clear();
   boxSegment.clear();
   double largestM = 0.0;
   for (std::size_t c = 0; c < chunkBoxes.size(); ++c) {
     if (!chunkNear[c]) continue;
-    for (std::uint32_t i = chunkFirst[c]; i < chunkFirst[c + 1]; ++i) {
-      boxes.push_back(candidateBoxes[i]);
-      boxRope.push_back(candidateRope[i]);
-      boxSegment.push_back(candidateSegment[i]);
-      if (candidateRope[i] != UINT32_MAX)
-        largestM = std::max(largestM, (candidateBoxes[i].maxM - candidateBoxes[i].minM).maxCoeff());
+    const std::uint32_t r = chunkRope[c];
+    if (r == UINT32_MAX) {
+      boxes.push_back(chunkBoxes[c]);
+      boxRope.push_back(UINT32_MAX);
+      boxSegment.push_back(chunkSegment[c]);
+      continue;
+    }
+    const std::uint32_t segments = static_cast<std::uint32_t>(ropes[r]->chain.size() - 1);
+    const std::uint32_t last = std::min(chunkSegment[c] + kContactChunk, segments);
+    for (std::uint32_t j = chunkSegment[c], m = chunkNode[c]; j < last; ++j, ++m) {
+      BroadPhaseBox box;
+      box.minM = nodeLo[m].cwiseMin(nodeLo[m + 1]) - grow;
+      box.maxM = nodeHi[m].cwiseMax(nodeHi[m + 1]) + grow;
+      box.group = chunkBoxes[c].group;
+      boxes.push_back(box);
+      boxRope.push_back(r);
+      boxSegment.push_back(j);
+      largestM = std::max(largestM, (box.maxM - box.minM).maxCoeff());
     }
   }
   // Cells twice a segment's box: a segment enters 1 to 8 cells (3.4 on average), a kite a few.
