@@ -41,6 +41,12 @@ inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
 using Float8 = float __attribute__((vector_size(32), aligned(4), may_alias));
 inline Float8& at8(float* p) { return *reinterpret_cast<Float8*>(p); }
 inline const Float8& at8(const float* p) { return *reinterpret_cast<const Float8*>(p); }
+// Eight floats as a value (register), and the shuffles that shift a block by one to three
+// lanes, taking the missing lanes from the block before (Back) or after (Ahead).
+using Vec8 = float __attribute__((vector_size(32)));
+using Lanes8 = std::int32_t __attribute__((vector_size(32)));
+constexpr Lanes8 kBack1{7, 8, 9, 10, 11, 12, 13, 14}, kBack2{6, 7, 8, 9, 10, 11, 12, 13}, kBack3{5, 6, 7, 8, 9, 10, 11, 12};
+constexpr Lanes8 kAhead1{1, 2, 3, 4, 5, 6, 7, 8}, kAhead2{2, 3, 4, 5, 6, 7, 8, 9}, kAhead3{3, 4, 5, 6, 7, 8, 9, 10};
 #define TAKO_SUM_LANES8(v) ((((v)[0] + (v)[1]) + ((v)[2] + (v)[3])) + (((v)[4] + (v)[5]) + ((v)[6] + (v)[7])))
 #define TAKO_WIDEN(v) __builtin_convertvector((v), Double4)
 #define TAKO_SUM_LANES(v) (((v)[0] + (v)[1]) + ((v)[2] + (v)[3]))
@@ -370,32 +376,71 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   float* v = m_rowScratch.data() + 3;  // one row, three zeros on either side
   const float* fx = m_chainForward.data();
   const float* bx = m_chainBackward.data();
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j) {
-      const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
-      const float* rr = r + c0;
-      const float* pr = prec + c0;
-      const float* myb = my + c0 - sy;
-      const float* mzb = mz + c0 - sz;
-      const float* qyb = q + c0 - sy;
-      const float* qzb = q + c0 - sz;
-      for (int i = 0; i < nx; ++i) v[i] = (rr[i] + myb[i] * qyb[i] + mzb[i] * qzb[i]) * pr[i];
-      float* qr = q + c0;
-      // In Horner form: v[c] + fx[c]·(v[c−1] + fx[c−1]·(v[c−2] + fx[c−2]·v[c−3])).
-      const float* g = fx + c0;
-      for (int i = 0; i < nx; ++i) qr[i] = v[i] + g[i] * (v[i - 1] + g[i - 1] * (v[i - 2] + g[i - 2] * v[i - 3]));
-    }
-  for (int k = m_nz - 1; k >= 0; --k)
-    for (int j = m_ny - 1; j >= 0; --j) {
-      const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
-      float* zr = zp + c0;
-      const float* pr = prec + c0;
-      const float* myr = my + c0;
-      const float* mzr = mz + c0;
-      for (int i = 0; i < nx; ++i) v[i] = (zr[i] + myr[i] * zr[i + sy] + mzr[i] * zr[i + sz]) * pr[i];
-      const float* h = bx + c0;
-      for (int i = 0; i < nx; ++i) zr[i] = v[i] + h[i] * (v[i + 1] + h[i + 1] * (v[i + 2] + h[i + 2] * v[i + 3]));
-    }
+  if (nx % 8 == 0) {
+    // Why: rows that are whole multiples of eight cells are solved in registers. The
+    // row's v never goes through memory: the series needs v shifted by one to three
+    // cells, and reading those from a row just stored spans two stores, which the CPU
+    // cannot forward, so every row waited for its stores to reach the cache, and rows
+    // depend on each other (the next row reads this one's q). The shifted vectors are
+    // built by shuffling the block with its neighbour instead. Same operations in the
+    // same order as the general loops below, so the same result bit for bit.
+    const std::ptrdiff_t blocks = nx / 8;
+    for (int k = 0; k < m_nz; ++k)
+      for (int j = 0; j < m_ny; ++j) {
+        const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
+        Vec8 prev{};
+        for (std::ptrdiff_t b = 0, c = c0; b < blocks; ++b, c += 8) {
+          const Vec8 vb = (Vec8(at8(r + c)) + Vec8(at8(my + c - sy)) * Vec8(at8(q + c - sy)) +
+                           Vec8(at8(mz + c - sz)) * Vec8(at8(q + c - sz))) * Vec8(at8(prec + c));
+          const Vec8 v1 = __builtin_shuffle(prev, vb, kBack1);
+          const Vec8 v2 = __builtin_shuffle(prev, vb, kBack2);
+          const Vec8 v3 = __builtin_shuffle(prev, vb, kBack3);
+          at8(q + c) = vb + Vec8(at8(fx + c)) * (v1 + Vec8(at8(fx + c - 1)) * (v2 + Vec8(at8(fx + c - 2)) * v3));
+          prev = vb;
+        }
+      }
+    for (int k = m_nz - 1; k >= 0; --k)
+      for (int j = m_ny - 1; j >= 0; --j) {
+        const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
+        Vec8 next{};
+        for (std::ptrdiff_t b = blocks - 1, c = c0 + 8 * (blocks - 1); b >= 0; --b, c -= 8) {
+          const Vec8 vb = (Vec8(at8(zp + c)) + Vec8(at8(my + c)) * Vec8(at8(zp + c + sy)) +
+                           Vec8(at8(mz + c)) * Vec8(at8(zp + c + sz))) * Vec8(at8(prec + c));
+          const Vec8 v1 = __builtin_shuffle(vb, next, kAhead1);
+          const Vec8 v2 = __builtin_shuffle(vb, next, kAhead2);
+          const Vec8 v3 = __builtin_shuffle(vb, next, kAhead3);
+          at8(zp + c) = vb + Vec8(at8(bx + c)) * (v1 + Vec8(at8(bx + c + 1)) * (v2 + Vec8(at8(bx + c + 2)) * v3));
+          next = vb;
+        }
+      }
+  } else {
+    for (int k = 0; k < m_nz; ++k)
+      for (int j = 0; j < m_ny; ++j) {
+        const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
+        const float* rr = r + c0;
+        const float* pr = prec + c0;
+        const float* myb = my + c0 - sy;
+        const float* mzb = mz + c0 - sz;
+        const float* qyb = q + c0 - sy;
+        const float* qzb = q + c0 - sz;
+        for (int i = 0; i < nx; ++i) v[i] = (rr[i] + myb[i] * qyb[i] + mzb[i] * qzb[i]) * pr[i];
+        float* qr = q + c0;
+        // In Horner form: v[c] + fx[c]·(v[c−1] + fx[c−1]·(v[c−2] + fx[c−2]·v[c−3])).
+        const float* g = fx + c0;
+        for (int i = 0; i < nx; ++i) qr[i] = v[i] + g[i] * (v[i - 1] + g[i - 1] * (v[i - 2] + g[i - 2] * v[i - 3]));
+      }
+    for (int k = m_nz - 1; k >= 0; --k)
+      for (int j = m_ny - 1; j >= 0; --j) {
+        const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
+        float* zr = zp + c0;
+        const float* pr = prec + c0;
+        const float* myr = my + c0;
+        const float* mzr = mz + c0;
+        for (int i = 0; i < nx; ++i) v[i] = (zr[i] + myr[i] * zr[i + sy] + mzr[i] * zr[i + sz]) * pr[i];
+        const float* h = bx + c0;
+        for (int i = 0; i < nx; ++i) zr[i] = v[i] + h[i] * (v[i + 1] + h[i + 1] * (v[i + 2] + h[i + 2] * v[i + 3]));
+      }
+  }
   // Coarse correction: z += P Ac⁻¹ Pᵀ r. Aggregates are blocks of m_bx × m_by × m_bz
   // cells, so the restriction first adds whole rows into one accumulator row per
   // block row (j / m_by, k / m_bz), vectorised along x, then sums each accumulator's
