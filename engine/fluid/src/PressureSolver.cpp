@@ -465,16 +465,42 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
     }
   }
   // x = Ac⁻¹ r_c as a sum of the inverse's columns (contiguous: it is symmetric).
+  // Why: 32 (then 8) entries of x are accumulated in registers over all the columns,
+  // instead of x being loaded and stored once per column; each entry still sums the
+  // columns in order 0, 1, …, nc − 1, so the result is the same bit for bit.
   float* cx = m_coarseX.data();
-  std::fill_n(cx, nc, 0.0f);
-  for (int b = 0; b < nc; ++b) {
-    const float rb = cr[b];
-    const float* col = m_coarseInv.data() + static_cast<std::size_t>(b) * static_cast<std::size_t>(nc);
-    for (int a = 0; a < nc; ++a) cx[a] += col[a] * rb;
+  const float* inv = m_coarseInv.data();
+  const std::size_t ncs = static_cast<std::size_t>(nc);
+  int a0 = 0;
+  for (; a0 + 32 <= nc; a0 += 32) {
+    Vec8 x0{}, x1{}, x2{}, x3{};
+    for (std::size_t b = 0; b < ncs; ++b) {
+      const float* col = inv + b * ncs + static_cast<std::size_t>(a0);
+      const float rb = cr[b];
+      x0 += Vec8(at8(col)) * rb;
+      x1 += Vec8(at8(col + 8)) * rb;
+      x2 += Vec8(at8(col + 16)) * rb;
+      x3 += Vec8(at8(col + 24)) * rb;
+    }
+    at8(cx + a0) = x0;
+    at8(cx + a0 + 8) = x1;
+    at8(cx + a0 + 16) = x2;
+    at8(cx + a0 + 24) = x3;
   }
+  for (; a0 + 8 <= nc; a0 += 8) {
+    Vec8 x0{};
+    for (std::size_t b = 0; b < ncs; ++b) x0 += Vec8(at8(inv + b * ncs + static_cast<std::size_t>(a0))) * cr[b];
+    at8(cx + a0) = x0;
+  }
+  for (int a = a0; a < nc; ++a) {
+    float x = 0.0f;
+    for (std::size_t b = 0; b < ncs; ++b) x += inv[b * ncs + static_cast<std::size_t>(a)] * cr[b];
+    cx[a] = x;
+  }
+  // Each block row's coarse values expanded along x: runs of m_bx equal values.
   for (int block = 0; block < m_cy * m_cz; ++block) {
     float* row = m_coarseRows.data() + rowLen * static_cast<std::size_t>(block);
-    for (int i = 0; i < nx; ++i) row[i] = cx[m_cx * block + i / m_bx];
+    for (int i0 = 0, a = m_cx * block; i0 < nx; i0 += m_bx, ++a) std::fill(row + i0, row + std::min(i0 + m_bx, nx), cx[a]);
   }
   // ... and z·r, CG's next σ, in the same pass (summed as in updateCorrection; z is final here).
   Float8 acc{};
