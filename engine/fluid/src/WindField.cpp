@@ -126,15 +126,20 @@ TAKO_FLUID_SIMD void advectRunOf(const float* __restrict U, const float* __restr
     const std::uint32_t xm = std::uint32_t{0} - static_cast<std::uint32_t>(dx < 0.0f);
     const std::uint32_t ym = std::uint32_t{0} - static_cast<std::uint32_t>(dy < 0.0f);
     const std::uint32_t zm = std::uint32_t{0} - static_cast<std::uint32_t>(dz < 0.0f);
-    // Along x within the row through position r: the value and its upwind neighbour's.
-    const auto along = [&](std::ptrdiff_t r) {
-      const float v = F[r];
-      return v + wx * (pick(xm, F[r - 1], F[r + 1]) - v);
+    // Along x within the upwind rows: the value and its upwind neighbour's. The rows
+    // are chosen first, value by value (a choice commutes with the arithmetic, so this
+    // is the same result as interpolating every candidate row and choosing after, with
+    // four interpolations instead of nine).
+    const auto along = [&](float lo, float mid, float hi) { return mid + wx * (pick(xm, lo, hi) - mid); };
+    const auto rowY = [&](std::ptrdiff_t r, std::ptrdiff_t at) { return pick(ym, F[r - sy + at], F[r + sy + at]); };
+    const auto rowZ = [&](std::ptrdiff_t r, std::ptrdiff_t at) { return pick(zm, F[r - sz + at], F[r + sz + at]); };
+    const auto rowYZ = [&](std::ptrdiff_t r, std::ptrdiff_t at) {
+      return pick(zm, pick(ym, F[r - sy - sz + at], F[r + sy - sz + at]), pick(ym, F[r - sy + sz + at], F[r + sy + sz + at]));
     };
-    const float e00 = along(t);
-    const float c10 = pick(ym, along(t - sy), along(t + sy));
-    const float c01 = pick(zm, along(t - sz), along(t + sz));
-    const float c11 = pick(zm, pick(ym, along(t - sy - sz), along(t + sy - sz)), pick(ym, along(t - sy + sz), along(t + sy + sz)));
+    const float e00 = along(F[t - 1], F[t], F[t + 1]);
+    const float c10 = along(rowY(t, -1), rowY(t, 0), rowY(t, 1));
+    const float c01 = along(rowZ(t, -1), rowZ(t, 0), rowZ(t, 1));
+    const float c11 = along(rowYZ(t, -1), rowYZ(t, 0), rowYZ(t, 1));
     const float c0 = e00 + wy * (c10 - e00);
     const float c1 = c01 + wy * (c11 - c01);
     out[t] = c0 + wz * (c1 - c0);
