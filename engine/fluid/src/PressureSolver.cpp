@@ -724,7 +724,9 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
     double* phi = m_phi.data();
     const float* e = m_fe.data();
     for (std::size_t c = 0; c < m_phi.size(); ++c) phi[c] += static_cast<double>(e[c]);
-    applyGradient(vel, m_fe.data());
+    // (the correction widened to double first: the gradient pass is compiled for one type)
+    for (std::size_t c = 0; c < m_r.size(); ++c) m_r[c] = static_cast<double>(e[c]);
+    applyGradient(vel, m_r.data());
     measure();
   }
   stats.iterations = iterations;
@@ -732,12 +734,13 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   return stats;
 }
 
-template <typename T>
-TAKO_FLUID_SIMD void PressureSolver::applyGradient(MacVelocity& vel, const T* p) const {
+// (Not a template: GCC does not dispatch target_clones on a member template, which
+// ran the baseline SSE2 code on every machine.)
+TAKO_FLUID_SIMD void PressureSolver::applyGradient(MacVelocity& vel, const double* p) const {
   // u ← u − ∇p on the faces where the gradient acts (ghost p = 0 is the outflow's
   // ambient pressure), in double.
   const double ihx = 1.0 / m_cellM.x(), ihy = 1.0 / m_cellM.y(), ihz = 1.0 / m_cellM.z();
-  const auto at = [p](std::size_t c) { return static_cast<double>(p[c]); };
+  const auto at = [p](std::size_t c) { return p[c]; };
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
       const std::size_t c0 = padded(0, j, k);

@@ -53,8 +53,7 @@ class PressureSolver {
   template <typename T>
   void stencil7(const T* d, const T* ox, const T* oy, const T* oz, const T* s, T* out) const;
   void applyA(const std::vector<double>& s, std::vector<double>& out) const;
-  template <typename T>
-  void applyGradient(MacVelocity& vel, const T* p) const;
+  void applyGradient(MacVelocity& vel, const double* p) const;
   double dot(const std::vector<double>& a, const std::vector<double>& b) const;
   void addInflowResponse(const Vec3& amount);
   // Single-precision CG on A e = r (the correction to m_phi), see solve().
