@@ -195,7 +195,8 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   toFloat([&](std::size_t c) { return m_offX[c] * prec[c] * prec[c]; }, m_chainBackward);
   m_rowScratch.assign(static_cast<std::size_t>(m_nx + 6), 0.0f);
   for (auto* v : {&m_rhs, &m_r, &m_t}) v->assign(n, 0.0);
-  for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe}) v->assign(n, 0.0f);
+  for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe, &m_fAe}) v->assign(n, 0.0f);
+  clearHistory();
   buildCoarse();
   // Why: keep the warm start across re-configuration only when the grid is unchanged.
   if (m_phi.size() != n) m_phi.assign(n, 0.0);
@@ -554,11 +555,13 @@ double PressureSolver::updateCorrection(float alpha) {
   const std::size_t n = m_fr.size(), n8 = n - n % 8;
   float* e = m_fe.data();
   float* r = m_fr.data();
+  float* ae = m_fAe.data();
   const float* s = m_fs.data();
   const float* t = m_ft.data();
   Float8 acc{};
   for (std::size_t c = 0; c < n8; c += 8) {
     at8(e + c) += alpha * at8(s + c);
+    at8(ae + c) += alpha * at8(t + c);
     const Float8 rc = at8(r + c) - alpha * at8(t + c);
     at8(r + c) = rc;
     acc += rc * rc;
@@ -566,6 +569,7 @@ double PressureSolver::updateCorrection(float alpha) {
   float sum = TAKO_SUM_LANES8(acc);
   for (std::size_t c = n8; c < n; ++c) {
     e[c] += alpha * s[c];
+    ae[c] += alpha * t[c];
     r[c] -= alpha * t[c];
     sum += r[c] * r[c];
   }
@@ -589,6 +593,72 @@ void PressureSolver::addInflowResponse(const Vec3& amount) {
   const double* t2 = m_basisA[2].data();
   double* t = m_t.data();
   for (std::size_t q = 0; q < m_t.size(); ++q) t[q] += (a0 * t0[q] + a1 * t1[q]) + a2 * t2[q];
+}
+
+void PressureSolver::clearHistory() {
+  for (int i = 0; i < kHistory; ++i) {
+    m_histX[static_cast<std::size_t>(i)].assign(m_fr.size(), 0.0f);
+    m_histAX[static_cast<std::size_t>(i)].assign(m_fr.size(), 0.0f);
+  }
+  m_histNorm.fill(0.0);
+  m_histNext = 0;
+}
+
+TAKO_FLUID_SIMD
+void PressureSolver::addToHistory() {
+  // The correction just found (e, with A e from the inner CG), made A-orthogonal to the
+  // stored ones that stay (Gram–Schmidt in the energy inner product; single precision
+  // like the CG that found it: orthogonality to 1e-5 is all the projection needs),
+  // replaces the oldest.
+  constexpr std::size_t H = static_cast<std::size_t>(kHistory);
+  const std::size_t slot = static_cast<std::size_t>(m_histNext);
+  m_histNext = (m_histNext + 1) % kHistory;
+  m_histNorm[slot] = 0.0;
+  const std::size_t n = m_fe.size(), n8 = n - n % 8;
+  const float* e = m_fe.data();
+  const float* ae = m_fAe.data();
+  std::array<const float*, H> x{}, ax{};
+  for (std::size_t i = 0; i < H; ++i) {
+    x[i] = m_histX[i].data();
+    ax[i] = m_histAX[i].data();
+  }
+  std::array<Vec8, H> acc{};
+  for (std::size_t c = 0; c < n8; c += 8)
+    for (std::size_t i = 0; i < H; ++i) acc[i] += at8(ax[i] + c) * at8(e + c);
+  std::array<float, H> h{};
+  for (std::size_t i = 0; i < H; ++i) {
+    float sum = TAKO_SUM_LANES8(acc[i]);
+    for (std::size_t c = n8; c < n; ++c) sum += ax[i][c] * e[c];
+    h[i] = m_histNorm[i] > 0.0 ? static_cast<float>(static_cast<double>(sum) / m_histNorm[i]) : 0.0f;
+  }
+  // The slot's own old vector has h = 0 (its norm was cleared above), so overwriting
+  // it element by element while reading it does not matter.
+  float* xs = m_histX[slot].data();
+  float* as = m_histAX[slot].data();
+  Vec8 norm8{};
+  for (std::size_t c = 0; c < n8; c += 8) {
+    Float8 xc = at8(e + c), ac = at8(ae + c);
+    for (std::size_t i = 0; i < H; ++i) {
+      xc -= h[i] * at8(x[i] + c);
+      ac -= h[i] * at8(ax[i] + c);
+    }
+    at8(xs + c) = xc;
+    at8(as + c) = ac;
+    norm8 += xc * ac;
+  }
+  float norm = TAKO_SUM_LANES8(norm8);
+  for (std::size_t c = n8; c < n; ++c) {
+    float xc = e[c], ac = ae[c];
+    for (std::size_t i = 0; i < H; ++i) {
+      xc -= h[i] * x[i][c];
+      ac -= h[i] * ax[i][c];
+    }
+    xs[c] = xc;
+    as[c] = ac;
+    norm += xc * ac;
+  }
+  // A correction that is (numerically) in the span already adds nothing: the slot stays empty.
+  if (std::isfinite(norm) && norm > 0.0f) m_histNorm[slot] = static_cast<double>(norm);
 }
 
 SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxIterations) {
@@ -639,18 +709,83 @@ int PressureSolver::solve(double target2, int maxIterations, double& rNorm2) {
 }
 
 TAKO_FLUID_SIMD
-int PressureSolver::solveCorrection(double target2, int maxIterations) {
+int PressureSolver::solveCorrection(double target2, int maxIterations, bool fromHistory) {
   // Preconditioned conjugate gradients (Bridson 2015, Fig. 4.1) in single precision on
-  // A e = r from e = 0; stops when the recurrence residual |r|² ≤ target2.
+  // A e = r from e = 0, or from the projection onto the stored corrections (below);
+  // stops when the recurrence residual |r|² ≤ target2.
   const std::size_t n = m_r.size();
   float* r = m_fr.data();
   float* e = m_fe.data();
   float* z = m_fz.data();
   float* s = m_fs.data();
   float* t = m_ft.data();
-  for (std::size_t c = 0; c < n; ++c) {
-    r[c] = static_cast<float>(m_r[c]);
-    e[c] = 0.0f;
+  float* ae = m_fAe.data();
+  constexpr std::size_t H = static_cast<std::size_t>(kHistory);
+  bool any = false;
+  for (std::size_t i = 0; i < H; ++i) any = any || (fromHistory && m_histNorm[i] > 0.0);
+  if (!any) {
+    for (std::size_t c = 0; c < n; ++c) {
+      r[c] = static_cast<float>(m_r[c]);
+      e[c] = 0.0f;
+      ae[c] = 0.0f;
+    }
+  } else {
+    // Why: successive steps' pressure problems are alike (the same operator, right-hand
+    // sides that change a little), so the corrections CG found in the last steps span
+    // much of this step's: the A-orthogonal projection of the error onto them (Fischer,
+    // "Projection techniques for iterative solution of Ax = b with successive
+    // right-hand sides", Comput. Methods Appl. Mech. Engrg. 163, 1998), one coefficient
+    // γ_i = X_iᵀ r / X_iᵀ A X_i per stored correction, is the best start in their span
+    // in the energy norm, and it costs two passes instead of CG iterations. CG then
+    // starts from e = Σ γ_i X_i with r − Σ γ_i A X_i (A e accumulated alongside).
+    const std::size_t n8 = n - n % 8;
+    std::array<const float*, H> x{}, ax{};
+    for (std::size_t i = 0; i < H; ++i) {
+      x[i] = m_histX[i].data();
+      ax[i] = m_histAX[i].data();
+    }
+    std::array<Vec8, H> acc{};
+    for (std::size_t c = 0; c < n8; c += 8) {
+      Vec8 rc;
+      for (std::size_t l = 0; l < 8; ++l) rc[l] = static_cast<float>(m_r[c + l]);
+      at8(r + c) = rc;
+      for (std::size_t i = 0; i < H; ++i) acc[i] += at8(x[i] + c) * rc;
+    }
+    std::array<float, H> g{};
+    for (std::size_t i = 0; i < H; ++i) {
+      float sum = TAKO_SUM_LANES8(acc[i]);
+      for (std::size_t c = n8; c < n; ++c) {
+        r[c] = static_cast<float>(m_r[c]);
+        sum += x[i][c] * r[c];
+      }
+      g[i] = m_histNorm[i] > 0.0 ? static_cast<float>(static_cast<double>(sum) / m_histNorm[i]) : 0.0f;
+    }
+    Vec8 rr8{};
+    for (std::size_t c = 0; c < n8; c += 8) {
+      Vec8 ec{}, ac{};
+      for (std::size_t i = 0; i < H; ++i) {
+        ec += g[i] * at8(x[i] + c);
+        ac += g[i] * at8(ax[i] + c);
+      }
+      at8(e + c) = ec;
+      at8(ae + c) = ac;
+      const Vec8 rc = at8(r + c) - ac;
+      at8(r + c) = rc;
+      rr8 += rc * rc;
+    }
+    float rr = TAKO_SUM_LANES8(rr8);
+    for (std::size_t c = n8; c < n; ++c) {
+      float ec = 0.0f, ac = 0.0f;
+      for (std::size_t i = 0; i < H; ++i) {
+        ec += g[i] * x[i][c];
+        ac += g[i] * ax[i][c];
+      }
+      e[c] = ec;
+      ae[c] = ac;
+      r[c] -= ac;
+      rr += r[c] * r[c];
+    }
+    if (static_cast<double>(rr) <= target2) return 0;
   }
   double sigma = applyPreconditioner(r, z);
   std::copy(z, z + n, s);
@@ -702,10 +837,11 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   // their correction only.
   int iterations = 0;
   if (rNorm2 > target2 && maxIterations > 0) {
-    iterations += solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations);
+    iterations += solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations, true);
     double* phi = m_phi.data();
     const float* e = m_fe.data();
     for (std::size_t c = 0; c < m_phi.size(); ++c) phi[c] += static_cast<double>(e[c]);
+    if (iterations > 0) addToHistory();
   }
   applyGradient(vel, m_phi.data());
   const auto measure = [&] {
@@ -783,6 +919,12 @@ double PressureSolver::divergenceRms(const MacVelocity& vel) const {
 
 void PressureSolver::hashInto(StateHash& h) const {
   for (double p : m_phi) h.add(p);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(kHistory); ++i) {
+    h.add(m_histNorm[i]);
+    for (float x : m_histX[i]) h.add(static_cast<double>(x));
+    for (float x : m_histAX[i]) h.add(static_cast<double>(x));
+  }
+  h.add(m_histNext);
 }
 
 }  // namespace tako::fluid

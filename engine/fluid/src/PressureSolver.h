@@ -60,7 +60,10 @@ class PressureSolver {
   double applyAf(const float* s, float* out) const;  // returns s·(A s)
   double applyPreconditioner(const float* r, float* z);  // returns z·r
   double updateCorrection(float alpha);
-  int solveCorrection(double target2, int maxIterations);
+  int solveCorrection(double target2, int maxIterations, bool fromHistory = false);
+  // Projection of each step's residual onto the last steps' corrections (see project()).
+  void addToHistory();
+  void clearHistory();
   int solve(double target2, int maxIterations, double& rNorm2);
 
   int m_nx = 0, m_ny = 0, m_nz = 0, m_px = 0, m_py = 0, m_pz = 0;
@@ -94,6 +97,13 @@ class PressureSolver {
   std::array<std::vector<double>, 3> m_basisA;  // A φ_c
   bool m_tValid = false;                        // m_t = A m_phi (kept from the last solve)
   std::vector<double> m_phi, m_rhs, m_r, m_t;
+  // The last kHistory steps' corrections X_i, A-orthogonal to each other, with A X_i and
+  // X_iᵀ A X_i (0 marks an empty slot); m_histNext is the slot the next one replaces.
+  static constexpr int kHistory = 4;
+  std::array<std::vector<float>, kHistory> m_histX, m_histAX;
+  std::array<double, kHistory> m_histNorm{};
+  int m_histNext = 0;
+  std::vector<float> m_fAe;  // A e, accumulated by the inner CG alongside e
   std::vector<float> m_fr, m_fz, m_fs, m_ft, m_fe;  // the inner CG's residual, z, direction, A·direction, correction
   std::size_t m_fluidCount = 0;
 };
