@@ -240,6 +240,23 @@ TEST(WindField, WindChangesWhileRunning) {
   EXPECT_LE(wind.stats().relativeResidual(), 1e-3);
 }
 
+// Each step's CG starts from the projection onto the last steps' corrections; those
+// belong to one operator, so a change of operator (the wind turned across 90°, the
+// sides reclassified) must drop them, and the steps after it still converge.
+TEST(WindField, ProjectionKeepsItsToleranceWhenTheOperatorChanges) {
+  const auto def = shippedDef("flat-field");
+  WindField wind = makeField(def);
+  for (int i = 0; i < 200; ++i) {
+    if (i == 100) wind.setWind(6.0, 90.0);
+    wind.step(kDtS);
+    const SolverStats& s = wind.stats();
+    EXPECT_LE(s.relativeResidual(), def.solver.tolerance) << "step " << i;
+    // The same agreement as in ProjectionReachesItsToleranceAndReportsIt.
+    EXPECT_NEAR(wind.divergenceRms(), s.residualAfterRms, 1e-9 * s.residualBeforeRms + 1e-15) << "step " << i;
+  }
+  EXPECT_TRUE(wind.isOutflow(Side::MaxZ));
+}
+
 TEST(WindField, SnapshotIsACopy) {
   WindField wind = makeField(shippedDef("flat-field"));
   wind.step(kDtS);
