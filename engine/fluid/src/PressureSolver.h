@@ -99,7 +99,11 @@ class PressureSolver {
   std::vector<double> m_phi, m_rhs, m_r, m_t;
   // The last kHistory steps' corrections X_i, A-orthogonal to each other, with A X_i and
   // X_iᵀ A X_i (0 marks an empty slot); m_histNext is the slot the next one replaces.
-  static constexpr int kHistory = 4;
+  // Three: 2, 3, 4, 6 and 8 cost the same per step within the machine's noise at 16³
+  // and 32³ (fewer iterations, more passes: 1.8, 1.7, 1.6, 1.5, 1.4 CG iterations per
+  // step at 16³ flat-field); at 64³ 2 and 4 were equal too. Each one costs two float
+  // vectors of the grid.
+  static constexpr int kHistory = 3;
   std::array<std::vector<float>, kHistory> m_histX, m_histAX;
   std::array<double, kHistory> m_histNorm{};
   int m_histNext = 0;
