@@ -4,7 +4,8 @@
 // p = 0) boundaries, solved by conjugate gradients with a modified incomplete
 // Cholesky preconditioner, MIC(0) (Bridson, "Fluid Simulation for Computer
 // Graphics", 2nd ed., §5.4; its row solves by a truncated Neumann series) plus a
-// coarse space, warm-started from the previous step's pressure. Mixed precision: the
+// coarse space, warm-started from the previous step's pressure and started from the
+// projection onto the last steps' corrections (Fischer 1998). Mixed precision: the
 // pressure and the residual that decides convergence are double, the CG iterations
 // on each correction single (iterative refinement); see docs/wind.md.
 
