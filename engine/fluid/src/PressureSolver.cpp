@@ -41,6 +41,12 @@ inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
 using Float8 = float __attribute__((vector_size(32), aligned(4), may_alias));
 inline Float8& at8(float* p) { return *reinterpret_cast<Float8*>(p); }
 inline const Float8& at8(const float* p) { return *reinterpret_cast<const Float8*>(p); }
+// Eight floats as a value (register), and the shuffles that shift a block by one to three
+// lanes, taking the missing lanes from the block before (Back) or after (Ahead).
+using Vec8 = float __attribute__((vector_size(32)));
+using Lanes8 = std::int32_t __attribute__((vector_size(32)));
+constexpr Lanes8 kBack1{7, 8, 9, 10, 11, 12, 13, 14}, kBack2{6, 7, 8, 9, 10, 11, 12, 13}, kBack3{5, 6, 7, 8, 9, 10, 11, 12};
+constexpr Lanes8 kAhead1{1, 2, 3, 4, 5, 6, 7, 8}, kAhead2{2, 3, 4, 5, 6, 7, 8, 9}, kAhead3{3, 4, 5, 6, 7, 8, 9, 10};
 #define TAKO_SUM_LANES8(v) ((((v)[0] + (v)[1]) + ((v)[2] + (v)[3])) + (((v)[4] + (v)[5]) + ((v)[6] + (v)[7])))
 #define TAKO_WIDEN(v) __builtin_convertvector((v), Double4)
 #define TAKO_SUM_LANES(v) (((v)[0] + (v)[1]) + ((v)[2] + (v)[3]))
@@ -189,7 +195,8 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   toFloat([&](std::size_t c) { return m_offX[c] * prec[c] * prec[c]; }, m_chainBackward);
   m_rowScratch.assign(static_cast<std::size_t>(m_nx + 6), 0.0f);
   for (auto* v : {&m_rhs, &m_r, &m_t}) v->assign(n, 0.0);
-  for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe}) v->assign(n, 0.0f);
+  for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe, &m_fAe}) v->assign(n, 0.0f);
+  clearHistory();
   buildCoarse();
   // Why: keep the warm start across re-configuration only when the grid is unchanged.
   if (m_phi.size() != n) m_phi.assign(n, 0.0);
@@ -370,32 +377,71 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   float* v = m_rowScratch.data() + 3;  // one row, three zeros on either side
   const float* fx = m_chainForward.data();
   const float* bx = m_chainBackward.data();
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j) {
-      const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
-      const float* rr = r + c0;
-      const float* pr = prec + c0;
-      const float* myb = my + c0 - sy;
-      const float* mzb = mz + c0 - sz;
-      const float* qyb = q + c0 - sy;
-      const float* qzb = q + c0 - sz;
-      for (int i = 0; i < nx; ++i) v[i] = (rr[i] + myb[i] * qyb[i] + mzb[i] * qzb[i]) * pr[i];
-      float* qr = q + c0;
-      // In Horner form: v[c] + fx[c]·(v[c−1] + fx[c−1]·(v[c−2] + fx[c−2]·v[c−3])).
-      const float* g = fx + c0;
-      for (int i = 0; i < nx; ++i) qr[i] = v[i] + g[i] * (v[i - 1] + g[i - 1] * (v[i - 2] + g[i - 2] * v[i - 3]));
-    }
-  for (int k = m_nz - 1; k >= 0; --k)
-    for (int j = m_ny - 1; j >= 0; --j) {
-      const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
-      float* zr = zp + c0;
-      const float* pr = prec + c0;
-      const float* myr = my + c0;
-      const float* mzr = mz + c0;
-      for (int i = 0; i < nx; ++i) v[i] = (zr[i] + myr[i] * zr[i + sy] + mzr[i] * zr[i + sz]) * pr[i];
-      const float* h = bx + c0;
-      for (int i = 0; i < nx; ++i) zr[i] = v[i] + h[i] * (v[i + 1] + h[i + 1] * (v[i + 2] + h[i + 2] * v[i + 3]));
-    }
+  if (nx % 8 == 0) {
+    // Why: rows that are whole multiples of eight cells are solved in registers. The
+    // row's v never goes through memory: the series needs v shifted by one to three
+    // cells, and reading those from a row just stored spans two stores, which the CPU
+    // cannot forward, so every row waited for its stores to reach the cache, and rows
+    // depend on each other (the next row reads this one's q). The shifted vectors are
+    // built by shuffling the block with its neighbour instead. Same operations in the
+    // same order as the general loops below, so the same result bit for bit.
+    const std::ptrdiff_t blocks = nx / 8;
+    for (int k = 0; k < m_nz; ++k)
+      for (int j = 0; j < m_ny; ++j) {
+        const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
+        Vec8 prev{};
+        for (std::ptrdiff_t b = 0, c = c0; b < blocks; ++b, c += 8) {
+          const Vec8 vb = (Vec8(at8(r + c)) + Vec8(at8(my + c - sy)) * Vec8(at8(q + c - sy)) +
+                           Vec8(at8(mz + c - sz)) * Vec8(at8(q + c - sz))) * Vec8(at8(prec + c));
+          const Vec8 v1 = __builtin_shuffle(prev, vb, kBack1);
+          const Vec8 v2 = __builtin_shuffle(prev, vb, kBack2);
+          const Vec8 v3 = __builtin_shuffle(prev, vb, kBack3);
+          at8(q + c) = vb + Vec8(at8(fx + c)) * (v1 + Vec8(at8(fx + c - 1)) * (v2 + Vec8(at8(fx + c - 2)) * v3));
+          prev = vb;
+        }
+      }
+    for (int k = m_nz - 1; k >= 0; --k)
+      for (int j = m_ny - 1; j >= 0; --j) {
+        const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
+        Vec8 next{};
+        for (std::ptrdiff_t b = blocks - 1, c = c0 + 8 * (blocks - 1); b >= 0; --b, c -= 8) {
+          const Vec8 vb = (Vec8(at8(zp + c)) + Vec8(at8(my + c)) * Vec8(at8(zp + c + sy)) +
+                           Vec8(at8(mz + c)) * Vec8(at8(zp + c + sz))) * Vec8(at8(prec + c));
+          const Vec8 v1 = __builtin_shuffle(vb, next, kAhead1);
+          const Vec8 v2 = __builtin_shuffle(vb, next, kAhead2);
+          const Vec8 v3 = __builtin_shuffle(vb, next, kAhead3);
+          at8(zp + c) = vb + Vec8(at8(bx + c)) * (v1 + Vec8(at8(bx + c + 1)) * (v2 + Vec8(at8(bx + c + 2)) * v3));
+          next = vb;
+        }
+      }
+  } else {
+    for (int k = 0; k < m_nz; ++k)
+      for (int j = 0; j < m_ny; ++j) {
+        const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
+        const float* rr = r + c0;
+        const float* pr = prec + c0;
+        const float* myb = my + c0 - sy;
+        const float* mzb = mz + c0 - sz;
+        const float* qyb = q + c0 - sy;
+        const float* qzb = q + c0 - sz;
+        for (int i = 0; i < nx; ++i) v[i] = (rr[i] + myb[i] * qyb[i] + mzb[i] * qzb[i]) * pr[i];
+        float* qr = q + c0;
+        // In Horner form: v[c] + fx[c]·(v[c−1] + fx[c−1]·(v[c−2] + fx[c−2]·v[c−3])).
+        const float* g = fx + c0;
+        for (int i = 0; i < nx; ++i) qr[i] = v[i] + g[i] * (v[i - 1] + g[i - 1] * (v[i - 2] + g[i - 2] * v[i - 3]));
+      }
+    for (int k = m_nz - 1; k >= 0; --k)
+      for (int j = m_ny - 1; j >= 0; --j) {
+        const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
+        float* zr = zp + c0;
+        const float* pr = prec + c0;
+        const float* myr = my + c0;
+        const float* mzr = mz + c0;
+        for (int i = 0; i < nx; ++i) v[i] = (zr[i] + myr[i] * zr[i + sy] + mzr[i] * zr[i + sz]) * pr[i];
+        const float* h = bx + c0;
+        for (int i = 0; i < nx; ++i) zr[i] = v[i] + h[i] * (v[i + 1] + h[i + 1] * (v[i + 2] + h[i + 2] * v[i + 3]));
+      }
+  }
   // Coarse correction: z += P Ac⁻¹ Pᵀ r. Aggregates are blocks of m_bx × m_by × m_bz
   // cells, so the restriction first adds whole rows into one accumulator row per
   // block row (j / m_by, k / m_bz), vectorised along x, then sums each accumulator's
@@ -420,16 +466,42 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
     }
   }
   // x = Ac⁻¹ r_c as a sum of the inverse's columns (contiguous: it is symmetric).
+  // Why: 32 (then 8) entries of x are accumulated in registers over all the columns,
+  // instead of x being loaded and stored once per column; each entry still sums the
+  // columns in order 0, 1, …, nc − 1, so the result is the same bit for bit.
   float* cx = m_coarseX.data();
-  std::fill_n(cx, nc, 0.0f);
-  for (int b = 0; b < nc; ++b) {
-    const float rb = cr[b];
-    const float* col = m_coarseInv.data() + static_cast<std::size_t>(b) * static_cast<std::size_t>(nc);
-    for (int a = 0; a < nc; ++a) cx[a] += col[a] * rb;
+  const float* inv = m_coarseInv.data();
+  const std::size_t ncs = static_cast<std::size_t>(nc);
+  int a0 = 0;
+  for (; a0 + 32 <= nc; a0 += 32) {
+    Vec8 x0{}, x1{}, x2{}, x3{};
+    for (std::size_t b = 0; b < ncs; ++b) {
+      const float* col = inv + b * ncs + static_cast<std::size_t>(a0);
+      const float rb = cr[b];
+      x0 += Vec8(at8(col)) * rb;
+      x1 += Vec8(at8(col + 8)) * rb;
+      x2 += Vec8(at8(col + 16)) * rb;
+      x3 += Vec8(at8(col + 24)) * rb;
+    }
+    at8(cx + a0) = x0;
+    at8(cx + a0 + 8) = x1;
+    at8(cx + a0 + 16) = x2;
+    at8(cx + a0 + 24) = x3;
   }
+  for (; a0 + 8 <= nc; a0 += 8) {
+    Vec8 x0{};
+    for (std::size_t b = 0; b < ncs; ++b) x0 += Vec8(at8(inv + b * ncs + static_cast<std::size_t>(a0))) * cr[b];
+    at8(cx + a0) = x0;
+  }
+  for (int a = a0; a < nc; ++a) {
+    float x = 0.0f;
+    for (std::size_t b = 0; b < ncs; ++b) x += inv[b * ncs + static_cast<std::size_t>(a)] * cr[b];
+    cx[a] = x;
+  }
+  // Each block row's coarse values expanded along x: runs of m_bx equal values.
   for (int block = 0; block < m_cy * m_cz; ++block) {
     float* row = m_coarseRows.data() + rowLen * static_cast<std::size_t>(block);
-    for (int i = 0; i < nx; ++i) row[i] = cx[m_cx * block + i / m_bx];
+    for (int i0 = 0, a = m_cx * block; i0 < nx; i0 += m_bx, ++a) std::fill(row + i0, row + std::min(i0 + m_bx, nx), cx[a]);
   }
   // ... and z·r, CG's next σ, in the same pass (summed as in updateCorrection; z is final here).
   Float8 acc{};
@@ -483,11 +555,13 @@ double PressureSolver::updateCorrection(float alpha) {
   const std::size_t n = m_fr.size(), n8 = n - n % 8;
   float* e = m_fe.data();
   float* r = m_fr.data();
+  float* ae = m_fAe.data();
   const float* s = m_fs.data();
   const float* t = m_ft.data();
   Float8 acc{};
   for (std::size_t c = 0; c < n8; c += 8) {
     at8(e + c) += alpha * at8(s + c);
+    at8(ae + c) += alpha * at8(t + c);
     const Float8 rc = at8(r + c) - alpha * at8(t + c);
     at8(r + c) = rc;
     acc += rc * rc;
@@ -495,6 +569,7 @@ double PressureSolver::updateCorrection(float alpha) {
   float sum = TAKO_SUM_LANES8(acc);
   for (std::size_t c = n8; c < n; ++c) {
     e[c] += alpha * s[c];
+    ae[c] += alpha * t[c];
     r[c] -= alpha * t[c];
     sum += r[c] * r[c];
   }
@@ -518,6 +593,72 @@ void PressureSolver::addInflowResponse(const Vec3& amount) {
   const double* t2 = m_basisA[2].data();
   double* t = m_t.data();
   for (std::size_t q = 0; q < m_t.size(); ++q) t[q] += (a0 * t0[q] + a1 * t1[q]) + a2 * t2[q];
+}
+
+void PressureSolver::clearHistory() {
+  for (int i = 0; i < kHistory; ++i) {
+    m_histX[static_cast<std::size_t>(i)].assign(m_fr.size(), 0.0f);
+    m_histAX[static_cast<std::size_t>(i)].assign(m_fr.size(), 0.0f);
+  }
+  m_histNorm.fill(0.0);
+  m_histNext = 0;
+}
+
+TAKO_FLUID_SIMD
+void PressureSolver::addToHistory() {
+  // The correction just found (e, with A e from the inner CG), made A-orthogonal to the
+  // stored ones that stay (Gram–Schmidt in the energy inner product; single precision
+  // like the CG that found it: orthogonality to 1e-5 is all the projection needs),
+  // replaces the oldest.
+  constexpr std::size_t H = static_cast<std::size_t>(kHistory);
+  const std::size_t slot = static_cast<std::size_t>(m_histNext);
+  m_histNext = (m_histNext + 1) % kHistory;
+  m_histNorm[slot] = 0.0;
+  const std::size_t n = m_fe.size(), n8 = n - n % 8;
+  const float* e = m_fe.data();
+  const float* ae = m_fAe.data();
+  std::array<const float*, H> x{}, ax{};
+  for (std::size_t i = 0; i < H; ++i) {
+    x[i] = m_histX[i].data();
+    ax[i] = m_histAX[i].data();
+  }
+  std::array<Vec8, H> acc{};
+  for (std::size_t c = 0; c < n8; c += 8)
+    for (std::size_t i = 0; i < H; ++i) acc[i] += at8(ax[i] + c) * at8(e + c);
+  std::array<float, H> h{};
+  for (std::size_t i = 0; i < H; ++i) {
+    float sum = TAKO_SUM_LANES8(acc[i]);
+    for (std::size_t c = n8; c < n; ++c) sum += ax[i][c] * e[c];
+    h[i] = m_histNorm[i] > 0.0 ? static_cast<float>(static_cast<double>(sum) / m_histNorm[i]) : 0.0f;
+  }
+  // The slot's own old vector has h = 0 (its norm was cleared above), so overwriting
+  // it element by element while reading it does not matter.
+  float* xs = m_histX[slot].data();
+  float* as = m_histAX[slot].data();
+  Vec8 norm8{};
+  for (std::size_t c = 0; c < n8; c += 8) {
+    Float8 xc = at8(e + c), ac = at8(ae + c);
+    for (std::size_t i = 0; i < H; ++i) {
+      xc -= h[i] * at8(x[i] + c);
+      ac -= h[i] * at8(ax[i] + c);
+    }
+    at8(xs + c) = xc;
+    at8(as + c) = ac;
+    norm8 += xc * ac;
+  }
+  float norm = TAKO_SUM_LANES8(norm8);
+  for (std::size_t c = n8; c < n; ++c) {
+    float xc = e[c], ac = ae[c];
+    for (std::size_t i = 0; i < H; ++i) {
+      xc -= h[i] * x[i][c];
+      ac -= h[i] * ax[i][c];
+    }
+    xs[c] = xc;
+    as[c] = ac;
+    norm += xc * ac;
+  }
+  // A correction that is (numerically) in the span already adds nothing: the slot stays empty.
+  if (std::isfinite(norm) && norm > 0.0f) m_histNorm[slot] = static_cast<double>(norm);
 }
 
 SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxIterations) {
@@ -568,18 +709,83 @@ int PressureSolver::solve(double target2, int maxIterations, double& rNorm2) {
 }
 
 TAKO_FLUID_SIMD
-int PressureSolver::solveCorrection(double target2, int maxIterations) {
+int PressureSolver::solveCorrection(double target2, int maxIterations, bool fromHistory) {
   // Preconditioned conjugate gradients (Bridson 2015, Fig. 4.1) in single precision on
-  // A e = r from e = 0; stops when the recurrence residual |r|² ≤ target2.
+  // A e = r from e = 0, or from the projection onto the stored corrections (below);
+  // stops when the recurrence residual |r|² ≤ target2.
   const std::size_t n = m_r.size();
   float* r = m_fr.data();
   float* e = m_fe.data();
   float* z = m_fz.data();
   float* s = m_fs.data();
   float* t = m_ft.data();
-  for (std::size_t c = 0; c < n; ++c) {
-    r[c] = static_cast<float>(m_r[c]);
-    e[c] = 0.0f;
+  float* ae = m_fAe.data();
+  constexpr std::size_t H = static_cast<std::size_t>(kHistory);
+  bool any = false;
+  for (std::size_t i = 0; i < H; ++i) any = any || (fromHistory && m_histNorm[i] > 0.0);
+  if (!any) {
+    for (std::size_t c = 0; c < n; ++c) {
+      r[c] = static_cast<float>(m_r[c]);
+      e[c] = 0.0f;
+      ae[c] = 0.0f;
+    }
+  } else {
+    // Why: successive steps' pressure problems are alike (the same operator, right-hand
+    // sides that change a little), so the corrections CG found in the last steps span
+    // much of this step's: the A-orthogonal projection of the error onto them (Fischer,
+    // "Projection techniques for iterative solution of Ax = b with successive
+    // right-hand sides", Comput. Methods Appl. Mech. Engrg. 163, 1998), one coefficient
+    // γ_i = X_iᵀ r / X_iᵀ A X_i per stored correction, is the best start in their span
+    // in the energy norm, and it costs two passes instead of CG iterations. CG then
+    // starts from e = Σ γ_i X_i with r − Σ γ_i A X_i (A e accumulated alongside).
+    const std::size_t n8 = n - n % 8;
+    std::array<const float*, H> x{}, ax{};
+    for (std::size_t i = 0; i < H; ++i) {
+      x[i] = m_histX[i].data();
+      ax[i] = m_histAX[i].data();
+    }
+    std::array<Vec8, H> acc{};
+    for (std::size_t c = 0; c < n8; c += 8) {
+      Vec8 rc;
+      for (std::size_t l = 0; l < 8; ++l) rc[l] = static_cast<float>(m_r[c + l]);
+      at8(r + c) = rc;
+      for (std::size_t i = 0; i < H; ++i) acc[i] += at8(x[i] + c) * rc;
+    }
+    std::array<float, H> g{};
+    for (std::size_t i = 0; i < H; ++i) {
+      float sum = TAKO_SUM_LANES8(acc[i]);
+      for (std::size_t c = n8; c < n; ++c) {
+        r[c] = static_cast<float>(m_r[c]);
+        sum += x[i][c] * r[c];
+      }
+      g[i] = m_histNorm[i] > 0.0 ? static_cast<float>(static_cast<double>(sum) / m_histNorm[i]) : 0.0f;
+    }
+    Vec8 rr8{};
+    for (std::size_t c = 0; c < n8; c += 8) {
+      Vec8 ec{}, ac{};
+      for (std::size_t i = 0; i < H; ++i) {
+        ec += g[i] * at8(x[i] + c);
+        ac += g[i] * at8(ax[i] + c);
+      }
+      at8(e + c) = ec;
+      at8(ae + c) = ac;
+      const Vec8 rc = at8(r + c) - ac;
+      at8(r + c) = rc;
+      rr8 += rc * rc;
+    }
+    float rr = TAKO_SUM_LANES8(rr8);
+    for (std::size_t c = n8; c < n; ++c) {
+      float ec = 0.0f, ac = 0.0f;
+      for (std::size_t i = 0; i < H; ++i) {
+        ec += g[i] * x[i][c];
+        ac += g[i] * ax[i][c];
+      }
+      e[c] = ec;
+      ae[c] = ac;
+      r[c] -= ac;
+      rr += r[c] * r[c];
+    }
+    if (static_cast<double>(rr) <= target2) return 0;
   }
   double sigma = applyPreconditioner(r, z);
   std::copy(z, z + n, s);
@@ -631,10 +837,11 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   // their correction only.
   int iterations = 0;
   if (rNorm2 > target2 && maxIterations > 0) {
-    iterations += solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations);
+    iterations += solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations, true);
     double* phi = m_phi.data();
     const float* e = m_fe.data();
     for (std::size_t c = 0; c < m_phi.size(); ++c) phi[c] += static_cast<double>(e[c]);
+    if (iterations > 0) addToHistory();
   }
   applyGradient(vel, m_phi.data());
   const auto measure = [&] {
@@ -653,7 +860,9 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
     double* phi = m_phi.data();
     const float* e = m_fe.data();
     for (std::size_t c = 0; c < m_phi.size(); ++c) phi[c] += static_cast<double>(e[c]);
-    applyGradient(vel, m_fe.data());
+    // (the correction widened to double first: the gradient pass is compiled for one type)
+    for (std::size_t c = 0; c < m_r.size(); ++c) m_r[c] = static_cast<double>(e[c]);
+    applyGradient(vel, m_r.data());
     measure();
   }
   stats.iterations = iterations;
@@ -661,12 +870,13 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   return stats;
 }
 
-template <typename T>
-TAKO_FLUID_SIMD void PressureSolver::applyGradient(MacVelocity& vel, const T* p) const {
+// (Not a template: GCC does not dispatch target_clones on a member template, which
+// ran the baseline SSE2 code on every machine.)
+TAKO_FLUID_SIMD void PressureSolver::applyGradient(MacVelocity& vel, const double* p) const {
   // u ← u − ∇p on the faces where the gradient acts (ghost p = 0 is the outflow's
   // ambient pressure), in double.
   const double ihx = 1.0 / m_cellM.x(), ihy = 1.0 / m_cellM.y(), ihz = 1.0 / m_cellM.z();
-  const auto at = [p](std::size_t c) { return static_cast<double>(p[c]); };
+  const auto at = [p](std::size_t c) { return p[c]; };
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
       const std::size_t c0 = padded(0, j, k);
@@ -709,6 +919,12 @@ double PressureSolver::divergenceRms(const MacVelocity& vel) const {
 
 void PressureSolver::hashInto(StateHash& h) const {
   for (double p : m_phi) h.add(p);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(kHistory); ++i) {
+    h.add(m_histNorm[i]);
+    for (float x : m_histX[i]) h.add(static_cast<double>(x));
+    for (float x : m_histAX[i]) h.add(static_cast<double>(x));
+  }
+  h.add(m_histNext);
 }
 
 }  // namespace tako::fluid

@@ -4,7 +4,8 @@
 // p = 0) boundaries, solved by conjugate gradients with a modified incomplete
 // Cholesky preconditioner, MIC(0) (Bridson, "Fluid Simulation for Computer
 // Graphics", 2nd ed., §5.4; its row solves by a truncated Neumann series) plus a
-// coarse space, warm-started from the previous step's pressure. Mixed precision: the
+// coarse space, warm-started from the previous step's pressure and started from the
+// projection onto the last steps' corrections (Fischer 1998). Mixed precision: the
 // pressure and the residual that decides convergence are double, the CG iterations
 // on each correction single (iterative refinement); see docs/wind.md.
 
@@ -53,15 +54,17 @@ class PressureSolver {
   template <typename T>
   void stencil7(const T* d, const T* ox, const T* oy, const T* oz, const T* s, T* out) const;
   void applyA(const std::vector<double>& s, std::vector<double>& out) const;
-  template <typename T>
-  void applyGradient(MacVelocity& vel, const T* p) const;
+  void applyGradient(MacVelocity& vel, const double* p) const;
   double dot(const std::vector<double>& a, const std::vector<double>& b) const;
   void addInflowResponse(const Vec3& amount);
   // Single-precision CG on A e = r (the correction to m_phi), see solve().
   double applyAf(const float* s, float* out) const;  // returns s·(A s)
   double applyPreconditioner(const float* r, float* z);  // returns z·r
   double updateCorrection(float alpha);
-  int solveCorrection(double target2, int maxIterations);
+  int solveCorrection(double target2, int maxIterations, bool fromHistory = false);
+  // Projection of each step's residual onto the last steps' corrections (see project()).
+  void addToHistory();
+  void clearHistory();
   int solve(double target2, int maxIterations, double& rNorm2);
 
   int m_nx = 0, m_ny = 0, m_nz = 0, m_px = 0, m_py = 0, m_pz = 0;
@@ -95,6 +98,17 @@ class PressureSolver {
   std::array<std::vector<double>, 3> m_basisA;  // A φ_c
   bool m_tValid = false;                        // m_t = A m_phi (kept from the last solve)
   std::vector<double> m_phi, m_rhs, m_r, m_t;
+  // The last kHistory steps' corrections X_i, A-orthogonal to each other, with A X_i and
+  // X_iᵀ A X_i (0 marks an empty slot); m_histNext is the slot the next one replaces.
+  // Three: 2, 3, 4, 6 and 8 cost the same per step within the machine's noise at 16³
+  // and 32³ (fewer iterations, more passes: 1.8, 1.7, 1.6, 1.5, 1.4 CG iterations per
+  // step at 16³ flat-field); at 64³ 2 and 4 were equal too. Each one costs two float
+  // vectors of the grid.
+  static constexpr int kHistory = 3;
+  std::array<std::vector<float>, kHistory> m_histX, m_histAX;
+  std::array<double, kHistory> m_histNorm{};
+  int m_histNext = 0;
+  std::vector<float> m_fAe;  // A e, accumulated by the inner CG alongside e
   std::vector<float> m_fr, m_fz, m_fs, m_ft, m_fe;  // the inner CG's residual, z, direction, A·direction, correction
   std::size_t m_fluidCount = 0;
 };
