@@ -250,18 +250,24 @@ TEST(MatchMode, TheGameShowsTheResultsAfterTheDuelAndReplays) {
     g.runLockstep(1);
   }
   ASSERT_TRUE(g.matchState().finished);
-  EXPECT_FALSE(g.resultsShown()) << "not yet: the cut kite is still being watched";
+  EXPECT_FALSE(g.resultsShown()) << "not yet: the kite that went out is still being watched";
   EXPECT_TRUE(g.shownResults().rows.empty());
   g.runLockstep(210);  // 3.5 s more: past the 3 s wait however soon the finish was found
   ASSERT_TRUE(g.resultsShown());
   const int winner = g.matchState().winner;
-  ASSERT_TRUE(winner == 0 || winner == 1) << "the duel ends with a cut, not a draw";
+  ASSERT_TRUE(winner == 0 || winner == 1) << "the duel ends with a winner, not a draw";
   const int loser = 1 - winner;
   const std::string winnerName = winner == 0 ? "red" : "blue";
   EXPECT_EQ(g.shownResults().title, winnerName + " wins");
   ASSERT_EQ(g.shownResults().rows.size(), 2u);
-  EXPECT_EQ(g.shownResults().rows[static_cast<std::size_t>(loser)].state, "cut");
-  EXPECT_EQ(g.shownMatchHud().players[static_cast<std::size_t>(loser)].status, "CUT");
+  // The duel is chaotic: any change to the wind at the level of its solver's tolerance
+  // moves when, and whether by a cut or a fall, blue or red goes out. Whichever it was,
+  // the results and the HUD must say it as the match recorded it.
+  const sim::MatchKiteStatus::State out = g.matchState().kites[static_cast<std::size_t>(loser)].state;
+  ASSERT_TRUE(out == sim::MatchKiteStatus::State::Cut || out == sim::MatchKiteStatus::State::Grounded);
+  const bool cut = out == sim::MatchKiteStatus::State::Cut;
+  EXPECT_EQ(g.shownResults().rows[static_cast<std::size_t>(loser)].state, cut ? "cut" : "grounded");
+  EXPECT_EQ(g.shownMatchHud().players[static_cast<std::size_t>(loser)].status, cut ? "CUT" : "grounded");
   EXPECT_EQ(g.shownMatchHud().players[static_cast<std::size_t>(winner)].status, "WINNER");
   ASSERT_TRUE(g.replayMatch().ok());
   g.runLockstep(2);
