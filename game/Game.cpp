@@ -89,6 +89,15 @@ int Game::scaled(int px) const { return std::max(16, static_cast<int>(std::lroun
 
 double Game::nowS() const { return haptics::ServoLoop::steadyNowS(); }
 
+haptics::ServoDef Game::servoDefFor(const haptics::Device& device, haptics::ServoDef def) const {
+  // The mouse renders no force and its motion arrives once a frame, so a tick 50 µs late
+  // changes nothing: its loop sleeps to each deadline instead of spinning the last 0.2 ms
+  // of every period. That spin was a fifth of a core at real-time priority, taken from
+  // llvmpipe's raster threads (measured: the servo thread 20 % CPU, 1 % without).
+  if (&device == &m_mouse) def.spinS = 0.0;
+  return def;
+}
+
 void Game::warn(const std::string& message) {
   m_warnings.push_back(message);
   std::fprintf(stderr, "tako-game: %s\n", message.c_str());
@@ -188,7 +197,7 @@ Status Game::startFlight(const GameOptions& options) {
   if (m_servo) {
     // The mapping changed with the flyer's hand: a new servo loop on the same device.
     m_servo->stop();
-    m_servo = std::make_unique<haptics::ServoLoop>(*m_device, m_exchange, m_servoDef);
+    m_servo = std::make_unique<haptics::ServoLoop>(*m_device, m_exchange, servoDefFor(*m_device, m_servoDef));
     if (m_realtime) (void)m_servo->start();
   }
   m_sim->latest(m_cur);
@@ -326,7 +335,7 @@ Status Game::startMatch() {
     haptics::ServoDef def;
     def.mapping.originWorldM = m_match.match.scenario.kites[h.kite].handM - flyer;
     def.realtimePriority = m_options.realtimePriority > 0 ? m_options.realtimePriority + 1 : 0;
-    h.servo = std::make_unique<haptics::ServoLoop>(*h.device, *h.exchange, def);
+    h.servo = std::make_unique<haptics::ServoLoop>(*h.device, *h.exchange, servoDefFor(*h.device, def));
     links.push_back(HandLink{h.kite, h.exchange.get()});
   }
   m_pilotLabels.assign(m_match.match.kites.size(), "");
@@ -410,7 +419,7 @@ Status Game::useDevice(const std::string& name) {
       result = makeError("", "device", "the " + name + " device is not available (" + s.error().describe() + "): using the mouse");
     }
   }
-  m_servo = std::make_unique<haptics::ServoLoop>(*m_device, m_exchange, m_servoDef);
+  m_servo = std::make_unique<haptics::ServoLoop>(*m_device, m_exchange, servoDefFor(*m_device, m_servoDef));
   if (wasRunning || m_realtime) (void)m_servo->start();
   m_menu.device = indexIn(kDevices, m_device == &m_mouse ? "mouse" : name);
   return result;

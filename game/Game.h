@@ -130,6 +130,8 @@ class Game {
   double nowS() const;
   /// A window size (px) at the 3D render scale.
   int scaled(int px) const;
+  /// `def` for a servo loop on `device`: the mouse's loop does not spin before its deadlines.
+  haptics::ServoDef servoDefFor(const haptics::Device& device, haptics::ServoDef def) const;
 
   GameOptions m_options;
   std::vector<std::string> m_warnings;
