@@ -125,7 +125,8 @@ void addBox(std::vector<LitVertex>& out, const Vec3& a, const Vec3& b, double w,
 
 // Every GPU object the renderer owns.
 struct Renderer::Gpu {
-  GLuint skyProgram = 0, sunProgram = 0, litProgram = 0, kiteProgram = 0, colourProgram = 0, depthProgram = 0, edgeAaProgram = 0;
+  GLuint skyProgram = 0, sunProgram = 0, litProgram = 0, litUnshadowedProgram = 0, kiteProgram = 0, colourProgram = 0, depthProgram = 0,
+         edgeAaProgram = 0;
   GLuint emptyVao = 0;
   // Without multisampling: a copy of the frame the edge pass reads (texture + framebuffer).
   GLuint edgeFbo = 0, edgeTexture = 0, edgeDepth = 0;
@@ -139,7 +140,6 @@ struct Renderer::Gpu {
   struct TerrainChunk {
     std::size_t firstIndex = 0, indexCount = 0;
     Eigen::AlignedBox3d boundsM;  // world (m)
-    bool always = false;
   };
   std::vector<TerrainChunk> terrainChunks;
   // Dynamic streams, refilled each frame.
@@ -251,7 +251,8 @@ Status Renderer::init() {
   g.skyProgram = gl::buildProgram("sky", shaders::kSkyVs, shaders::kSkyFs, error);
   if (g.skyProgram != 0) g.sunProgram = gl::buildProgram("sun", shaders::kSunVs, shaders::kSunFs, error);
   if (g.sunProgram != 0) g.litProgram = gl::buildProgram("lit", shaders::kLitVs, shaders::kLitFs, error);
-  if (g.litProgram != 0) g.kiteProgram = gl::buildProgram("kite", shaders::kKiteVs, shaders::kKiteFs, error);
+  if (g.litProgram != 0) g.litUnshadowedProgram = gl::buildProgram("lit-unshadowed", shaders::kLitVs, shaders::kLitUnshadowedFs, error);
+  if (g.litUnshadowedProgram != 0) g.kiteProgram = gl::buildProgram("kite", shaders::kKiteVs, shaders::kKiteFs, error);
   if (g.kiteProgram != 0) g.colourProgram = gl::buildProgram("colour", shaders::kColourVs, shaders::kColourFs, error);
   if (g.colourProgram != 0) g.depthProgram = gl::buildProgram("depth", shaders::kDepthVs, shaders::kDepthFs, error);
   if (g.depthProgram != 0) g.edgeAaProgram = gl::buildProgram("edge-aa", shaders::kEdgeAaVs, shaders::kEdgeAaFs, error);
@@ -449,7 +450,7 @@ Renderer::~Renderer() {
   Gpu& g = *m_gpu;
   destroyTargets();
   glUseProgram(0);
-  for (GLuint p : {g.skyProgram, g.sunProgram, g.litProgram, g.kiteProgram, g.colourProgram, g.depthProgram, g.edgeAaProgram})
+  for (GLuint p : {g.skyProgram, g.sunProgram, g.litProgram, g.litUnshadowedProgram, g.kiteProgram, g.colourProgram, g.depthProgram, g.edgeAaProgram})
     if (p != 0) glDeleteProgram(p);
   for (GLuint vao : {g.skyVao, g.emptyVao, g.terrainVao, g.litVao, g.kiteVao, g.colourVao}) glDeleteVertexArrays(1, &vao);
   for (GLuint b : {g.skyVbo, g.skyIbo, g.terrainVbo, g.terrainIbo, g.litVbo, g.kiteVbo, g.kiteIbo, g.colourVbo}) glDeleteBuffers(1, &b);
@@ -555,11 +556,25 @@ void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style)
                            {lastX, w, lastZ + 1, Vec3::UnitX()},
                            {lastX + w * lastZ, static_cast<std::uint32_t>(-1), w, Vec3::UnitZ()},
                            {w * lastZ, static_cast<std::uint32_t>(-static_cast<std::int64_t>(w)), lastZ + 1, -Vec3::UnitX()}};
-    const std::size_t skirtFirst = indices.size();
+    // In pieces along each side, each with its box: the frustum test drops the ones behind
+    // the camera, and no piece of it is in the shadow map's footprint (unshadowed program).
+    std::size_t pieceFirst = indices.size();
+    auto closePiece = [&] {
+      Gpu::TerrainChunk piece;
+      piece.firstIndex = pieceFirst;
+      piece.indexCount = indices.size() - pieceFirst;
+      for (std::size_t k = pieceFirst; k < indices.size(); ++k) {
+        const LitVertex& v = verts[indices[k]];
+        piece.boundsM.extend(Vec3(v.pos[0], v.pos[1], v.pos[2]));
+      }
+      if (piece.indexCount > 0) g.terrainChunks.push_back(piece);
+      pieceFirst = indices.size();
+    };
     for (int k = 0; k < 4; ++k) {
       const Side& side = sides[k];
       std::uint32_t edge = side.first, mid = ringVertex(edge, side.outward, nearM), outer = ringVertex(edge, side.outward, far);
       for (std::uint32_t i = 1; i < side.count; ++i) {
+        if ((i - 1) % chunkCells == 0) closePiece();
         const std::uint32_t nextEdge = edge + side.step;
         const std::uint32_t nextMid = ringVertex(nextEdge, side.outward, nearM), nextOuter = ringVertex(nextEdge, side.outward, far);
         strip(edge, nextEdge, nextMid, mid);
@@ -575,13 +590,8 @@ void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style)
       indices.insert(indices.end(), {edge, mid, cornerMid, edge, cornerMid, turnedMid});
       strip(mid, cornerMid, cornerOuter, outer);
       strip(cornerMid, turnedMid, turnedOuter, cornerOuter);
+      closePiece();
     }
-    // The skirt is always drawn (it reaches the horizon whichever way the camera looks).
-    Gpu::TerrainChunk skirt;
-    skirt.firstIndex = skirtFirst;
-    skirt.indexCount = indices.size() - skirtFirst;
-    skirt.always = true;
-    g.terrainChunks.push_back(skirt);
   }
   glBindVertexArray(g.terrainVao);
   glBindBuffer(GL_ARRAY_BUFFER, g.terrainVbo);
@@ -932,7 +942,6 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
       planes[static_cast<std::size_t>(2 * i + 1)] = m_viewProj.row(3).transpose() - m_viewProj.row(i).transpose();
     }
     auto visible = [&](const Gpu::TerrainChunk& c) {
-      if (c.always) return true;
       for (const Vec4& pl : planes) {
         // The box corner farthest along the plane's normal.
         const Vec3 corner(pl.x() >= 0 ? c.boundsM.max().x() : c.boundsM.min().x(), pl.y() >= 0 ? c.boundsM.max().y() : c.boundsM.min().y(),
@@ -940,6 +949,26 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
         if (pl.head<3>().dot(corner) + pl.w() < 0.0) return false;
       }
       return true;
+    };
+    // Where on the ground a shadow can fall: the shadow map's box carried along the sun's
+    // rays down to the terrain's lowest and highest ground, as a box in x and z. Ground
+    // outside it is drawn without the map (its pixels are the same: shadowAt is 1 there).
+    Eigen::AlignedBox2d footprint;
+    if (shadows && m_sunDir.y() > 1e-3) {
+      const Eigen::Matrix4d lightToWorld = lightView.cast<double>().inverse();
+      const double lowM = g.terrain.empty() ? 0.0 : g.terrain.minHeightM(), highM = g.terrain.empty() ? 0.0 : g.terrain.maxHeightM();
+      for (double x : {fitted.min().x(), fitted.max().x()})
+        for (double y : {fitted.min().y(), fitted.max().y()}) {
+          const Vec3 a = (lightToWorld * Vec4(x, y, 0.0, 1.0)).head<3>();
+          for (double groundM : {lowM, highM}) {
+            const Vec3 p = a - (a.y() - groundM) / m_sunDir.y() * m_sunDir;
+            footprint.extend(Vec2(p.x(), p.z()));
+          }
+        }
+    }
+    auto shadowed = [&](const Gpu::TerrainChunk& c) {
+      return !footprint.isEmpty() && c.boundsM.min().x() <= footprint.max().x() && c.boundsM.max().x() >= footprint.min().x() &&
+             c.boundsM.min().z() <= footprint.max().y() && c.boundsM.max().z() >= footprint.min().y();
     };
     std::size_t runFirst = 0, runCount = 0;
     auto flush = [&] {
@@ -949,13 +978,19 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
       info.triangles += runCount / 3;
       runCount = 0;
     };
-    for (const Gpu::TerrainChunk& c : g.terrainChunks) {
-      if (!visible(c)) continue;
-      if (runCount > 0 && runFirst + runCount != c.firstIndex) flush();
-      if (runCount == 0) runFirst = c.firstIndex;
-      runCount += c.indexCount;
+    // The shadowed chunks (around the flyer, near the camera) first, so that llvmpipe's
+    // depth test skips more of the far ground's pixels.
+    for (const bool inShadowMap : {true, false}) {
+      if (!inShadowMap) lighting(g.litUnshadowedProgram);
+      for (const Gpu::TerrainChunk& c : g.terrainChunks) {
+        if (shadowed(c) != inShadowMap || !visible(c)) continue;
+        if (runCount > 0 && runFirst + runCount != c.firstIndex) flush();
+        if (runCount == 0) runFirst = c.firstIndex;
+        runCount += c.indexCount;
+      }
+      flush();
     }
-    flush();
+    lighting(g.litProgram);
   }
   if (!g.lit.empty()) {
     glBindVertexArray(g.litVao);

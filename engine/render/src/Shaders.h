@@ -5,13 +5,21 @@
 
 namespace tako::render::shaders {
 
-// Shared by every lit pass: the sun, the haze and the shadow lookup (one bilinear compare
-// tap, i.e. 2×2 texels of PCF: llvmpipe shades every pixel on the CPU, so each tap counts).
-// The haze is d/(d + 700 m), close to 1 − exp(−d/700 m) and cheaper.
-#define TAKO_LIGHTING_GLSL                                                              \
-  "uniform vec3 uSunDir;\n"                                                             \
+// The haze: d/(d + 700 m), close to 1 − exp(−d/700 m) and cheaper.
+#define TAKO_HAZE_GLSL                                                                  \
   "uniform vec3 uEye;\n"                                                                \
   "uniform vec3 uHaze;\n"                                                               \
+  "vec3 haze(vec3 c, vec3 world) {\n"                                                   \
+  "  float d = length(world - uEye);\n"                                                  \
+  "  float f = d / (d + 700.0);\n"                                                      \
+  "  return mix(c, uHaze, 0.9 * f);\n"                                                  \
+  "}\n"
+
+// Shared by every lit pass: the haze, the sun and the shadow lookup (one bilinear compare
+// tap, i.e. 2×2 texels of PCF: llvmpipe shades every pixel on the CPU, so each tap counts).
+#define TAKO_LIGHTING_GLSL                                                              \
+  TAKO_HAZE_GLSL                                                                        \
+  "uniform vec3 uSunDir;\n"                                                             \
   "uniform sampler2DShadow uShadow;\n"                                                  \
   "uniform float uShadowOn;\n"                                                          \
   "uniform float uShadowTexel;\n"                                                       \
@@ -20,12 +28,7 @@ namespace tako::render::shaders {
   "  vec3 p = lc.xyz * 0.5 + 0.5;\n"                                                    \
   "  if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;\n"  \
   "  float s = texture(uShadow, vec3(p.xy, p.z - 0.0015));\n"                           \
-  "  return s;\n"                                                                           \
-  "}\n"                                                                                 \
-  "vec3 haze(vec3 c, vec3 world) {\n"                                                   \
-  "  float d = length(world - uEye);\n"                                                  \
-  "  float f = d / (d + 700.0);\n"                                                      \
-  "  return mix(c, uHaze, 0.9 * f);\n"                                                  \
+  "  return s;\n"                                                                       \
   "}\n"
 
 // The sky: a dome of directions around the eye, coloured per vertex (llvmpipe shades
@@ -116,6 +119,17 @@ inline const char* kLitFs = "#version 330 core\n"
   R"(void main() {
   vec3 c = vAmbient + vDiffuse * shadowAt(vec4(vLight, 1.0));
   fragColour = vec4(haze(c, vWorld), 1.0);
+}
+)";
+
+// The same for ground that no shadow can reach (outside the shadow map's footprint on the
+// ground): llvmpipe runs both sides of a branch under a mask, so kLitFs samples the map
+// for every pixel even where shadowAt returns 1; this one never samples it.
+inline const char* kLitUnshadowedFs = "#version 330 core\n"
+  "in vec3 vWorld;\nin vec3 vAmbient;\nin vec3 vDiffuse;\nout vec4 fragColour;\n"
+  TAKO_HAZE_GLSL
+  R"(void main() {
+  fragColour = vec4(haze(vAmbient + vDiffuse, vWorld), 1.0);
 }
 )";
 
@@ -269,5 +283,6 @@ void main() {
 )";
 
 #undef TAKO_LIGHTING_GLSL
+#undef TAKO_HAZE_GLSL
 
 }  // namespace tako::render::shaders
