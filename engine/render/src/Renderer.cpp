@@ -133,6 +133,9 @@ struct Renderer::Gpu {
   // The sky dome (directions, indexed) followed by the sun's quad (6 vertices): static.
   GLuint skyVao = 0, skyVbo = 0, skyIbo = 0;
   GLsizei skyIndexCount = 0;
+  // The dome's elevation rings (rad, rising) and the indices of each band between two.
+  std::vector<double> skyRingsRad;
+  GLsizei skyIndicesPerBand = 0;
   GLint sunFirstVertex = 0;
   // Terrain: static.
   GLuint terrainVao = 0, terrainVbo = 0, terrainIbo = 0;
@@ -379,6 +382,9 @@ void Renderer::buildSky() {
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(), GL_STATIC_DRAW);
   glBindVertexArray(0);
   g.skyIndexCount = static_cast<GLsizei>(indices.size());
+  g.skyRingsRad.clear();
+  for (double e : ringsDeg) g.skyRingsRad.push_back(degToRad(e));
+  g.skyIndicesPerBand = 6 * kAzimuths;
 }
 
 void Renderer::createTargets() {
@@ -898,8 +904,21 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   setVec3(g.skyProgram, "uSunDir", m_sunDir);
   setVec3(g.skyProgram, "uHaze", kHazeColour);
   glBindVertexArray(g.skyVao);
-  glDrawElements(GL_TRIANGLES, g.skyIndexCount, GL_UNSIGNED_INT, nullptr);
-  info.triangles += static_cast<std::size_t>(g.skyIndexCount / 3);
+  // Only the bands of the dome that can show above the ground. The ground (grid and skirt,
+  // watertight, never below the terrain's lowest height) reaches at least 2.5 km from the
+  // eye in every direction inside the far plane (3 km; the skirt runs 4 km past the grid),
+  // so a ray falling more steeply than to the lowest height 2.5 km away meets it first:
+  // bands wholly below that elevation are hidden (the flyer's view: a fifth of the frame).
+  GLsizei firstSkyIndex = 0;
+  constexpr double kGroundReachM = 2500.0;
+  const double eyeAboveLowestM = g.terrainIndexCount > 0 ? eye.y() - g.terrain.minHeightM() : 0.0;
+  if (eyeAboveLowestM > camera.nearM && std::hypot(kGroundReachM, eyeAboveLowestM) < camera.farM) {
+    const double hiddenBelowRad = -std::atan(eyeAboveLowestM / kGroundReachM);
+    for (std::size_t band = 0; band + 1 < g.skyRingsRad.size() && g.skyRingsRad[band + 1] <= hiddenBelowRad; ++band)
+      firstSkyIndex += g.skyIndicesPerBand;
+  }
+  glDrawElements(GL_TRIANGLES, g.skyIndexCount - firstSkyIndex, GL_UNSIGNED_INT, gl::offset(static_cast<std::size_t>(firstSkyIndex) * sizeof(std::uint32_t)));
+  info.triangles += static_cast<std::size_t>((g.skyIndexCount - firstSkyIndex) / 3);
   // The sun's disc and halo over the dome, on their own small quad.
   glUseProgram(g.sunProgram);
   setMat4(g.sunProgram, "uViewProj", viewProj);
