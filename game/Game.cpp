@@ -688,6 +688,9 @@ void Game::drawFrame() {
 
 PlayStats Game::runRealtime(double seconds) {
   m_realtime = true;
+  // At full scale the frame is drawn straight into the window: copying it there was a
+  // full-screen pass on llvmpipe. Scaled down it is stretched to the window (present()).
+  m_renderer->drawToWindow(m_options.renderScale >= 1.0);
   if (m_servo) (void)m_servo->start();
   for (Human& h : m_humans)
     if (auto s = h.servo->start(); !s.ok()) warn("player " + std::to_string(h.player) + "'s servo loop: " + s.error().describe());
@@ -716,6 +719,7 @@ PlayStats Game::runRealtime(double seconds) {
     }
   }
   const double wall = nowS() - start;
+  m_renderer->drawToWindow(false);
   m_sim->stop();
   if (m_servo) m_servo->stop();
   for (Human& h : m_humans) h.servo->stop();

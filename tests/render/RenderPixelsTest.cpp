@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 
 #include <filesystem>
@@ -323,6 +324,32 @@ TEST_F(RenderPixels, NoSkyShowsThroughTheGround) {
         if (c[2] > c[1]) ++holes;
       }
     EXPECT_EQ(holes, 0) << "camera " << static_cast<int>(mode) << ", rows " << firstRow << "–" << kH;
+  }
+}
+
+// Real-time play draws straight into the window's framebuffer (no full-screen copy): the
+// frame there is the one drawn into the renderer's own framebuffer, in colour (the window
+// has no alpha channel), kite, string, shadow and the silhouette pass (which copies the
+// window's colour and depth) included, and with no GL error.
+TEST_F(RenderPixels, DrawingToTheWindowGivesTheSameFrame) {
+  for (const CameraMode mode : {CameraMode::Flyer, CameraMode::Chase}) {
+    const Camera camera = makeCamera(mode, m_snap, 0);
+    ASSERT_FALSE(m_renderer->drawToWindow(false));
+    m_renderer->render(m_snap, camera);
+    const Image own = m_renderer->readPixels();
+    // llvmpipe has no multisampling here, so nothing stands in the way.
+    ASSERT_TRUE(m_renderer->drawToWindow(true));
+    m_renderer->render(m_snap, camera);
+    const Image window = m_renderer->readPixels();
+    m_renderer->drawToWindow(false);
+    int largest = 0;
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x)
+        for (std::size_t ch = 0; ch < 3; ++ch) largest = std::max(largest, std::abs(own.at(x, y)[ch] - window.at(x, y)[ch]));
+    // 1/255: llvmpipe blends into (and the silhouette pass copies from) an RGBA and the
+    // window's BGRX storage in different code, which rounds a few blended edge pixels of
+    // the kite and line the other way (measured: at most 1, on under 100 of 57 600 px).
+    EXPECT_LE(largest, 1) << "camera " << static_cast<int>(mode);
   }
 }
 

@@ -888,8 +888,8 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
     checkGl("shadow pass");
   }
 
-  // ---- Main pass into the multisampled target.
-  glBindFramebuffer(GL_FRAMEBUFFER, g.msaaFbo);
+  // ---- Main pass into the multisampled target (or straight into the output).
+  glBindFramebuffer(GL_FRAMEBUFFER, g.msaaFbo == g.resolveFbo ? outputFbo() : g.msaaFbo);
   glViewport(0, 0, w, h);
   glClearColor(static_cast<float>(kHazeColour.x()), static_cast<float>(kHazeColour.y()), static_cast<float>(kHazeColour.z()), 1.0f);
   glDepthMask(GL_TRUE);
@@ -1124,12 +1124,12 @@ void Renderer::smoothEdges(const std::vector<ScreenRect>& rects, const Camera& c
     const int y0 = std::clamp(static_cast<int>(std::floor(r.y0)) - 2, 0, h), y1 = std::clamp(static_cast<int>(std::ceil(r.y1)) + 2, 0, h);
     if (x1 <= x0 || y1 <= y0) continue;
     const int cx0 = std::max(0, x0 - 8), cx1 = std::min(w, x1 + 8), cy0 = std::max(0, y0 - 8), cy1 = std::min(h, y1 + 8);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, g.resolveFbo);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, outputFbo());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.edgeFbo);
     glDisable(GL_SCISSOR_TEST);
     glBlitFramebuffer(cx0, cy0, cx1, cy1, cx0, cy0, cx1, cy1, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
     glEnable(GL_SCISSOR_TEST);
-    glBindFramebuffer(GL_FRAMEBUFFER, g.resolveFbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, outputFbo());
     glViewport(0, 0, w, h);
     glScissor(x0, y0, x1 - x0, y1 - y0);
     glActiveTexture(GL_TEXTURE1);
@@ -1147,12 +1147,22 @@ void Renderer::smoothEdges(const std::vector<ScreenRect>& rects, const Camera& c
   checkGl("edge smoothing");
 }
 
+GLuint Renderer::outputFbo() const { return m_toWindow ? 0 : m_gpu->resolveFbo; }
+
+bool Renderer::drawToWindow(bool on) {
+  // Only a single-sample scene can go straight to the window (a multisampled one is
+  // resolved into the renderer's own framebuffer first).
+  m_toWindow = on && m_gpu->msaaFbo == m_gpu->resolveFbo;
+  return m_toWindow;
+}
+
 void Renderer::bindOutput() {
-  glBindFramebuffer(GL_FRAMEBUFFER, m_gpu->resolveFbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, outputFbo());
   glViewport(0, 0, m_def.widthPx, m_def.heightPx);
 }
 
 void Renderer::present(int windowWidthPx, int windowHeightPx) {
+  if (m_toWindow) return;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m_gpu->resolveFbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
   glBlitFramebuffer(0, 0, m_def.widthPx, m_def.heightPx, 0, 0, windowWidthPx, windowHeightPx, GL_COLOR_BUFFER_BIT, GL_LINEAR);
@@ -1174,7 +1184,8 @@ int Renderer::samples() const {
 
 Image Renderer::readPixels() const {
   Image image = Image::filled(m_def.widthPx, m_def.heightPx, {0, 0, 0, 0});
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, m_gpu->resolveFbo);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, outputFbo());
+  if (m_toWindow) glReadBuffer(GL_BACK);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   std::vector<std::uint8_t> rows(image.rgba.size());
   glReadPixels(0, 0, m_def.widthPx, m_def.heightPx, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());

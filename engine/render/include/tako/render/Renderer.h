@@ -93,8 +93,15 @@ class Renderer {
   /// Binds the resolved frame as the draw target (full viewport), so UI drawn next
   /// (Dear ImGui) lands in it and in readPixels().
   void bindOutput();
-  /// Copies the last frame to the current default framebuffer of size (w, h) px.
+  /// Copies the last frame to the current default framebuffer of size (w, h) px; nothing
+  /// to do while drawing to the window.
   void present(int windowWidthPx, int windowHeightPx);
+  /// With `on`, and no multisampling, frames are drawn straight into the window's default
+  /// framebuffer (which must be the renderer's size): bindOutput() binds it, present() has
+  /// nothing to copy, readPixels() reads its back buffer. For real-time play at full
+  /// scale, where the copy was a full-screen pass on llvmpipe (7 ms of CPU a frame).
+  /// Returns whether frames now go to the window.
+  bool drawToWindow(bool on);
   /// Waits until the GPU (llvmpipe's threads) has finished every command (for timing).
   void finish();
   /// Reads the last frame back (row 0 at the top).
@@ -131,6 +138,8 @@ class Renderer {
   void createTargets();
   void destroyTargets();
   void checkGl(const char* pass);
+  /// Where the scene and the UI are drawn: the renderer's own framebuffer or the window's (0).
+  unsigned outputFbo() const;
 
   RendererDef m_def;
   std::unique_ptr<Gpu> m_gpu;
@@ -140,6 +149,7 @@ class Renderer {
   std::string m_lastGlError;
   bool m_debugOutput = false;
   bool m_softwareGl = false;
+  bool m_toWindow = false;
 };
 
 }  // namespace tako::render
