@@ -353,5 +353,32 @@ TEST_F(RenderPixels, DrawingToTheWindowGivesTheSameFrame) {
   }
 }
 
+// Far ground is drawn with fewer, larger triangles (its colour and light come from a
+// texture): on the flat field the flyer's whole frame, sky and figures included, takes
+// under a quarter of the full terrain grid's triangles (the frustum alone leaves about
+// 40 % of them), and no sky shows through the ground between the coarse chunks, the
+// fine ones and the skirt.
+TEST_F(RenderPixels, FarFlatGroundIsDrawnCoarseAndClosed) {
+  const Heightfield& t = m_def.terrain;
+  const std::size_t stride = std::max<std::size_t>(1, (std::max(t.countX(), t.countZ()) + 159) / 160);
+  const double fullGridTriangles = 2.0 * static_cast<double>((t.countX() - 1) / stride) * static_cast<double>((t.countZ() - 1) / stride);
+  sim::WorldSnapshot ground = m_snap;
+  ground.kites.clear();
+  const Camera camera = makeCamera(CameraMode::Flyer, m_snap, 0);
+  const FrameInfo info = m_renderer->render(ground, camera);
+  EXPECT_LT(static_cast<double>(info.triangles), 0.25 * fullGridTriangles);
+  const Image image = m_renderer->readPixels();
+  Vec3 forward = camera.targetM - camera.eyeM;
+  forward.y() = 0.0;
+  const Vec3 far = camera.eyeM + 600.0 * forward.normalized();
+  const auto horizon = m_renderer->project(Vec3(far.x(), t.minHeightM(), far.z()));
+  ASSERT_TRUE(horizon.has_value());
+  int holes = 0;
+  for (int y = std::clamp(static_cast<int>(horizon->y()) + 2, 0, kH); y < kH; ++y)
+    for (int x = 0; x < kW; ++x)
+      if (image.at(x, y)[2] > image.at(x, y)[1]) ++holes;
+  EXPECT_EQ(holes, 0);
+}
+
 }  // namespace
 }  // namespace tako::render

@@ -125,8 +125,8 @@ void addBox(std::vector<LitVertex>& out, const Vec3& a, const Vec3& b, double w,
 
 // Every GPU object the renderer owns.
 struct Renderer::Gpu {
-  GLuint skyProgram = 0, sunProgram = 0, litProgram = 0, litUnshadowedProgram = 0, kiteProgram = 0, colourProgram = 0, depthProgram = 0,
-         edgeAaProgram = 0;
+  GLuint skyProgram = 0, sunProgram = 0, litProgram = 0, litUnshadowedProgram = 0, groundProgram = 0, groundUnshadowedProgram = 0, kiteProgram = 0,
+         colourProgram = 0, depthProgram = 0, edgeAaProgram = 0;
   GLuint emptyVao = 0;
   // Without multisampling: a copy of the frame the edge pass reads (texture + framebuffer).
   GLuint edgeFbo = 0, edgeTexture = 0, edgeDepth = 0;
@@ -140,11 +140,32 @@ struct Renderer::Gpu {
   // Terrain: static.
   GLuint terrainVao = 0, terrainVbo = 0, terrainIbo = 0;
   GLsizei terrainIndexCount = 0;
-  struct TerrainChunk {
+  // Level l of a chunk takes every 2^l-th column and row of its cells (and the last).
+  static constexpr int kTerrainLevels = 4;
+  static constexpr std::size_t kTerrainChunkCells = 8;
+  struct TerrainLod {
     std::size_t firstIndex = 0, indexCount = 0;
-    Eigen::AlignedBox3d boundsM;  // world (m)
+    double errorM = 0.0;  // the largest height difference from the full grid (m)
+    std::array<std::pair<std::size_t, std::size_t>, 4> walls{};  // first index, count: sides −x, +x, −z, +z
   };
+  struct TerrainChunk {
+    Eigen::AlignedBox3d boundsM;  // world (m), walls included
+    int cellX = -1, cellZ = -1;   // place in the grid of chunks; −1: a piece of the skirt
+    std::vector<TerrainLod> lods; // per level; the skirt's pieces: one
+    int level = 0;                // this frame's
+  };
+  // The grid's chunks (row-major, x fastest), then the skirt's pieces.
   std::vector<TerrainChunk> terrainChunks;
+  std::size_t terrainGridChunks = 0;
+  int terrainChunksX = 0, terrainChunksZ = 0;
+  double terrainCellM = 0.0;  // the full grid's cell (m)
+  // The ground texture (one texel per grid sample: lit colour, sun's share in alpha), the
+  // first sample's world (x, z) (m) and the samples along x and z.
+  GLuint groundTexture = 0;
+  Vec2 groundOriginM = Vec2::Zero(), groundSamples = Vec2::Ones();
+  // This frame's ranges of the terrain's index buffer, for glMultiDrawElements.
+  std::vector<GLsizei> drawCounts;
+  std::vector<const void*> drawOffsets;
   // Dynamic streams, refilled each frame.
   GLuint litVao = 0, litVbo = 0;
   GLuint kiteVao = 0, kiteVbo = 0, kiteIbo = 0;
@@ -255,7 +276,9 @@ Status Renderer::init() {
   if (g.skyProgram != 0) g.sunProgram = gl::buildProgram("sun", shaders::kSunVs, shaders::kSunFs, error);
   if (g.sunProgram != 0) g.litProgram = gl::buildProgram("lit", shaders::kLitVs, shaders::kLitFs, error);
   if (g.litProgram != 0) g.litUnshadowedProgram = gl::buildProgram("lit-unshadowed", shaders::kLitVs, shaders::kLitUnshadowedFs, error);
-  if (g.litUnshadowedProgram != 0) g.kiteProgram = gl::buildProgram("kite", shaders::kKiteVs, shaders::kKiteFs, error);
+  if (g.litUnshadowedProgram != 0) g.groundProgram = gl::buildProgram("ground", shaders::kGroundVs, shaders::kGroundFs, error);
+  if (g.groundProgram != 0) g.groundUnshadowedProgram = gl::buildProgram("ground-unshadowed", shaders::kGroundVs, shaders::kGroundUnshadowedFs, error);
+  if (g.groundUnshadowedProgram != 0) g.kiteProgram = gl::buildProgram("kite", shaders::kKiteVs, shaders::kKiteFs, error);
   if (g.kiteProgram != 0) g.colourProgram = gl::buildProgram("colour", shaders::kColourVs, shaders::kColourFs, error);
   if (g.colourProgram != 0) g.depthProgram = gl::buildProgram("depth", shaders::kDepthVs, shaders::kDepthFs, error);
   if (g.depthProgram != 0) g.edgeAaProgram = gl::buildProgram("edge-aa", shaders::kEdgeAaVs, shaders::kEdgeAaFs, error);
@@ -456,13 +479,14 @@ Renderer::~Renderer() {
   Gpu& g = *m_gpu;
   destroyTargets();
   glUseProgram(0);
-  for (GLuint p : {g.skyProgram, g.sunProgram, g.litProgram, g.litUnshadowedProgram, g.kiteProgram, g.colourProgram, g.depthProgram, g.edgeAaProgram})
+  for (GLuint p : {g.skyProgram, g.sunProgram, g.litProgram, g.litUnshadowedProgram, g.groundProgram, g.groundUnshadowedProgram, g.kiteProgram, g.colourProgram, g.depthProgram, g.edgeAaProgram})
     if (p != 0) glDeleteProgram(p);
   for (GLuint vao : {g.skyVao, g.emptyVao, g.terrainVao, g.litVao, g.kiteVao, g.colourVao}) glDeleteVertexArrays(1, &vao);
   for (GLuint b : {g.skyVbo, g.skyIbo, g.terrainVbo, g.terrainIbo, g.litVbo, g.kiteVbo, g.kiteIbo, g.colourVbo}) glDeleteBuffers(1, &b);
   for (auto& k : g.kites)
     if (k.texture != 0) glDeleteTextures(1, &k.texture);
   glDeleteTextures(1, &g.whiteTexture);
+  if (g.groundTexture != 0) glDeleteTextures(1, &g.groundTexture);
   if (g.shadowDepth != 0) glDeleteTextures(1, &g.shadowDepth);
   if (g.shadowFbo != 0) glDeleteFramebuffers(1, &g.shadowFbo);
   if (m_debugOutput) glDebugMessageCallback(nullptr, nullptr);
@@ -483,12 +507,18 @@ void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style)
   std::vector<LitVertex> verts;
   std::vector<std::uint32_t> indices;
   g.terrainChunks.clear();
+  if (g.groundTexture != 0) glDeleteTextures(1, &g.groundTexture);
+  g.groundTexture = 0;
+  g.terrainGridChunks = 0;
+  g.terrainChunksX = g.terrainChunksZ = 0;
   if (!terrain.empty() && terrain.countX() >= 2 && terrain.countZ() >= 2) {
     // At most ~160 samples a side: llvmpipe sets up every triangle on the CPU.
     const std::size_t stride = std::max<std::size_t>(1, (std::max(terrain.countX(), terrain.countZ()) + 159) / 160);
     const std::size_t nx = (terrain.countX() - 1) / stride + 1, nz = (terrain.countZ() - 1) / stride + 1;
     const double minH = terrain.minHeightM();
-    verts.reserve(nx * nz);
+    // Each sample's colour and normal, then the full grid's vertices (index jx + nx·jz).
+    std::vector<Vec3> colours(nx * nz), normals(nx * nz);
+    std::vector<Vec3> positions(nx * nz);
     for (std::size_t jz = 0; jz < nz; ++jz)
       for (std::size_t jx = 0; jx < nx; ++jx) {
         const std::size_t ix = jx * stride, iz = jz * stride;
@@ -507,30 +537,132 @@ void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style)
           if (y < *style.waterLevelM) c = Vec3(0.16, 0.36, 0.52) * (0.9 + 0.1 * fine);
           else if (y < *style.waterLevelM + 1.2) c = Vec3(0.80, 0.72, 0.52) * (0.92 + 0.08 * fine);
         }
-        (void)minH;
-        LitVertex v{};
-        put(v.pos, Vec3(x, y, z));
-        put(v.normal, n);
-        put(v.colour, rgb(c.x(), c.y(), c.z()));
-        verts.push_back(v);
+        positions[jx + nx * jz] = Vec3(x, y, z);
+        colours[jx + nx * jz] = c;
+        normals[jx + nx * jz] = n;
       }
+    auto addVertex = [&](const Vec3& p, const Vec3& n, const Vec3& c) {
+      LitVertex v{};
+      put(v.pos, p);
+      put(v.normal, n);
+      put(v.colour, rgb(c.x(), c.y(), c.z()));
+      verts.push_back(v);
+      return static_cast<std::uint32_t>(verts.size() - 1);
+    };
+    verts.reserve(2 * nx * nz);
+    for (std::size_t k = 0; k < nx * nz; ++k) addVertex(positions[k], normals[k], colours[k]);
+    constexpr int kLevels = Gpu::kTerrainLevels;
+    // Every level of a chunk uses the full grid's own vertices (the ground's colour and
+    // light are in the texture below, not in the vertices).
+    auto vertexAt = [&](std::size_t jx, std::size_t jz) { return static_cast<std::uint32_t>(jx + nx * jz); };
+    // The ground texture: one texel per grid sample, centred on it, holding the lit colour
+    // (sky ambient + Lambert sun, as kLitVs lights a vertex) and in alpha the sun's share
+    // of it, which a shadow takes away. Filtered bilinearly, it gives the colours the
+    // vertices gave, at any level of the geometry.
+    std::vector<std::uint8_t> texels(nx * nz * 4);
+    for (std::size_t k = 0; k < nx * nz; ++k) {
+      const Rgba8 c8 = rgb(colours[k].x(), colours[k].y(), colours[k].z());
+      const Vec3 c(c8[0] / 255.0, c8[1] / 255.0, c8[2] / 255.0);
+      const Vec3 n = normals[k].normalized();
+      const double ambient = 0.30 + 0.22 * (0.5 + 0.5 * n.y()), sun = 0.62 * std::max(n.dot(m_sunDir), 0.0);
+      const Vec3 lit = c * (ambient + sun);
+      texels[4 * k + 0] = toByte(lit.x());
+      texels[4 * k + 1] = toByte(lit.y());
+      texels[4 * k + 2] = toByte(lit.z());
+      texels[4 * k + 3] = toByte(sun / (ambient + sun));
+    }
+    glGenTextures(1, &g.groundTexture);
+    glBindTexture(GL_TEXTURE_2D, g.groundTexture);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, static_cast<GLsizei>(nx), static_cast<GLsizei>(nz), 0, GL_RGBA, GL_UNSIGNED_BYTE, texels.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    g.groundOriginM = Vec2(positions[0].x(), positions[0].z());
+    g.groundSamples = Vec2(static_cast<double>(nx), static_cast<double>(nz));
+    // The columns (or rows) of a chunk spanning [first, last] at level l.
+    auto lines = [](std::size_t first, std::size_t last, int l) {
+      std::vector<std::size_t> out;
+      for (std::size_t j = first; j < last; j += static_cast<std::size_t>(1) << l) out.push_back(j);
+      out.push_back(last);
+      return out;
+    };
     // The triangles in square chunks of cells, each with its box, so that a frame draws
     // only the chunks in view (llvmpipe transforms and clips every vertex it is given;
-    // the flyer's view has half the field behind it).
-    const std::size_t chunkCells = std::max<std::size_t>(8, (std::max(nx, nz) + 7) / 8);
+    // the flyer's view has half the field behind it), and each at every level, with the
+    // largest height error of that level against the full grid. Each level of a chunk
+    // also hangs a wall below each side, twice as deep as any level's error and 0.2 m
+    // more: where two chunks of different levels meet, their edges differ, and the far
+    // chunk's wall fills the crack the sky would show through (T-junctions without
+    // multisampling; the near chunk's wall is hidden behind its own ground).
+    const std::size_t chunkCells = Gpu::kTerrainChunkCells;
+    double deepestWallM = 0.0;
+    g.terrainChunksX = static_cast<int>((nx - 2) / chunkCells + 1);
+    g.terrainChunksZ = static_cast<int>((nz - 2) / chunkCells + 1);
     for (std::size_t cz = 0; cz + 1 < nz; cz += chunkCells)
       for (std::size_t cx = 0; cx + 1 < nx; cx += chunkCells) {
         Gpu::TerrainChunk chunk;
-        chunk.firstIndex = indices.size();
-        for (std::size_t jz = cz; jz < std::min(cz + chunkCells, nz - 1); ++jz)
-          for (std::size_t jx = cx; jx < std::min(cx + chunkCells, nx - 1); ++jx) {
-            const auto i = static_cast<std::uint32_t>(jx + nx * jz), w = static_cast<std::uint32_t>(nx);
-            indices.insert(indices.end(), {i, i + w, i + 1, i + 1, i + w, i + w + 1});
-            for (std::uint32_t k : {i, i + 1, i + w, i + w + 1}) chunk.boundsM.extend(Vec3(verts[k].pos[0], verts[k].pos[1], verts[k].pos[2]));
+        chunk.cellX = static_cast<int>(cx / chunkCells);
+        chunk.cellZ = static_cast<int>(cz / chunkCells);
+        const std::size_t ex = std::min(cx + chunkCells, nx - 1), ez = std::min(cz + chunkCells, nz - 1);
+        chunk.lods.resize(kLevels);
+        double wallDepthM = 0.0;
+        for (int level = 0; level < kLevels; ++level) {
+            Gpu::TerrainLod& lod = chunk.lods[static_cast<std::size_t>(level)];
+            lod.firstIndex = indices.size();
+            const std::vector<std::size_t> xs = lines(cx, ex, level), zs = lines(cz, ez, level);
+            for (std::size_t b = 0; b + 1 < zs.size(); ++b)
+              for (std::size_t a = 0; a + 1 < xs.size(); ++a) {
+                const std::uint32_t v00 = vertexAt(xs[a], zs[b]), v10 = vertexAt(xs[a + 1], zs[b]);
+                const std::uint32_t v01 = vertexAt(xs[a], zs[b + 1]), v11 = vertexAt(xs[a + 1], zs[b + 1]);
+                indices.insert(indices.end(), {v00, v01, v10, v10, v01, v11});
+                // The height error: the full grid's samples in this quad against its two
+                // triangles (split along v10–v01, as the full grid's cells are).
+                const double h00 = positions[xs[a] + nx * zs[b]].y(), h10 = positions[xs[a + 1] + nx * zs[b]].y();
+                const double h01 = positions[xs[a] + nx * zs[b + 1]].y(), h11 = positions[xs[a + 1] + nx * zs[b + 1]].y();
+                for (std::size_t jz = zs[b]; jz <= zs[b + 1]; ++jz)
+                  for (std::size_t jx = xs[a]; jx <= xs[a + 1]; ++jx) {
+                    const double u = static_cast<double>(jx - xs[a]) / static_cast<double>(xs[a + 1] - xs[a]);
+                    const double v = static_cast<double>(jz - zs[b]) / static_cast<double>(zs[b + 1] - zs[b]);
+                    const double h = u + v <= 1.0 ? h00 + u * (h10 - h00) + v * (h01 - h00) : h11 + (1.0 - u) * (h01 - h11) + (1.0 - v) * (h10 - h11);
+                    lod.errorM = std::max(lod.errorM, std::abs(h - positions[jx + nx * jz].y()));
+                  }
+              }
+            lod.indexCount = indices.size() - lod.firstIndex;
+            wallDepthM = std::max(wallDepthM, 2.0 * lod.errorM);
           }
-        chunk.indexCount = indices.size() - chunk.firstIndex;
-        g.terrainChunks.push_back(chunk);
+        wallDepthM += 0.2;
+        deepestWallM = std::max(deepestWallM, wallDepthM);
+        for (std::size_t jz = cz; jz <= ez; ++jz)
+          for (std::size_t jx = cx; jx <= ex; ++jx) chunk.boundsM.extend(positions[jx + nx * jz]);
+        chunk.boundsM.extend(Vec3(chunk.boundsM.min().x(), chunk.boundsM.min().y() - wallDepthM, chunk.boundsM.min().z()));
+        for (int level = 0; level < kLevels; ++level) {
+            Gpu::TerrainLod& lod = chunk.lods[static_cast<std::size_t>(level)];
+            const std::vector<std::size_t> xs = lines(cx, ex, level), zs = lines(cz, ez, level);
+            // Sides: −x, +x (along z), −z, +z (along x); each wall faces out of the chunk.
+            for (int side = 0; side < 4; ++side) {
+              lod.walls[static_cast<std::size_t>(side)].first = indices.size();
+              const bool alongZ = side < 2;
+              const std::vector<std::size_t>& run = alongZ ? zs : xs;
+              std::uint32_t prevTop = 0, prevBottom = 0;
+              for (std::size_t k = 0; k < run.size(); ++k) {
+                const std::size_t jx = alongZ ? (side == 0 ? cx : ex) : run[k], jz = alongZ ? run[k] : (side == 2 ? cz : ez);
+                const std::uint32_t top = vertexAt(jx, jz);
+                const LitVertex t = verts[top];
+                const std::uint32_t bottom = addVertex(positions[jx + nx * jz] - Vec3(0.0, wallDepthM, 0.0), Vec3(t.normal[0], t.normal[1], t.normal[2]),
+                                                       Vec3(t.colour[0], t.colour[1], t.colour[2]) / 255.0);
+                if (k > 0) indices.insert(indices.end(), {prevTop, prevBottom, top, top, prevBottom, bottom});
+                prevTop = top;
+                prevBottom = bottom;
+              }
+              lod.walls[static_cast<std::size_t>(side)].second = indices.size() - lod.walls[static_cast<std::size_t>(side)].first;
+            }
+          }
+        g.terrainChunks.push_back(std::move(chunk));
       }
+    g.terrainGridChunks = g.terrainChunks.size();
+    g.terrainCellM = static_cast<double>(stride) * terrain.spacingM();
     // A flat skirt out to the horizon around the grid, at its lowest height, so the
     // ground never ends in the sky. It is a ring of strips that share the grid's own edge
     // vertices: a skirt with edges of its own would meet the grid in T-junctions and at
@@ -567,13 +699,14 @@ void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style)
     std::size_t pieceFirst = indices.size();
     auto closePiece = [&] {
       Gpu::TerrainChunk piece;
-      piece.firstIndex = pieceFirst;
-      piece.indexCount = indices.size() - pieceFirst;
+      piece.lods.resize(1);
+      piece.lods[0].firstIndex = pieceFirst;
+      piece.lods[0].indexCount = indices.size() - pieceFirst;
       for (std::size_t k = pieceFirst; k < indices.size(); ++k) {
         const LitVertex& v = verts[indices[k]];
         piece.boundsM.extend(Vec3(v.pos[0], v.pos[1], v.pos[2]));
       }
-      if (piece.indexCount > 0) g.terrainChunks.push_back(piece);
+      if (piece.lods[0].indexCount > 0) g.terrainChunks.push_back(std::move(piece));
       pieceFirst = indices.size();
     };
     for (int k = 0; k < 4; ++k) {
@@ -584,6 +717,13 @@ void Renderer::setTerrain(const Heightfield& terrain, const TerrainStyle& style)
         const std::uint32_t nextEdge = edge + side.step;
         const std::uint32_t nextMid = ringVertex(nextEdge, side.outward, nearM), nextOuter = ringVertex(nextEdge, side.outward, far);
         strip(edge, nextEdge, nextMid, mid);
+        // A wall below the skirt's inner edge: seen from the field, the skirt lies beyond
+        // a grid chunk's edge, and where that chunk is coarser than the skirt's edge the
+        // wall below the skirt's side fills the crack (a chunk's own wall hangs on the
+        // near side, behind its ground).
+        const std::uint32_t wallA = addVertex(positions[edge] - Vec3(0.0, deepestWallM, 0.0), normals[edge], Vec3(verts[edge].colour[0], verts[edge].colour[1], verts[edge].colour[2]) / 255.0);
+        const std::uint32_t wallB = addVertex(positions[nextEdge] - Vec3(0.0, deepestWallM, 0.0), normals[nextEdge], Vec3(verts[nextEdge].colour[0], verts[nextEdge].colour[1], verts[nextEdge].colour[2]) / 255.0);
+        indices.insert(indices.end(), {edge, wallA, nextEdge, nextEdge, wallA, wallB});
         strip(mid, nextMid, nextOuter, outer);
         edge = nextEdge;
         mid = nextMid;
@@ -989,25 +1129,76 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
       return !footprint.isEmpty() && c.boundsM.min().x() <= footprint.max().x() && c.boundsM.max().x() >= footprint.min().x() &&
              c.boundsM.min().z() <= footprint.max().y() && c.boundsM.max().z() >= footprint.min().y();
     };
-    std::size_t runFirst = 0, runCount = 0;
-    auto flush = [&] {
-      if (runCount == 0) return;
-      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(runCount), GL_UNSIGNED_INT, gl::offset(runFirst * sizeof(std::uint32_t)));
-      ++info.drawCalls;
-      info.triangles += runCount / 3;
-      runCount = 0;
+    // Each grid chunk's level: as coarse as keeps its height error within kErrorPx on
+    // screen at the chunk's point nearest the eye (its colour and light come from the
+    // ground texture, whatever the level). Far ground seen at a grazing angle has cells a
+    // fraction of a pixel tall, and each of their triangles cost llvmpipe a setup and the
+    // shading of every 4 × 4 block it touches; the flat field is flat at every level.
+    constexpr double kErrorPx = 0.5;
+    constexpr int kLevels = Gpu::kTerrainLevels;
+    for (std::size_t i = 0; i < g.terrainGridChunks; ++i) {
+      Gpu::TerrainChunk& c = g.terrainChunks[i];
+      const double nearestM = c.boundsM.exteriorDistance(eye);
+      c.level = 0;
+      while (c.level + 1 < kLevels && c.lods[static_cast<std::size_t>(c.level + 1)].errorM <= kErrorPx * pixelAngle * nearestM) ++c.level;
+    }
+    // The level of the neighbour across a side (−x, +x, −z, +z); past the grid's edge,
+    // the skirt, which meets the full grid's edge vertices (and has its own wall).
+    auto neighbour = [&](const Gpu::TerrainChunk& c, int side) {
+      const int x = c.cellX + (side == 0 ? -1 : side == 1 ? 1 : 0), z = c.cellZ + (side == 2 ? -1 : side == 3 ? 1 : 0);
+      if (x < 0 || z < 0 || x >= g.terrainChunksX || z >= g.terrainChunksZ) return 0;
+      const Gpu::TerrainChunk& n = g.terrainChunks[static_cast<std::size_t>(x + g.terrainChunksX * z)];
+      return n.level;
     };
-    // The shadowed chunks (around the flyer, near the camera) first, so that llvmpipe's
-    // depth test skips more of the far ground's pixels.
-    for (const bool inShadowMap : {true, false}) {
-      if (!inShadowMap) lighting(g.litUnshadowedProgram);
-      for (const Gpu::TerrainChunk& c : g.terrainChunks) {
-        if (shadowed(c) != inShadowMap || !visible(c)) continue;
-        if (runCount > 0 && runFirst + runCount != c.firstIndex) flush();
-        if (runCount == 0) runFirst = c.firstIndex;
-        runCount += c.indexCount;
+    // Nearest first, so that llvmpipe's depth test skips more of the far ground's pixels,
+    // in one multi-draw per program.
+    struct Visible {
+      double distanceM;
+      std::size_t chunk;
+    };
+    std::vector<Visible> order;
+    for (std::size_t i = 0; i < g.terrainChunks.size(); ++i)
+      if (visible(g.terrainChunks[i])) order.push_back({g.terrainChunks[i].boundsM.exteriorDistance(eye), i});
+    std::sort(order.begin(), order.end(), [](const Visible& a, const Visible& b) { return a.distanceM < b.distanceM; });
+    // Four programs: the grid's chunks (textured) and the skirt's pieces (vertex colours),
+    // each with and without the shadow map.
+    auto groundProgram = [&](GLuint program) {
+      lighting(program);
+      setInt(program, "uGround", 2);
+      glUniform2f(glGetUniformLocation(program, "uGroundOrigin"), static_cast<float>(g.groundOriginM.x()), static_cast<float>(g.groundOriginM.y()));
+      setFloat(program, "uGroundCell", g.terrainCellM);
+      glUniform2f(glGetUniformLocation(program, "uGroundSamples"), static_cast<float>(g.groundSamples.x()), static_cast<float>(g.groundSamples.y()));
+    };
+    glActiveTexture(GL_TEXTURE2);
+    glBindTexture(GL_TEXTURE_2D, g.groundTexture);
+    glActiveTexture(GL_TEXTURE0);
+    for (int pass = 0; pass < 4; ++pass) {
+      const bool inShadowMap = pass % 2 == 0, gridPass = pass < 2;
+      g.drawCounts.clear();
+      g.drawOffsets.clear();
+      auto add = [&](std::size_t first, std::size_t count) {
+        if (count == 0) return;
+        g.drawCounts.push_back(static_cast<GLsizei>(count));
+        g.drawOffsets.push_back(gl::offset(first * sizeof(std::uint32_t)));
+        info.triangles += count / 3;
+      };
+      for (const Visible& v : order) {
+        const Gpu::TerrainChunk& c = g.terrainChunks[v.chunk];
+        const bool grid = c.cellX >= 0;
+        if (shadowed(c) != inShadowMap || grid != gridPass) continue;
+        const Gpu::TerrainLod& lod = c.lods[grid ? static_cast<std::size_t>(c.level) : 0];
+        add(lod.firstIndex, lod.indexCount);
+        if (!grid) continue;
+        // A wall where the neighbour's vertices along the shared side differ from ours.
+        for (int side = 0; side < 4; ++side) {
+          if (neighbour(c, side) != c.level) add(lod.walls[static_cast<std::size_t>(side)].first, lod.walls[static_cast<std::size_t>(side)].second);
+        }
       }
-      flush();
+      if (g.drawCounts.empty()) continue;
+      if (gridPass) groundProgram(inShadowMap ? g.groundProgram : g.groundUnshadowedProgram);
+      else lighting(inShadowMap ? g.litProgram : g.litUnshadowedProgram);
+      glMultiDrawElements(GL_TRIANGLES, g.drawCounts.data(), GL_UNSIGNED_INT, g.drawOffsets.data(), static_cast<GLsizei>(g.drawCounts.size()));
+      ++info.drawCalls;
     }
     lighting(g.litProgram);
   }

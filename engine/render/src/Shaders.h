@@ -133,6 +133,48 @@ inline const char* kLitUnshadowedFs = "#version 330 core\n"
 }
 )";
 
+// The terrain's grid: its colour and light from the ground texture (one texel per grid
+// sample, lit as kLitVs lights a vertex; alpha the sun's share, which a shadow removes),
+// so that far chunks can be drawn with fewer, larger triangles and keep their look.
+inline const char* kGroundVs = R"(#version 330 core
+layout(location = 0) in vec3 aPos;
+uniform mat4 uViewProj;
+uniform mat4 uLightViewProj;
+out vec3 vWorld;
+out vec3 vLight;
+void main() {
+  vWorld = aPos;
+  vLight = (uLightViewProj * vec4(aPos, 1.0)).xyz;  // orthographic: w = 1
+  gl_Position = uViewProj * vec4(aPos, 1.0);
+}
+)";
+
+#define TAKO_GROUND_GLSL                                                                \
+  "uniform sampler2D uGround;\n"                                                        \
+  "uniform vec2 uGroundOrigin;\n"                                                       \
+  "uniform float uGroundCell;\n"                                                        \
+  "uniform vec2 uGroundSamples;\n"                                                      \
+  "vec4 ground(vec3 world) {\n"                                                         \
+  "  return texture(uGround, ((world.xz - uGroundOrigin) / uGroundCell + 0.5) / uGroundSamples);\n" \
+  "}\n"
+
+inline const char* kGroundFs = "#version 330 core\n"
+  "in vec3 vWorld;\nin vec3 vLight;\nout vec4 fragColour;\n"
+  TAKO_LIGHTING_GLSL
+  TAKO_GROUND_GLSL
+  R"(void main() {
+  vec4 t = ground(vWorld);
+  fragColour = vec4(haze(t.rgb * (1.0 - t.a + t.a * shadowAt(vec4(vLight, 1.0))), vWorld), 1.0);
+}
+)";
+
+inline const char* kGroundUnshadowedFs = "#version 330 core\n"
+  "in vec3 vWorld;\nout vec4 fragColour;\n"
+  TAKO_HAZE_GLSL
+  TAKO_GROUND_GLSL
+  R"(void main() { fragColour = vec4(haze(ground(vWorld).rgb, vWorld), 1.0); }
+)";
+
 // Kites: position, normal (world), uv, vertex colour and the painted texture.
 inline const char* kKiteVs = R"(#version 330 core
 layout(location = 0) in vec3 aPos;
@@ -284,5 +326,6 @@ void main() {
 
 #undef TAKO_LIGHTING_GLSL
 #undef TAKO_HAZE_GLSL
+#undef TAKO_GROUND_GLSL
 
 }  // namespace tako::render::shaders
