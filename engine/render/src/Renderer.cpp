@@ -977,17 +977,26 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
   // of half-size shadowRadiusM around the focus. Ground outside the box is in sunlight,
   // so a smaller map gives the kite's shadow more texels than a map over the whole field.
   const Mat4f lightView = lookAt(focus + 200.0 * m_sunDir, focus, Vec3::UnitY());
+  // Each caster's own box too (a figure, a kite): only ground under one of them can be in
+  // shadow, the rest of the map's box holds the cleared depth.
   Eigen::AlignedBox2d casters;
+  std::vector<Eigen::AlignedBox2d> casterBoxes;
   auto addCaster = [&](const Eigen::Vector4f& worldM) {
     const Eigen::Vector4f v = lightView * worldM;
     casters.extend(Vec2(static_cast<double>(v.x()), static_cast<double>(v.y())));
+    casterBoxes.back().extend(Vec2(static_cast<double>(v.x()), static_cast<double>(v.y())));
   };
-  for (const LitVertex& v : g.lit) addCaster(Eigen::Vector4f(v.pos[0], v.pos[1], v.pos[2], 1.0f));
-  for (const KiteDraw& d : kiteDraws)
+  for (const auto& [first, last] : figureRanges) {
+    casterBoxes.emplace_back();
+    for (std::size_t v = first; v < last; ++v) addCaster(Eigen::Vector4f(g.lit[v].pos[0], g.lit[v].pos[1], g.lit[v].pos[2], 1.0f));
+  }
+  for (const KiteDraw& d : kiteDraws) {
+    casterBoxes.emplace_back();
     for (std::size_t v = d.firstVertex; v < d.firstVertex + d.vertexCount; ++v) {
       const KiteVertex& kv = g.kiteVerts[v];
       addCaster(d.model * Eigen::Vector4f(kv.pos[0], kv.pos[1], kv.pos[2], 1.0f));
     }
+  }
   const double r = m_def.shadowRadiusM, marginM = 0.5;
   const Eigen::AlignedBox2d field(Vec2(-r, -r), Vec2(r, r));
   Eigen::AlignedBox2d fitted = casters;
@@ -1109,25 +1118,39 @@ FrameInfo Renderer::render(const sim::WorldSnapshot& snapshot, const Camera& cam
       }
       return true;
     };
-    // Where on the ground a shadow can fall: the shadow map's box carried along the sun's
-    // rays down to the terrain's lowest and highest ground, as a box in x and z. Ground
-    // outside it is drawn without the map (its pixels are the same: shadowAt is 1 there).
-    Eigen::AlignedBox2d footprint;
+    // Where on the ground a shadow can fall: each caster's box in the map (with the
+    // margin, more than a texel of the lookup's 2 × 2) carried along the sun's rays down to
+    // the terrain's lowest and highest ground, as boxes in x and z. Ground outside them is
+    // drawn without the map (its pixels are the same: shadowAt is 1 there, the map holding
+    // its cleared depth or the ground lying outside it).
+    std::vector<Eigen::AlignedBox2d> footprints;
     if (shadows && m_sunDir.y() > 1e-3) {
       const Eigen::Matrix4d lightToWorld = lightView.cast<double>().inverse();
       const double lowM = g.terrain.empty() ? 0.0 : g.terrain.minHeightM(), highM = g.terrain.empty() ? 0.0 : g.terrain.maxHeightM();
-      for (double x : {fitted.min().x(), fitted.max().x()})
-        for (double y : {fitted.min().y(), fitted.max().y()}) {
-          const Vec3 a = (lightToWorld * Vec4(x, y, 0.0, 1.0)).head<3>();
-          for (double groundM : {lowM, highM}) {
-            const Vec3 p = a - (a.y() - groundM) / m_sunDir.y() * m_sunDir;
-            footprint.extend(Vec2(p.x(), p.z()));
+      for (Eigen::AlignedBox2d box : casterBoxes) {
+        if (box.isEmpty()) continue;
+        box.min() -= Vec2::Constant(marginM);
+        box.max() += Vec2::Constant(marginM);
+        box = box.intersection(fitted);
+        if (box.isEmpty()) continue;
+        Eigen::AlignedBox2d footprint;
+        for (double x : {box.min().x(), box.max().x()})
+          for (double y : {box.min().y(), box.max().y()}) {
+            const Vec3 a = (lightToWorld * Vec4(x, y, 0.0, 1.0)).head<3>();
+            for (double groundM : {lowM, highM}) {
+              const Vec3 p = a - (a.y() - groundM) / m_sunDir.y() * m_sunDir;
+              footprint.extend(Vec2(p.x(), p.z()));
+            }
           }
-        }
+        footprints.push_back(footprint);
+      }
     }
     auto shadowed = [&](const Gpu::TerrainChunk& c) {
-      return !footprint.isEmpty() && c.boundsM.min().x() <= footprint.max().x() && c.boundsM.max().x() >= footprint.min().x() &&
-             c.boundsM.min().z() <= footprint.max().y() && c.boundsM.max().z() >= footprint.min().y();
+      for (const Eigen::AlignedBox2d& f : footprints)
+        if (c.boundsM.min().x() <= f.max().x() && c.boundsM.max().x() >= f.min().x() && c.boundsM.min().z() <= f.max().y() &&
+            c.boundsM.max().z() >= f.min().y())
+          return true;
+      return false;
     };
     // Each grid chunk's level: as coarse as keeps its height error within kErrorPx on
     // screen at the chunk's point nearest the eye (its colour and light come from the
