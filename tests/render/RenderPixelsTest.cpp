@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 
 #include <filesystem>
@@ -324,6 +325,59 @@ TEST_F(RenderPixels, NoSkyShowsThroughTheGround) {
       }
     EXPECT_EQ(holes, 0) << "camera " << static_cast<int>(mode) << ", rows " << firstRow << "–" << kH;
   }
+}
+
+// Real-time play draws straight into the window's framebuffer (no full-screen copy): the
+// frame there is the one drawn into the renderer's own framebuffer, in colour (the window
+// has no alpha channel), kite, string, shadow and the silhouette pass (which copies the
+// window's colour and depth) included, and with no GL error.
+TEST_F(RenderPixels, DrawingToTheWindowGivesTheSameFrame) {
+  for (const CameraMode mode : {CameraMode::Flyer, CameraMode::Chase}) {
+    const Camera camera = makeCamera(mode, m_snap, 0);
+    ASSERT_FALSE(m_renderer->drawToWindow(false));
+    m_renderer->render(m_snap, camera);
+    const Image own = m_renderer->readPixels();
+    // llvmpipe has no multisampling here, so nothing stands in the way.
+    ASSERT_TRUE(m_renderer->drawToWindow(true));
+    m_renderer->render(m_snap, camera);
+    const Image window = m_renderer->readPixels();
+    m_renderer->drawToWindow(false);
+    int largest = 0;
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x)
+        for (std::size_t ch = 0; ch < 3; ++ch) largest = std::max(largest, std::abs(own.at(x, y)[ch] - window.at(x, y)[ch]));
+    // 1/255: llvmpipe blends into (and the silhouette pass copies from) an RGBA and the
+    // window's BGRX storage in different code, which rounds a few blended edge pixels of
+    // the kite and line the other way (measured: at most 1, on under 100 of 57 600 px).
+    EXPECT_LE(largest, 1) << "camera " << static_cast<int>(mode);
+  }
+}
+
+// Far ground is drawn with fewer, larger triangles (its colour and light come from a
+// texture): on the flat field the flyer's whole frame, sky and figures included, takes
+// under a quarter of the full terrain grid's triangles (the frustum alone leaves about
+// 40 % of them), and no sky shows through the ground between the coarse chunks, the
+// fine ones and the skirt.
+TEST_F(RenderPixels, FarFlatGroundIsDrawnCoarseAndClosed) {
+  const Heightfield& t = m_def.terrain;
+  const std::size_t stride = std::max<std::size_t>(1, (std::max(t.countX(), t.countZ()) + 159) / 160);
+  const double fullGridTriangles = 2.0 * static_cast<double>((t.countX() - 1) / stride) * static_cast<double>((t.countZ() - 1) / stride);
+  sim::WorldSnapshot ground = m_snap;
+  ground.kites.clear();
+  const Camera camera = makeCamera(CameraMode::Flyer, m_snap, 0);
+  const FrameInfo info = m_renderer->render(ground, camera);
+  EXPECT_LT(static_cast<double>(info.triangles), 0.25 * fullGridTriangles);
+  const Image image = m_renderer->readPixels();
+  Vec3 forward = camera.targetM - camera.eyeM;
+  forward.y() = 0.0;
+  const Vec3 far = camera.eyeM + 600.0 * forward.normalized();
+  const auto horizon = m_renderer->project(Vec3(far.x(), t.minHeightM(), far.z()));
+  ASSERT_TRUE(horizon.has_value());
+  int holes = 0;
+  for (int y = std::clamp(static_cast<int>(horizon->y()) + 2, 0, kH); y < kH; ++y)
+    for (int x = 0; x < kW; ++x)
+      if (image.at(x, y)[2] > image.at(x, y)[1]) ++holes;
+  EXPECT_EQ(holes, 0);
 }
 
 }  // namespace
