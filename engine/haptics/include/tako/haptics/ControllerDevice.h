@@ -9,6 +9,7 @@
 
 #include "tako/haptics/Device.h"
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -60,7 +61,7 @@ class ControllerDevice final : public Device {
   int m_effect = -1;
   bool m_sdlController = false;
   bool m_sdlHaptic = false;
-  bool m_connected = false;
+  std::atomic<bool> m_connected{false};  // written by read() (servo thread), read by connected() from any thread
   std::string m_name = "controller";
   Vec3 m_positionM = Vec3::Zero();
   Vec3 m_velocityMps = Vec3::Zero();

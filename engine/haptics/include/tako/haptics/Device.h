@@ -35,8 +35,10 @@ struct DeviceSample {
 };
 
 /// A force-feedback or input device. open() and close() are called by the owner
-/// while no servo loop runs; read(), writeForce() and connected() only from the
-/// servo thread (the thread that calls ServoLoop::tick).
+/// while no servo loop runs; read() and writeForce() only from the servo thread (the
+/// thread that calls ServoLoop::tick). connected() may be called from any thread while
+/// the servo loop runs (the game polls it each frame to notice an unplugged device), so
+/// what read() changes of its answer is atomic.
 class Device {
  public:
   virtual ~Device() = default;

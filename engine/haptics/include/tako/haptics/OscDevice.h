@@ -74,7 +74,7 @@ class OscDevice final : public Device {
   std::optional<OscEndpoint> m_peer;
   std::optional<std::int32_t> m_lastSequence;
   double m_lastStateS = 0.0;
-  bool m_connected = false;
+  std::atomic<bool> m_connected{false};  // written by read() (servo thread), read by connected() from any thread
   std::vector<std::uint8_t> m_buffer;
   OscMessage m_message;
   std::atomic<std::uint64_t> m_packets{0}, m_accepted{0}, m_malformed{0}, m_wrongTypes{0}, m_unknown{0},

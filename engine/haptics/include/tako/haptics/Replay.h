@@ -5,6 +5,7 @@
 
 #include "tako/haptics/Device.h"
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -78,7 +79,7 @@ class ReplayDevice final : public Device {
   DeviceStream m_stream;
   std::size_t m_next = 0;
   bool m_open = false;
-  bool m_connected = false;
+  std::atomic<bool> m_connected{false};  // written by read() (servo thread), read by connected() from any thread
   Vec3 m_lastForceN = Vec3::Zero();
 };
 

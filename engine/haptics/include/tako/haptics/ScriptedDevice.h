@@ -7,6 +7,7 @@
 #include "tako/core/Result.h"
 #include "tako/haptics/Device.h"
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -75,7 +76,7 @@ class ScriptedDevice final : public Device {
  private:
   ScriptedMotion m_motion;
   bool m_open = false;
-  bool m_ended = false;
+  std::atomic<bool> m_ended{false};  // written by read() (servo thread), read by connected() from any thread
   bool m_started = false;
   double m_startS = 0.0;
   Vec3 m_lastForceN = Vec3::Zero();
