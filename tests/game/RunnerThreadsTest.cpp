@@ -12,6 +12,7 @@
 
 #include "tako/assets/MatchLoader.h"
 #include "tako/assets/ScenarioLoader.h"
+#include "tako/haptics/MouseKeyboardDevice.h"
 #include "tako/haptics/ScriptedDevice.h"
 #include "tako/haptics/ServoLoop.h"
 
@@ -162,6 +163,45 @@ TEST(RunnerThreads, FreeFlightWithAServoLoopPauseStepResetAndServoRestart) {
   const SimStats stats = runner.stats();
   EXPECT_EQ(stats.status, sim::RunStatus::Ok);
   EXPECT_GT(player.device.forcesWritten(), 0u) << "the device felt the line";
+}
+
+// The default play: the mouse. This thread is the game's event loop: it drags the hand,
+// turns the wheel, holds a reel key and reads the force to show, while the servo thread
+// reads the device and the simulation thread flies the kite.
+TEST(RunnerThreads, TheMouseDrivenFromTheEventLoopFliesTheKite) {
+  auto world = steadyFlight();
+  ASSERT_NE(world, nullptr);
+  const Vec3 handFromFlyerM = world->kiteSample(0).handPositionM - world->flyerPositionM();
+  haptics::MouseKeyboardDevice mouse;
+  ASSERT_TRUE(mouse.open().ok());
+  haptics::HandExchange exchange;
+  haptics::ServoDef def;
+  def.mapping.originWorldM = handFromFlyerM;
+  haptics::ServoLoop servo(mouse, exchange, def);
+  ASSERT_TRUE(servo.start().ok());
+  SimRunner runner(std::move(world), &exchange);
+  runner.start();
+  sim::WorldSnapshot snapshot;
+  Vec3 shownN = Vec3::Zero();
+  bool shown = false;
+  int frame = 0;
+  ASSERT_TRUE(waitFor([&] {
+    // One "frame" of events: a drag to and fro, a wheel click, the reel key now and then.
+    mouse.dragButton(true);
+    mouse.mouseMotion((frame / 20) % 2 == 0 ? 3.0 : -3.0, (frame / 30) % 2 == 0 ? -2.0 : 2.0);
+    if (frame % 50 == 0) mouse.mouseWheel(frame % 100 == 0 ? 1.0 : -1.0);
+    mouse.reelKeys(frame % 200 < 20, false);
+    if (mouse.shownForce(shownN)) shown = true;
+    ++frame;
+    runner.latest(snapshot);
+    return snapshot.steps >= 300 && shown && frame >= 100;
+  }));
+  mouse.dragButton(false);
+  runner.stop();
+  servo.stop();
+  EXPECT_TRUE(allFinite(shownN));
+  EXPECT_EQ(runner.stats().status, sim::RunStatus::Ok);
+  EXPECT_GT(servo.stats().ticks, 0u);
 }
 
 // Kenka-dako with two people: the simulation thread steps the Match, one servo thread
