@@ -1,5 +1,5 @@
 tako_add_test(assets
-  SOURCES EnvironmentLoaderTest.cpp
+  SOURCES EnvironmentLoaderTest.cpp ImageTest.cpp
   LIBS tako::assets)
 # Mesh import, outline rectangles and imported flight (issue 8).
 target_sources(tako_assets_tests PRIVATE MeshFiles.cpp KiteImportTest.cpp OutlineTest.cpp ImportedFlightTest.cpp KiteMeshTest.cpp FbxImportTest.cpp)

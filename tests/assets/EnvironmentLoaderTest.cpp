@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace tako::assets {
@@ -97,6 +98,41 @@ TEST_F(EnvironmentLoaderFiles, HeightmapOfTheWrongSizeNamesTheField) {
   EXPECT_NE(msg.find("env.json"), std::string::npos) << msg;
   EXPECT_NE(msg.find("terrain.heightmap.width_px"), std::string::npos) << msg;
   EXPECT_NE(msg.find("65 x 65"), std::string::npos) << msg;
+}
+
+// stb_image grows its buffer to an IDAT chunk's declared length before reading it: the
+// fuzzer's 79-byte PNG declaring a 1.7 GB chunk (tests/fuzz/crashes/heightmap/
+// idat-length-1.7gb.png) allocated 1.7 GB before failing. A chunk longer than the file is
+// now refused before decoding, naming the field; so is a PNG cut short.
+TEST_F(EnvironmentLoaderFiles, APngChunkLongerThanTheFileIsRefusedBeforeDecoding) {
+  std::ostringstream read;
+  read << std::ifstream(kShipped / "coast-heightmap.png", std::ios::binary).rdbuf();
+  const std::string png = read.str();
+  const std::size_t idat = png.find("IDAT");
+  ASSERT_NE(idat, std::string::npos);
+  ASSERT_GE(idat, 4u);
+  // The first IDAT's length (the 4 bytes before its type) set to 0x7FFF0000 bytes.
+  std::string huge = png;
+  huge[idat - 4] = '\x7f';
+  huge[idat - 3] = '\xff';
+  huge[idat - 2] = '\0';
+  huge[idat - 1] = '\0';
+  write("huge-chunk.png", huge);
+  auto env = loadEnvironmentFile(write("env.json", coastWith("huge-chunk.png", 65)));
+  ASSERT_FALSE(env.ok());
+  std::string msg = env.error().describe();
+  EXPECT_NE(msg.find("terrain.heightmap.image"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("a chunk declares 2147418112 bytes"), std::string::npos) << msg;
+
+  write("cut.png", png.substr(0, png.size() / 2));
+  env = loadEnvironmentFile(write("env2.json", coastWith("cut.png", 65)));
+  ASSERT_FALSE(env.ok());
+  msg = env.error().describe();
+  EXPECT_NE(msg.find("truncated or corrupt"), std::string::npos) << msg;
+
+  // The untouched file still loads.
+  write("whole.png", png);
+  EXPECT_TRUE(loadEnvironmentFile(write("env3.json", coastWith("whole.png", 65))).ok());
 }
 
 TEST_F(EnvironmentLoaderFiles, BadFieldsReportTheFile) {

@@ -1,4 +1,5 @@
 #include "tako/assets/EnvironmentLoader.h"
+#include "tako/assets/Image.h"
 
 #include "tako/core/Json.h"
 #include "tako/core/Paths.h"
@@ -7,7 +8,10 @@
 
 #include <cmath>
 #include <cstdint>
+#include <fstream>
+#include <limits>
 #include <memory>
+#include <string>
 #include <system_error>
 #include <vector>
 
@@ -19,24 +23,40 @@ constexpr const char* kImageField = "terrain.heightmap.image";
 
 // Why: Debian's libstb already contains stb_image's implementation, so this file
 // only declares its use; 16-bit loading keeps the precision of 16-bit heightmaps
-// and widens 8-bit ones exactly (×257).
+// and widens 8-bit ones exactly (×257). The file is read once and decoded from memory.
 Result<Heightfield> decodeHeightmap(const fluid::EnvironmentDef& def, const std::filesystem::path& file) {
   const std::filesystem::path image = file.parent_path() / def.terrain.heightmap.image;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(image, ec))
     return makeError(file.string(), kImageField, "heightmap image " + image.string() + " does not exist");
+  std::ifstream in(image, std::ios::binary | std::ios::ate);
+  const std::streamoff fileBytes = in ? static_cast<std::streamoff>(in.tellg()) : -1;
+  if (fileBytes < 0) return makeError(file.string(), kImageField, "cannot read heightmap image " + image.string());
+  // stb takes the length as an int; a heightmap of 8192 x 8192 16-bit pixels is far smaller.
+  if (fileBytes > std::numeric_limits<int>::max())
+    return makeError(file.string(), kImageField, "heightmap image " + image.string() + " is larger than 2 GB");
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(fileBytes));
+  in.seekg(0);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), fileBytes))
+    return makeError(file.string(), kImageField, "cannot read heightmap image " + image.string());
+  // Why: stb_image grows its buffer to an IDAT chunk's declared length before reading it
+  // (fuzzing: a 79-byte PNG declaring a 1.7 GB chunk allocated 1.7 GB), so the chunks are
+  // checked against the file's size first.
+  TAKO_TRY(checkPngChunks(bytes.data(), bytes.size(), file.string() + " (" + def.terrain.heightmap.image + ")", kImageField));
+  const int length = static_cast<int>(bytes.size());
   int width = 0, height = 0, channels = 0;
   // Why: the header's size is checked against the declared one before decoding, so a
   // small file claiming a huge image (found by fuzzing: 79 KB → 800 MB) is refused
   // without allocating it.
   const auto& hm = def.terrain.heightmap;
-  if (stbi_info(image.string().c_str(), &width, &height, &channels) != 0 && (width != hm.widthPx || height != hm.heightPx))
+  if (stbi_info_from_memory(bytes.data(), length, &width, &height, &channels) != 0 &&
+      (width != hm.widthPx || height != hm.heightPx))
     return makeError(file.string(), "terrain.heightmap.width_px",
                      "the image " + hm.image + " is " + std::to_string(width) + " x " + std::to_string(height) +
                          " pixels, but width_px x height_px declare " + std::to_string(hm.widthPx) + " x " +
                          std::to_string(hm.heightPx));
-  std::unique_ptr<stbi_us, void (*)(void*)> pixels(stbi_load_16(image.string().c_str(), &width, &height, &channels, 1),
-                                                   stbi_image_free);
+  std::unique_ptr<stbi_us, void (*)(void*)> pixels(
+      stbi_load_16_from_memory(bytes.data(), length, &width, &height, &channels, 1), stbi_image_free);
   if (!pixels) {
     const char* why = stbi_failure_reason();
     return makeError(file.string(), kImageField,

@@ -65,6 +65,29 @@ Image Image::solid(int w, int h, const Vec4& c) {
   return img;
 }
 
+// Why: stb_image grows its buffer to an IDAT chunk's declared length before it reads the
+// chunk, so a PNG of a few bytes declaring a chunk of 0.5–1.7 GB (found by fuzzing, as a
+// heightmap and as a texture inside a mesh) allocated that much before failing.
+Status checkPngChunks(const std::uint8_t* bytes, std::size_t size, const std::string& label, const std::string& field) {
+  static constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes == nullptr || size < 8 || !std::equal(std::begin(kSignature), std::end(kSignature), bytes)) return Status::success();
+  std::size_t at = 8;
+  // Each chunk: a 4-byte big-endian length, a 4-byte type, the data, a 4-byte CRC.
+  while (size - at >= 8) {
+    const std::uint64_t length = (std::uint64_t{bytes[at]} << 24) | (std::uint64_t{bytes[at + 1]} << 16) |
+                                 (std::uint64_t{bytes[at + 2]} << 8) | std::uint64_t{bytes[at + 3]};
+    const bool end = std::memcmp(bytes + at + 4, "IEND", 4) == 0;
+    const std::uint64_t remaining = size - at - 8;
+    if (length + 4 > remaining)
+      return makeError(label, field,
+                       "the PNG is truncated or corrupt: a chunk declares " + std::to_string(length) +
+                           " bytes where the file holds " + std::to_string(remaining < 4 ? 0 : remaining - 4));
+    at += 12 + static_cast<std::size_t>(length);
+    if (end) break;
+  }
+  return Status::success();
+}
+
 // Why: 8192 pixels a side (256 MB as RGBA) is far past any kite texture (the importer
 // writes at most 2048) and bounds what one image may cost.
 constexpr int kMaxDecodedSidePx = 8192;
@@ -72,6 +95,7 @@ constexpr int kMaxDecodedSidePx = 8192;
 Result<Image> decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& label) {
   if (bytes == nullptr || size == 0) return makeError(label, "", "the image is empty");
   if (size > static_cast<std::size_t>(1) << 30) return makeError(label, "", "the image is larger than 1 GiB");
+  TAKO_TRY(checkPngChunks(bytes, size, label, ""));
   int w = 0, h = 0, channels = 0;
   // Why: the header is read before the pixels, so a few bytes claiming a huge picture
   // (a texture inside a mesh file: the heightmap loader met a 79 KB PNG of 9000 × 9000)

@@ -31,7 +31,12 @@ struct Image {
   static Image solid(int width, int height, const Vec4& rgba);
 };
 
-/// Decodes PNG/JPEG/… bytes; `label` names the source in errors.
+/// Checks a PNG's chunks before it is decoded: every chunk's declared length must fit in
+/// the bytes that follow it (stb_image grows its buffer to an IDAT chunk's declared length
+/// before reading the chunk). Bytes that are not a PNG pass (other formats are bounded by
+/// their header's size). Errors name `label` and `field`.
+Status checkPngChunks(const std::uint8_t* bytes, std::size_t size, const std::string& label, const std::string& field);
+/// Decodes PNG/JPEG/… bytes (a PNG's chunks checked first); `label` names the source in errors.
 Result<Image> decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& label);
 /// Reads and decodes an image file.
 Result<Image> readImageFile(const std::filesystem::path& path);
