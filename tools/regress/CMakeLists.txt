@@ -17,3 +17,9 @@ add_dependencies(tako-regress tako-sim)
 # Merges ./tako bench results and checks them against docs/bench/budget.json (not named
 # tako-bench-*: ./tako bench runs every program with that prefix).
 tako_add_tool(tako-budget SOURCES Budget.cpp LIBS tako_regress_support)
+# GCC 12 with -fsanitize=address warns falsely inside libstdc++'s <regex>
+# (-Wmaybe-uninitialized in std::function's move, GCC bug 105616); -Werror made the
+# sanitizer build of this one file fail.
+if(TAKO_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(Budget.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()

@@ -5,7 +5,9 @@
 // same whichever runs. Other compilers and targets get the plain function.
 // (GCC 12 does not vectorise a loop inlined into a clone from a plain helper, so a
 // templated kernel carries the attribute itself.)
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+// Not under ThreadSanitizer: the loader runs a clone's ifunc resolver before the TSan
+// runtime is up, and the instrumented resolver crashes every program at load.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define TAKO_FLUID_SIMD __attribute__((target_clones("avx2", "default")))
 #else
 #define TAKO_FLUID_SIMD
