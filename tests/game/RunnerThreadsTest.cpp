@@ -16,6 +16,7 @@
 #include "tako/haptics/ScriptedDevice.h"
 #include "tako/haptics/ServoLoop.h"
 
+#include "support/WaitFor.h"
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -28,18 +29,7 @@
 namespace tako::game {
 namespace {
 
-// A bound on each wait only: under ThreadSanitizer a step costs ten times its usual time,
-// and the machine is shared; 60 s is far beyond what any wait here takes.
-constexpr int kWaitBoundMs = 60000;
-
-template <class Done>
-bool waitFor(Done done) {
-  for (int i = 0; i < kWaitBoundMs; ++i) {
-    if (done()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  return false;
-}
+using tako::test::waitFor;
 
 // Waits until the paused runner's thread has stopped stepping and returns its step count.
 // The thread sees a pause between two batches of steps, and a thread the shared machine
@@ -53,6 +43,18 @@ std::uint64_t waitUntilStill(SimRunner& runner) {
     return before == held;
   })) << "the paused runner kept stepping";
   return held;
+}
+
+// Pauses the runner and, once it is still, asks for a single step: the step count after
+// that step (more than where the pause held it), with the runner still again.
+std::uint64_t pauseThenSingleStep(SimRunner& runner) {
+  runner.setPaused(true);
+  const std::uint64_t held = waitUntilStill(runner);
+  runner.requestSingleStep();
+  EXPECT_TRUE(waitFor([&] { return runner.stats().steps > held; })) << "the single step was not taken";
+  const std::uint64_t stepped = waitUntilStill(runner);
+  EXPECT_GT(stepped, held);
+  return stepped;
 }
 
 std::filesystem::path contentFile(const char* relative) { return std::filesystem::path(TAKO_SOURCE_DIR) / "content" / relative; }
@@ -126,11 +128,7 @@ TEST(RunnerThreads, FreeFlightWithAServoLoopPauseStepResetAndServoRestart) {
 
   // Pause: once the thread has seen it nothing moves; a single step moves it on, and the
   // snapshot follows (the step counter moves before the snapshot is published).
-  runner.setPaused(true);
-  const std::uint64_t held = waitUntilStill(runner);
-  runner.requestSingleStep();
-  ASSERT_TRUE(waitFor([&] { return runner.stats().steps > held; }));
-  const std::uint64_t stepped = waitUntilStill(runner);
+  const std::uint64_t stepped = pauseThenSingleStep(runner);
   EXPECT_TRUE(waitFor([&] {
     runner.latest(snapshot);
     return snapshot.steps == stepped;
@@ -242,11 +240,7 @@ TEST(RunnerThreads, DuelWithTwoServoLoopsPauseStepAndRestart) {
   EXPECT_EQ(snapshot.kites.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) EXPECT_TRUE(allFinite(snapshot.kites[i].sample.handPositionM)) << i;
 
-  runner.setPaused(true);
-  const std::uint64_t held = waitUntilStill(runner);
-  runner.requestSingleStep();
-  ASSERT_TRUE(waitFor([&] { return runner.stats().steps > held; }));
-  const std::uint64_t stepped = waitUntilStill(runner);
+  const std::uint64_t stepped = pauseThenSingleStep(runner);
   EXPECT_TRUE(waitFor([&] {
     runner.latestMatch(state);
     return state.steps == stepped;

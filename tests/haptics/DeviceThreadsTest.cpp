@@ -13,6 +13,7 @@
 #include "tako/haptics/ScriptedDevice.h"
 #include "tako/haptics/ServoLoop.h"
 
+#include "support/WaitFor.h"
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -21,17 +22,7 @@
 namespace tako::haptics {
 namespace {
 
-// Bounds a broken test only (a sanitizer build on a loaded machine is slow); asserts no timing.
-constexpr int kWaitBoundMs = 30000;
-
-template <class Done>
-bool waitFor(Done done) {
-  for (int i = 0; i < kWaitBoundMs; ++i) {
-    if (done()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  return false;
-}
+using tako::test::waitFor;
 
 // A script that ends: the device reports unplugged once its servo time passes 50 ms.
 TEST(DeviceThreads, AScriptThatEndsIsSeenUnpluggedFromAnotherThread) {
