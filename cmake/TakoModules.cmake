@@ -53,6 +53,12 @@ function(tako_add_test module)
   set(exe tako_${module}_tests)
   add_executable(${exe} ${ARG_SOURCES})
   target_link_libraries(${exe} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  # Under the sanitizers the GL driver stays loaded, so that LeakSanitizer can tell its
+  # process-lifetime state from a leak (tests/support/GlDriverResident.cpp).
+  if(TAKO_SANITIZE)
+    target_sources(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/GlDriverResident.cpp)
+    target_link_libraries(${exe} PRIVATE ${CMAKE_DL_LIBS})
+  endif()
   target_compile_definitions(${exe} PRIVATE TAKO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # Shared test helpers: #include "support/…" (tests/support).
   target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
