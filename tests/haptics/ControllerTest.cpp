@@ -4,6 +4,7 @@
 #include "tako/haptics/ServoLoop.h"
 
 #include <SDL.h>
+#include "support/VirtualController.h"
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -32,12 +33,7 @@ class VirtualPad {
   explicit VirtualPad(RumbleLog& log) {
     SDL_SetHint(SDL_HINT_JOYSTICK_ALLOW_BACKGROUND_EVENTS, "1");
     ok = SDL_InitSubSystem(SDL_INIT_GAMECONTROLLER) == 0;
-    SDL_VirtualJoystickDesc desc;
-    SDL_zero(desc);
-    desc.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
-    desc.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
-    desc.naxes = SDL_CONTROLLER_AXIS_MAX;
-    desc.nbuttons = SDL_CONTROLLER_BUTTON_MAX;
+    SDL_VirtualJoystickDesc desc = tako::test::virtualGameControllerDesc();
     desc.axis_mask = (1u << SDL_CONTROLLER_AXIS_MAX) - 1u;
     desc.button_mask = (1u << SDL_CONTROLLER_BUTTON_MAX) - 1u;
     desc.name = "Tako test pad";
