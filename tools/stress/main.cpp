@@ -157,17 +157,27 @@ int main(int argc, char** argv) {
   std::uint64_t failed = 0;
   double simS = 0.0, worstStrain = 0.0, worstTensionRatio = 0.0, worstAirspeedRatio = 0.0, worstTensionN = 0.0,
          worstSteadyRatio = 0.0;
+  // The seed of each worst figure, so the run closest to a bound can be replayed and studied.
+  std::uint64_t worstStrainSeed = seed0, worstTensionSeed = seed0, worstAirspeedSeed = seed0;
   tako::json::OrderedJson failures = tako::json::OrderedJson::array();
   for (std::uint64_t k = 0; k < count; ++k) {
     const tako::stress::StressCase c = tako::stress::makeCase(seed0 + k, *catalog, options);
     const tako::stress::CaseResult r = tako::stress::runCase(c);
     simS += r.simTimeS;
-    worstStrain = std::max(worstStrain, r.maxStrain);
+    if (r.maxStrain > worstStrain) {
+      worstStrain = r.maxStrain;
+      worstStrainSeed = c.seed;
+    }
     worstTensionN = std::max(worstTensionN, r.maxTensionN);
-    if (r.tensionBoundN > 0) worstTensionRatio = std::max(worstTensionRatio, r.maxTensionN / r.tensionBoundN);
+    if (r.tensionBoundN > 0 && r.maxTensionN / r.tensionBoundN > worstTensionRatio) {
+      worstTensionRatio = r.maxTensionN / r.tensionBoundN;
+      worstTensionSeed = c.seed;
+    }
     if (r.steadyBoundN > 0) worstSteadyRatio = std::max(worstSteadyRatio, r.maxTensionN / r.steadyBoundN);
-    if (r.airspeedBoundMps > 0)
-      worstAirspeedRatio = std::max(worstAirspeedRatio, r.maxAirspeedMps / r.airspeedBoundMps);
+    if (r.airspeedBoundMps > 0 && r.maxAirspeedMps / r.airspeedBoundMps > worstAirspeedRatio) {
+      worstAirspeedRatio = r.maxAirspeedMps / r.airspeedBoundMps;
+      worstAirspeedSeed = c.seed;
+    }
     const auto file = outDir / ("stress-" + std::to_string(c.seed) + ".json");
     if (saveAll || !r.passed()) {
       std::error_code ec;
@@ -201,10 +211,12 @@ int main(int argc, char** argv) {
   }
   const double wallS = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf(
-      "stress: %llu run(s), %llu failed; %.3f h simulated in %.0f s wall; worst strain %.5f, worst tension %.1f N, "
-      "worst tension/bound %.3f (/steady part %.3f), worst airspeed/bound %.3f\n",
+      "stress: %llu run(s), %llu failed; %.3f h simulated in %.0f s wall; worst strain %.5f (seed %llu), worst tension "
+      "%.1f N, worst tension/bound %.3f (seed %llu; /steady part %.3f), worst airspeed/bound %.3f (seed %llu)\n",
       static_cast<unsigned long long>(count), static_cast<unsigned long long>(failed), simS / 3600.0, wallS,
-      worstStrain, worstTensionN, worstTensionRatio, worstSteadyRatio, worstAirspeedRatio);
+      worstStrain, static_cast<unsigned long long>(worstStrainSeed), worstTensionN, worstTensionRatio,
+      static_cast<unsigned long long>(worstTensionSeed), worstSteadyRatio, worstAirspeedRatio,
+      static_cast<unsigned long long>(worstAirspeedSeed));
   if (!jsonPath.empty()) {
     tako::json::OrderedJson summary = {{"runs", count},
                                        {"first_seed", seed0},
@@ -212,10 +224,13 @@ int main(int argc, char** argv) {
                                        {"simulated_h", simS / 3600.0},
                                        {"wall_s", wallS},
                                        {"worst_strain", worstStrain},
+                                       {"worst_strain_seed", worstStrainSeed},
                                        {"worst_tension_n", worstTensionN},
                                        {"worst_tension_over_bound", worstTensionRatio},
+                                       {"worst_tension_seed", worstTensionSeed},
                                        {"worst_tension_over_steady_part", worstSteadyRatio},
                                        {"worst_airspeed_over_bound", worstAirspeedRatio},
+                                       {"worst_airspeed_seed", worstAirspeedSeed},
                                        {"failures", failures}};
     std::ofstream(jsonPath) << summary.dump(2) << "\n";
   }
