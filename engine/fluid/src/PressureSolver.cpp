@@ -44,9 +44,14 @@ inline const Float8& at8(const float* p) { return *reinterpret_cast<const Float8
 // Eight floats as a value (register), and the shuffles that shift a block by one to three
 // lanes, taking the missing lanes from the block before (Back) or after (Ahead).
 using Vec8 = float __attribute__((vector_size(32)));
-using Lanes8 = std::int32_t __attribute__((vector_size(32)));
-constexpr Lanes8 kBack1{7, 8, 9, 10, 11, 12, 13, 14}, kBack2{6, 7, 8, 9, 10, 11, 12, 13}, kBack3{5, 6, 7, 8, 9, 10, 11, 12};
-constexpr Lanes8 kAhead1{1, 2, 3, 4, 5, 6, 7, 8}, kAhead2{2, 3, 4, 5, 6, 7, 8, 9}, kAhead3{3, 4, 5, 6, 7, 8, 9, 10};
+// (__builtin_shufflevector, which GCC ≥ 12 and clang both have: clang, which builds the
+// fuzzers, has no __builtin_shuffle. Macros, because the lanes must be constants.)
+#define TAKO_BACK1(before, block) __builtin_shufflevector((before), (block), 7, 8, 9, 10, 11, 12, 13, 14)
+#define TAKO_BACK2(before, block) __builtin_shufflevector((before), (block), 6, 7, 8, 9, 10, 11, 12, 13)
+#define TAKO_BACK3(before, block) __builtin_shufflevector((before), (block), 5, 6, 7, 8, 9, 10, 11, 12)
+#define TAKO_AHEAD1(block, after) __builtin_shufflevector((block), (after), 1, 2, 3, 4, 5, 6, 7, 8)
+#define TAKO_AHEAD2(block, after) __builtin_shufflevector((block), (after), 2, 3, 4, 5, 6, 7, 8, 9)
+#define TAKO_AHEAD3(block, after) __builtin_shufflevector((block), (after), 3, 4, 5, 6, 7, 8, 9, 10)
 #define TAKO_SUM_LANES8(v) ((((v)[0] + (v)[1]) + ((v)[2] + (v)[3])) + (((v)[4] + (v)[5]) + ((v)[6] + (v)[7])))
 #define TAKO_WIDEN(v) __builtin_convertvector((v), Double4)
 #define TAKO_SUM_LANES(v) (((v)[0] + (v)[1]) + ((v)[2] + (v)[3]))
@@ -393,9 +398,9 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
         for (std::ptrdiff_t b = 0, c = c0; b < blocks; ++b, c += 8) {
           const Vec8 vb = (Vec8(at8(r + c)) + Vec8(at8(my + c - sy)) * Vec8(at8(q + c - sy)) +
                            Vec8(at8(mz + c - sz)) * Vec8(at8(q + c - sz))) * Vec8(at8(prec + c));
-          const Vec8 v1 = __builtin_shuffle(prev, vb, kBack1);
-          const Vec8 v2 = __builtin_shuffle(prev, vb, kBack2);
-          const Vec8 v3 = __builtin_shuffle(prev, vb, kBack3);
+          const Vec8 v1 = TAKO_BACK1(prev, vb);
+          const Vec8 v2 = TAKO_BACK2(prev, vb);
+          const Vec8 v3 = TAKO_BACK3(prev, vb);
           at8(q + c) = vb + Vec8(at8(fx + c)) * (v1 + Vec8(at8(fx + c - 1)) * (v2 + Vec8(at8(fx + c - 2)) * v3));
           prev = vb;
         }
@@ -407,9 +412,9 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
         for (std::ptrdiff_t b = blocks - 1, c = c0 + 8 * (blocks - 1); b >= 0; --b, c -= 8) {
           const Vec8 vb = (Vec8(at8(zp + c)) + Vec8(at8(my + c)) * Vec8(at8(zp + c + sy)) +
                            Vec8(at8(mz + c)) * Vec8(at8(zp + c + sz))) * Vec8(at8(prec + c));
-          const Vec8 v1 = __builtin_shuffle(vb, next, kAhead1);
-          const Vec8 v2 = __builtin_shuffle(vb, next, kAhead2);
-          const Vec8 v3 = __builtin_shuffle(vb, next, kAhead3);
+          const Vec8 v1 = TAKO_AHEAD1(vb, next);
+          const Vec8 v2 = TAKO_AHEAD2(vb, next);
+          const Vec8 v3 = TAKO_AHEAD3(vb, next);
           at8(zp + c) = vb + Vec8(at8(bx + c)) * (v1 + Vec8(at8(bx + c + 1)) * (v2 + Vec8(at8(bx + c + 2)) * v3));
           next = vb;
         }
