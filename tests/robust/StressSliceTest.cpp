@@ -73,6 +73,33 @@ TEST(StressCases, AreValidScenarioFiles) {
   }
 }
 
+// Every case's world can be built: the launch is lifted clear of the ground where a
+// short line points at the hill's slope. Seed 6513 (a diamond on a 12.6 m line toward
+// the hill, drawn at 22° elevation, now 32°) was refused by sim::World, "the kite would start
+// inside the ground", before the generator checked the launch. The other seeds are the
+// first hill cases, every fourth pair.
+TEST(StressCases, EveryLaunchStartsClearOfTheGround) {
+  const Catalog cat = catalog();
+  ASSERT_EQ(cat.grounds.size(), cat.environments.size());
+  std::vector<std::uint64_t> seeds{6513};
+  const std::uint64_t pairs = cat.kites.size() * cat.environments.size();
+  for (std::uint64_t seed = 0; seed < 6 * pairs; seed += 4) seeds.push_back(seed);
+  for (std::uint64_t seed : seeds) {
+    StressCase c = makeCase(seed, cat);
+    EXPECT_GE(c.launchElevationDeg, 20.0);
+    EXPECT_LE(c.launchElevationDeg, 85.0);
+    // Built and flown for a moment: the world accepts the launch.
+    c.durationS = 0.05;
+    c.yanks.clear();
+    c.reelRateMps = 0.0;
+    const CaseResult r = runCase(c);
+    EXPECT_TRUE(r.built) << describe(c) << ": " << r.status;
+  }
+  const StressCase found = makeCase(6513, cat);
+  EXPECT_EQ(found.environment, "hill");
+  EXPECT_GT(found.launchElevationDeg, 25.0) << "the drawn elevation was not raised";
+}
+
 // A case that cannot be built is a failure with a reason, not a pass.
 TEST(StressCases, AnUnknownKiteFailsWithItsReason) {
   StressCase c = makeCase(0, catalog());

@@ -1,10 +1,12 @@
 #include "StressCase.h"
 
 #include "tako/aero/KiteAero.h"
+#include "tako/assets/EnvironmentLoader.h"
 #include "tako/assets/ScenarioLoader.h"
 #include "tako/core/Math.h"
 #include "tako/core/Paths.h"
 #include "tako/core/Rng.h"
+#include "tako/fluid/Gusts.h"
 #include "tako/sim/Scenario.h"
 #include "tako/sim/World.h"
 
@@ -74,6 +76,11 @@ Result<Catalog> listCatalog() {
   std::sort(c.environments.begin(), c.environments.end());
   if (c.kites.empty() || c.environments.empty())
     return makeError(paths::contentDir().string(), "", "expected at least one kite and one environment");
+  for (const std::string& name : c.environments) {
+    auto env = assets::loadEnvironment(name);
+    if (!env.ok()) return env.error();
+    c.grounds.push_back(LaunchGround{env->terrain, env->def.flyerXM, env->def.flyerZM});
+  }
   return c;
 }
 
@@ -98,6 +105,19 @@ StressCase makeCase(std::uint64_t seed, const Catalog& catalog, const CaseOption
   c.windSubsteps = std::max(1, static_cast<int>(std::lround(0.01 / c.dtS)));
   c.launchElevationDeg = rng.uniform(20.0, 60.0);
   c.launchAzimuthDeg = rng.uniform(-30.0, 30.0);
+  // The launch as sim::World places it: the bridle a line's length from the hand (1.5 m
+  // above the flyer's spot), downwind turned by the azimuth, raised by the elevation.
+  // Raising it draws nothing, so every other draw of the seed stays what it was.
+  const LaunchGround& ground = catalog.grounds[(seed / kites) % catalog.environments.size()];
+  const Vec3 hand(ground.flyerXM, ground.terrain.heightAt(ground.flyerXM, ground.flyerZM) + 1.5, ground.flyerZM);
+  const Vec3 downwind =
+      Eigen::AngleAxisd(degToRad(-c.launchAzimuthDeg), worldUp()) * fluid::windDirection(c.windDirectionDeg);
+  const auto clearanceM = [&] {
+    const double e = degToRad(c.launchElevationDeg);
+    const Vec3 bridle = hand + c.lineLengthM * (std::cos(e) * downwind + std::sin(e) * worldUp());
+    return bridle.y() - ground.terrain.heightAt(bridle.x(), bridle.z());
+  };
+  while (clearanceM() < kLaunchClearanceM && c.launchElevationDeg + 5.0 <= 85.0) c.launchElevationDeg += 5.0;
 
   // Reel out past the reel's capacity, hold, then in past the shortest line. The rate
   // is high enough that reeling the whole line in takes at most 30 s.

@@ -8,6 +8,7 @@
 /// tension within a physical bound derived from the run's own airspeeds (docs/robustness.md).
 /// Used by tako-stress and by tests/robust; knows nothing of either.
 
+#include "tako/core/Heightfield.h"
 #include "tako/core/Json.h"
 #include "tako/core/Result.h"
 
@@ -18,13 +19,21 @@
 
 namespace tako::stress {
 
+/// An environment's ground and where its flyer stands, for the launch check of makeCase.
+struct LaunchGround {
+  Heightfield terrain;
+  double flyerXM = 0.0, flyerZM = 0.0;  ///< the flyer's spot on the ground (world, m)
+};
+
 /// The built-in content a case may use (names under content/kites and content/environments), sorted.
 struct Catalog {
   std::vector<std::string> kites;
   std::vector<std::string> environments;
+  std::vector<LaunchGround> grounds;  ///< one per environment, in the same order
 };
 
-/// Lists content/kites/*.json, content/kites/*/kite.json and content/environments/*.json.
+/// Lists content/kites/*.json, content/kites/*/kite.json and content/environments/*.json,
+/// and loads each environment's ground (an environment that does not load is an error).
 Result<Catalog> listCatalog();
 
 /// How cases are drawn.
@@ -63,6 +72,10 @@ struct StressCase {
 
 /// Draws the case of `seed`. The kite is catalog.kites[seed mod K] and the environment
 /// catalog.environments[(seed / K) mod E], so any K·E consecutive seeds fly every pair.
+/// The launch elevation drawn (20–60°) is raised in 5° steps while the launched kite would
+/// be less than kLaunchClearanceM above the ground under it (a short line toward the
+/// hill's slope), as the helper holding it would lift it; sim::World refuses a kite that
+/// starts inside the ground, and such a case would test nothing.
 StressCase makeCase(std::uint64_t seed, const Catalog& catalog, const CaseOptions& options = {});
 
 /// The case as a scenario file (content/scenarios format), replayable with `./tako sim`.
@@ -91,6 +104,10 @@ struct CaseResult {
   double wallTimeS = 0.0;
   bool passed() const { return built && failures.empty(); }
 };
+
+/// How far above the ground under it the launched kite's bridle must be (m): more than
+/// any built-in kite's half span plus its bridle's length, so that the whole kite is clear.
+inline constexpr double kLaunchClearanceM = 3.0;
 
 /// The 1 % extension limit with the projection's round-off (the same bound as tests/scenarios).
 inline constexpr double kStrainLimit = 0.01 + 1e-6;
