@@ -6,5 +6,6 @@ tako_add_module(fluid
     src/Gusts.cpp
     src/MacVelocity.cpp
     src/PressureSolver.cpp
+    src/ProjectPasses.cpp
     src/WindField.cpp
   MODULES core)

@@ -807,9 +807,7 @@ TAKO_FLUID_SIMD
 SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxIterations, const Vec3& inflowChange) {
   SolverStats stats;
   // A φ = −∇·u*: afterwards ∇·(u* − ∇φ) = −(b − A φ), so the CG residual IS the divergence left.
-  computeDivergence(vel, m_rhs);
-  for (auto& x : m_rhs) x = -x;
-  const double bNorm2 = dot(m_rhs, m_rhs);
+  const double bNorm2 = negDivergenceNorm2(vel, m_rhs);
   const double count = static_cast<double>(std::max<std::size_t>(m_fluidCount, 1));
   stats.residualBeforeRms = std::sqrt(bNorm2 / count);
   if (bNorm2 == 0.0) return stats;
@@ -822,12 +820,8 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   // Why: m_t holds A φ from the end of the last solve (exact, in double), and the basis
   // responses A φ_c are stored, so the warm start's A φ is updated in the same pass
   // instead of being recomputed; it is recomputed after any change of the operator.
-  addInflowResponse(inflowChange - m_pendingInflow);
+  double rNorm2 = warmStartResidual(inflowChange - m_pendingInflow);
   m_pendingInflow = inflowChange;
-  if (!m_tValid) applyA(m_phi, m_t);
-  m_tValid = true;
-  for (std::size_t c = 0; c < m_r.size(); ++c) m_r[c] = m_rhs[c] - m_t[c];
-  double rNorm2 = dot(m_r, m_r);
   stats.residualWarmStartRms = std::sqrt(rNorm2 / count);
 
   // Why: the rounds of solve(), but each round's residual is the divergence of the
@@ -843,16 +837,7 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
     for (std::size_t c = 0; c < m_phi.size(); ++c) phi[c] += static_cast<double>(e[c]);
     if (iterations > 0) addToHistory();
   }
-  applyGradient(vel, m_phi.data());
-  const auto measure = [&] {
-    computeDivergence(vel, m_r);
-    for (std::size_t c = 0; c < m_r.size(); ++c) {
-      m_r[c] = -m_r[c];
-      m_t[c] = m_rhs[c] - m_r[c];
-    }
-    rNorm2 = dot(m_r, m_r);
-  };
-  measure();
+  rNorm2 = gradientAndResidual(vel, m_phi.data());
   for (int round = 1; round < 100 && rNorm2 > target2 && iterations < maxIterations; ++round) {
     const int done = solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations - iterations);
     if (done == 0) break;
@@ -861,52 +846,13 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
     const float* e = m_fe.data();
     for (std::size_t c = 0; c < m_phi.size(); ++c) phi[c] += static_cast<double>(e[c]);
     // (the correction widened to double first: the gradient pass is compiled for one type)
-    for (std::size_t c = 0; c < m_r.size(); ++c) m_r[c] = static_cast<double>(e[c]);
-    applyGradient(vel, m_r.data());
-    measure();
+    m_correction.resize(m_phi.size());
+    for (std::size_t c = 0; c < m_phi.size(); ++c) m_correction[c] = static_cast<double>(e[c]);
+    rNorm2 = gradientAndResidual(vel, m_correction.data());
   }
   stats.iterations = iterations;
   stats.residualAfterRms = std::sqrt(rNorm2 / count);
   return stats;
-}
-
-// (Not a template: GCC does not dispatch target_clones on a member template, which
-// ran the baseline SSE2 code on every machine.)
-TAKO_FLUID_SIMD void PressureSolver::applyGradient(MacVelocity& vel, const double* p) const {
-  // u ← u − ∇p on the faces where the gradient acts (ghost p = 0 is the outflow's
-  // ambient pressure), in double.
-  const double ihx = 1.0 / m_cellM.x(), ihy = 1.0 / m_cellM.y(), ihz = 1.0 / m_cellM.z();
-  const auto at = [p](std::size_t c) { return p[c]; };
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j) {
-      const std::size_t c0 = padded(0, j, k);
-      double* u = vel.u.data() + vel.uIndex(0, j, k);
-      const double* gm = m_uGrad.data() + vel.uIndex(0, j, k);
-      for (int i = 0; i <= m_nx; ++i) {
-        const std::size_t c = c0 + static_cast<std::size_t>(i);
-        u[i] -= gm[i] * (at(c) - at(c - 1)) * ihx;
-      }
-    }
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j <= m_ny; ++j) {
-      const std::size_t c0 = padded(0, j, k);
-      double* v = vel.v.data() + vel.vIndex(0, j, k);
-      const double* gm = m_vGrad.data() + vel.vIndex(0, j, k);
-      for (int i = 0; i < m_nx; ++i) {
-        const std::size_t c = c0 + static_cast<std::size_t>(i);
-        v[i] -= gm[i] * (at(c) - at(c - m_sy)) * ihy;
-      }
-    }
-  for (int k = 0; k <= m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j) {
-      const std::size_t c0 = padded(0, j, k);
-      double* w = vel.w.data() + vel.wIndex(0, j, k);
-      const double* gm = m_wGrad.data() + vel.wIndex(0, j, k);
-      for (int i = 0; i < m_nx; ++i) {
-        const std::size_t c = c0 + static_cast<std::size_t>(i);
-        w[i] -= gm[i] * (at(c) - at(c - m_sz)) * ihz;
-      }
-    }
 }
 
 double PressureSolver::divergenceRms(const MacVelocity& vel) const {

@@ -54,7 +54,6 @@ class PressureSolver {
   template <typename T>
   void stencil7(const T* d, const T* ox, const T* oy, const T* oz, const T* s, T* out) const;
   void applyA(const std::vector<double>& s, std::vector<double>& out) const;
-  void applyGradient(MacVelocity& vel, const double* p) const;
   double dot(const std::vector<double>& a, const std::vector<double>& b) const;
   void addInflowResponse(const Vec3& amount);
   // Single-precision CG on A e = r (the correction to m_phi), see solve().
@@ -111,6 +110,15 @@ class PressureSolver {
   std::vector<float> m_fAe;  // A e, accumulated by the inner CG alongside e
   std::vector<float> m_fr, m_fz, m_fs, m_ft, m_fe;  // the inner CG's residual, z, direction, A·direction, correction
   std::size_t m_fluidCount = 0;
+
+  // fluid5a: project()'s passes outside the CG iterations, fused (ProjectPasses.cpp).
+  // out = −∇·u on the fluid cells; returns |out|² (summed as dot() sums).
+  double negDivergenceNorm2(const MacVelocity& vel, std::vector<double>& out) const;
+  // addInflowResponse(amount), then m_r = m_rhs − A φ; returns |m_r|².
+  double warmStartResidual(const Vec3& amount);
+  // u ← u − ∇p on the faces where the gradient acts, then m_r = −∇·u (measured afresh), m_t = m_rhs − m_r; returns |m_r|².
+  double gradientAndResidual(MacVelocity& vel, const double* p);
+  std::vector<double> m_correction;  // a later round's correction, widened to double
 };
 
 }  // namespace tako::fluid
