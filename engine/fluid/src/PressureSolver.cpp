@@ -810,7 +810,10 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   const double bNorm2 = negDivergenceNorm2(vel, m_rhs);
   const double count = static_cast<double>(std::max<std::size_t>(m_fluidCount, 1));
   stats.residualBeforeRms = std::sqrt(bNorm2 / count);
-  if (bNorm2 == 0.0) return stats;
+  if (bNorm2 == 0.0) {
+    m_copies = nullptr;  // (not written: the caller makes its own)
+    return stats;
+  }
   const double target2 = tolerance * tolerance * bNorm2;
 
   // Warm start: the pressure that balanced advection last step (without its inflow
@@ -852,6 +855,8 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   }
   stats.iterations = iterations;
   stats.residualAfterRms = std::sqrt(rNorm2 / count);
+  if (m_copies != nullptr) m_copies->fresh = true;
+  m_copies = nullptr;
   return stats;
 }
 

@@ -14,10 +14,25 @@
 #include "tako/fluid/WindField.h"
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace tako::fluid {
+
+/// fluid5a: where the projection's last pass leaves single-precision copies of the
+/// velocities for the next step's advection: the three components on WindField's
+/// ghost-padded lattice (slot (i, j, k) at (i + 1) + sy·(j + 1) + sz·(k + 1), one ghost
+/// layer that repeats the nearest edge value), and each component's largest |value|
+/// (m/s) after rounding, for the Courant test.
+struct PaddedCopies {
+  float* u = nullptr;
+  float* v = nullptr;
+  float* w = nullptr;
+  std::ptrdiff_t sy = 0, sz = 0;
+  std::array<double, 3> maxAbsMps{};
+  bool fresh = false;  ///< set by project() when it wrote them; the caller clears it
+};
 
 class PressureSolver {
  public:
@@ -112,6 +127,13 @@ class PressureSolver {
   std::size_t m_fluidCount = 0;
 
   // fluid5a: project()'s passes outside the CG iterations, fused (ProjectPasses.cpp).
+ public:
+  /// The next project() also writes the projected velocities into `copies` (then forgets
+  /// the pointer); nullptr: it does not.
+  void setPaddedCopies(PaddedCopies* copies) { m_copies = copies; }
+
+ private:
+  PaddedCopies* m_copies = nullptr;
   // out = −∇·u on the fluid cells; returns |out|² (summed as dot() sums).
   double negDivergenceNorm2(const MacVelocity& vel, std::vector<double>& out) const;
   // addInflowResponse(amount), then m_r = m_rhs − A φ; returns |m_r|².

@@ -8,7 +8,10 @@
 
 #include "Simd.h"
 
+#include <algorithm>
+#include <bit>
 #include <cstdint>
+#include <cstring>
 
 namespace tako::fluid {
 
@@ -25,6 +28,8 @@ inline const Double4u& at4(const double* p) { return *reinterpret_cast<const Dou
 inline Double4u& at4(double* p) { return *reinterpret_cast<Double4u*>(p); }
 
 using Long4 = std::int64_t __attribute__((vector_size(32)));
+using Float4 = float __attribute__((vector_size(16)));
+using Bits4 = std::uint32_t __attribute__((vector_size(16)));
 
 // Why: the squared norm is summed exactly as PressureSolver::dot sums it: four partial
 // sums, x[c] going to sum c mod 4, each in increasing c (then (s0 + s1) + (s2 + s3)).
@@ -54,7 +59,58 @@ inline __attribute__((always_inline)) void negDivergenceRow(const double* __rest
     const Double4 dw = Double4(at4(wr1 + i)) - Double4(at4(wr + i));
     at4(out + i) = -(Double4(at4(f + i)) * ((du * ihx + dv * ihy) + dw * ihz));
   }
-  for (; i < nx; ++i) out[i] = -(f[i] * ((ur[i + 1] - ur[i]) * ihx + (vr1[i] - vr[i]) * ihy + (wr1[i] - wr[i]) * ihz));
+  for (; i < nx; ++i)
+    out[i] = -(f[i] * ((ur[i + 1] - ur[i]) * ihx + (vr1[i] - vr[i]) * ihy + (wr1[i] - wr[i]) * ihz));
+}
+
+// Why: the ghost rows and planes of one component on the padded lattice repeat the
+// nearest edge row or plane (reading a ghost = clamping the index); the ghost columns
+// were written with their rows. sx × rows × planes samples.
+void fillGhostRowsAndPlanes(float* f, int sx, int rows, int planes, std::ptrdiff_t sy, std::ptrdiff_t sz) {
+  const auto row = [&](int j, int k) { return f + sy * (j + 1) + sz * (k + 1); };  // its slot i = −1
+  const std::size_t rowBytes = sizeof(float) * static_cast<std::size_t>(sx + 2);
+  for (int k = 0; k < planes; ++k) {
+    std::memcpy(row(-1, k), row(0, k), rowBytes);
+    std::memcpy(row(rows, k), row(rows - 1, k), rowBytes);
+  }
+  for (int j = -1; j <= rows; ++j) {
+    std::memcpy(row(j, -1), row(j, 0), rowBytes);
+    std::memcpy(row(j, planes), row(j, planes - 1), rowBytes);
+  }
+}
+
+// One row of n faces of a component moved by the pressure gradient: f −= mask·(p − p_back)/h
+// (p at the row's cells, p_back at the cells `back` slots before them), as before:
+// f[i] − ((mask[i]·(p[i] − p[i − back]))·(1/h)).
+inline __attribute__((always_inline)) void moveFaces(double* __restrict f, const double* __restrict mask,
+                                                     const double* __restrict p, std::ptrdiff_t back, double ih, int n) {
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const Double4 d = Double4(at4(p + i)) - Double4(at4(p + i - back));
+    at4(f + i) = Double4(at4(f + i)) - (Double4(at4(mask + i)) * d) * ih;
+  }
+  for (; i < n; ++i) f[i] -= mask[i] * (p[i] - p[i - back]) * ih;
+}
+
+// One row of the fresh residual: r = −∇·u (as negDivergenceRow) and t = b − r.
+inline __attribute__((always_inline)) void residualRow(const double* __restrict ur, const double* __restrict vr,
+                                                       const double* __restrict vr1, const double* __restrict wr,
+                                                       const double* __restrict wr1, const double* __restrict f,
+                                                       const double* __restrict rhs, double ihx, double ihy, double ihz,
+                                                       int nx, double* __restrict r, double* __restrict t) {
+  int i = 0;
+  for (; i + 4 <= nx; i += 4) {
+    const Double4 du = Double4(at4(ur + i + 1)) - Double4(at4(ur + i));
+    const Double4 dv = Double4(at4(vr1 + i)) - Double4(at4(vr + i));
+    const Double4 dw = Double4(at4(wr1 + i)) - Double4(at4(wr + i));
+    const Double4 rc = -(Double4(at4(f + i)) * ((du * ihx + dv * ihy) + dw * ihz));
+    at4(r + i) = rc;
+    at4(t + i) = Double4(at4(rhs + i)) - rc;
+  }
+  for (; i < nx; ++i) {
+    r[i] = -(f[i] * ((ur[i + 1] - ur[i]) * ihx + (vr1[i] - vr[i]) * ihy + (wr1[i] - wr[i]) * ihz));
+    t[i] = rhs[i] - r[i];
+  }
 }
 
 inline double sumLanes(const Double4& s) { return (s[0] + s[1]) + (s[2] + s[3]); }
@@ -65,20 +121,22 @@ TAKO_FLUID_SIMD
 double PressureSolver::negDivergenceNorm2(const MacVelocity& g, std::vector<double>& out) const {
   // out = −∇·u on the fluid cells (computeDivergence, negated) and |out|² in one pass.
   const double ihx = 1.0 / m_cellM.x(), ihy = 1.0 / m_cellM.y(), ihz = 1.0 / m_cellM.z();
-  const double* u = g.u.data();
-  const double* v = g.v.data();
-  const double* w = g.w.data();
+  const int nx = m_nx, ny = m_ny, nz = m_nz;
+  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
+  const std::ptrdiff_t uRow = nx + 1, vRow = nx, wRow = nx;
+  const std::ptrdiff_t uPlane = uRow * ny, vPlane = vRow * (ny + 1), wPlane = wRow * ny;
+  const double* const u = g.u.data();
+  const double* const v = g.v.data();
+  const double* const w = g.w.data();
+  const double* const fluid = m_fluid.data();
+  double* const o = out.data();
   Double4 s{};
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j) {
-      const double* ur = u + g.uIndex(0, j, k);
-      const double* vr = v + g.vIndex(0, j, k);
-      const double* vr1 = v + g.vIndex(0, j + 1, k);
-      const double* wr = w + g.wIndex(0, j, k);
-      const double* wr1 = w + g.wIndex(0, j, k + 1);
-      const std::size_t c0 = padded(0, j, k);
-      negDivergenceRow(ur, vr, vr1, wr, wr1, m_fluid.data() + c0, ihx, ihy, ihz, m_nx, out.data() + c0);
-      addSquares(out.data(), c0, static_cast<std::size_t>(m_nx), s);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const std::ptrdiff_t c0 = 1 + sy * (j + 1) + sz * (k + 1);  // padded(0, j, k)
+      const std::ptrdiff_t qu = uRow * j + uPlane * k, qv = vRow * j + vPlane * k, qw = wRow * j + wPlane * k;
+      negDivergenceRow(u + qu, v + qv, v + qv + vRow, w + qw, w + qw + wPlane, fluid + c0, ihx, ihy, ihz, nx, o + c0);
+      addSquares(o, static_cast<std::size_t>(c0), static_cast<std::size_t>(nx), s);
     }
   return sumLanes(s);
 }
@@ -128,6 +186,32 @@ double PressureSolver::warmStartResidual(const Vec3& amount) {
   return sumLanes(s);
 }
 
+// One row of a component into the padded lattice, in single precision, with its two ghost
+// columns, and the largest |value| so far (on the floats' bit patterns with the sign
+// cleared: for finite floats their order is the integers' order, and an integer maximum
+// vectorises where a floating-point one does not). Explicit four-lane vectors; the
+// narrowing rounds to nearest like static_cast<float>.
+inline __attribute__((always_inline)) void publishRow(const double* __restrict src, int n, float* __restrict dst,
+                                                      Bits4& biggest) {
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const Float4 f = __builtin_convertvector(Double4(at4(src + i)), Float4);
+    std::memcpy(dst + i, &f, sizeof f);
+    const Bits4 b = __builtin_bit_cast(Bits4, f) & 0x7fffffffu;
+    biggest = biggest > b ? biggest : b;
+  }
+  for (; i < n; ++i) {
+    dst[i] = static_cast<float>(src[i]);
+    biggest[0] = std::max(biggest[0], std::bit_cast<std::uint32_t>(dst[i]) & 0x7fffffffu);
+  }
+  dst[-1] = dst[0];
+  dst[n] = dst[n - 1];
+}
+
+inline float largest(const Bits4& b) {
+  return std::bit_cast<float>(std::max(std::max(b[0], b[1]), std::max(b[2], b[3])));
+}
+
 TAKO_FLUID_SIMD
 double PressureSolver::gradientAndResidual(MacVelocity& vel, const double* p) {
   // Why: u ← u − ∇p on the faces where the gradient acts (the masks; a ghost's p = 0 is
@@ -139,66 +223,62 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, const double* p) {
   // Then r = −∇·u, A φ = b − r (kept for the next warm start) and |r|², as project()'s
   // measurement did. Each face moves once, u −= mask·(p_c − p_c−1)/h as before.
   const double ihx = 1.0 / m_cellM.x(), ihy = 1.0 / m_cellM.y(), ihz = 1.0 / m_cellM.z();
-  double* u = vel.u.data();
-  double* v = vel.v.data();
-  double* w = vel.w.data();
+  // (Sizes and strides in locals, pointers advanced per row: the rows are short at 16³,
+  // and their set-up, not their arithmetic, was most of the pass.)
+  const int nx = m_nx, ny = m_ny, nz = m_nz;
+  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
+  const std::ptrdiff_t uRow = nx + 1, vRow = nx, wRow = nx;
+  const std::ptrdiff_t uPlane = uRow * ny, vPlane = vRow * (ny + 1), wPlane = wRow * ny;
+  double* const u = vel.u.data();
+  double* const v = vel.v.data();
+  double* const w = vel.w.data();
+  const double* const gu = m_uGrad.data();
+  const double* const gv = m_vGrad.data();
+  const double* const gw = m_wGrad.data();
+  const double* const fluid = m_fluid.data();
+  const double* const rhs = m_rhs.data();
+  double* const r = m_r.data();
+  double* const t = m_t.data();
+  // The single-precision copies for the next advection (see PaddedCopies), row by row as
+  // the rows become final.
+  PaddedCopies* const copies = m_copies;
+  const std::ptrdiff_t csy = copies != nullptr ? copies->sy : 0, csz = copies != nullptr ? copies->sz : 0;
+  const auto slot = [csy, csz](float* f, int j, int k) { return f + 1 + csy * (j + 1) + csz * (k + 1); };
+  Bits4 bigU{}, bigV{}, bigW{};
   Double4 s{};
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j) {
-      const std::size_t c0 = padded(0, j, k);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const std::ptrdiff_t c0 = 1 + sy * (j + 1) + sz * (k + 1);  // padded(0, j, k)
+      const std::ptrdiff_t qu = uRow * j + uPlane * k, qv = vRow * j + vPlane * k, qw = wRow * j + wPlane * k;
       // The row's lower y-faces (j = 0 only) and lower z-faces (k = 0 only), then its
-      // x-faces, upper y-faces and upper z-faces.
+      // x-faces, upper y-faces (row j + 1) and upper z-faces (plane k + 1).
       if (j == 0) {
-        double* vr = v + vel.vIndex(0, 0, k);
-        const double* gm = m_vGrad.data() + vel.vIndex(0, 0, k);
-        for (int i = 0; i < m_nx; ++i) {
-          const std::size_t c = c0 + static_cast<std::size_t>(i);
-          vr[i] -= gm[i] * (p[c] - p[c - m_sy]) * ihy;
-        }
+        moveFaces(v + qv, gv + qv, p + c0, sy, ihy, nx);
+        if (copies != nullptr) publishRow(v + qv, nx, slot(copies->v, 0, k), bigV);
       }
       if (k == 0) {
-        double* wr = w + vel.wIndex(0, j, 0);
-        const double* gm = m_wGrad.data() + vel.wIndex(0, j, 0);
-        for (int i = 0; i < m_nx; ++i) {
-          const std::size_t c = c0 + static_cast<std::size_t>(i);
-          wr[i] -= gm[i] * (p[c] - p[c - m_sz]) * ihz;
-        }
+        moveFaces(w + qw, gw + qw, p + c0, sz, ihz, nx);
+        if (copies != nullptr) publishRow(w + qw, nx, slot(copies->w, j, 0), bigW);
       }
-      double* ur = u + vel.uIndex(0, j, k);
-      const double* gu = m_uGrad.data() + vel.uIndex(0, j, k);
-      for (int i = 0; i <= m_nx; ++i) {
-        const std::size_t c = c0 + static_cast<std::size_t>(i);
-        ur[i] -= gu[i] * (p[c] - p[c - 1]) * ihx;
+      moveFaces(u + qu, gu + qu, p + c0, 1, ihx, nx + 1);
+      moveFaces(v + qv + vRow, gv + qv + vRow, p + c0 + sy, sy, ihy, nx);
+      moveFaces(w + qw + wPlane, gw + qw + wPlane, p + c0 + sz, sz, ihz, nx);
+      if (copies != nullptr) {
+        publishRow(u + qu, nx + 1, slot(copies->u, j, k), bigU);
+        publishRow(v + qv + vRow, nx, slot(copies->v, j + 1, k), bigV);
+        publishRow(w + qw + wPlane, nx, slot(copies->w, j, k + 1), bigW);
       }
-      {
-        const std::size_t c1 = padded(0, j + 1, k);
-        double* vr = v + vel.vIndex(0, j + 1, k);
-        const double* gm = m_vGrad.data() + vel.vIndex(0, j + 1, k);
-        for (int i = 0; i < m_nx; ++i) {
-          const std::size_t c = c1 + static_cast<std::size_t>(i);
-          vr[i] -= gm[i] * (p[c] - p[c - m_sy]) * ihy;
-        }
-      }
-      {
-        const std::size_t c1 = padded(0, j, k + 1);
-        double* wr = w + vel.wIndex(0, j, k + 1);
-        const double* gm = m_wGrad.data() + vel.wIndex(0, j, k + 1);
-        for (int i = 0; i < m_nx; ++i) {
-          const std::size_t c = c1 + static_cast<std::size_t>(i);
-          wr[i] -= gm[i] * (p[c] - p[c - m_sz]) * ihz;
-        }
-      }
-      const double* vr = v + vel.vIndex(0, j, k);
-      const double* vr1 = v + vel.vIndex(0, j + 1, k);
-      const double* wr = w + vel.wIndex(0, j, k);
-      const double* wr1 = w + vel.wIndex(0, j, k + 1);
-      double* __restrict r = m_r.data() + c0;
-      double* __restrict t = m_t.data() + c0;
-      const double* __restrict rhs = m_rhs.data() + c0;
-      negDivergenceRow(ur, vr, vr1, wr, wr1, m_fluid.data() + c0, ihx, ihy, ihz, m_nx, r);
-      for (int i = 0; i < m_nx; ++i) t[i] = rhs[i] - r[i];
-      addSquares(m_r.data(), c0, static_cast<std::size_t>(m_nx), s);
+      residualRow(u + qu, v + qv, v + qv + vRow, w + qw, w + qw + wPlane, fluid + c0, rhs + c0, ihx, ihy, ihz, nx, r + c0,
+                  t + c0);
+      addSquares(r, static_cast<std::size_t>(c0), static_cast<std::size_t>(nx), s);
     }
+  if (copies != nullptr) {
+    fillGhostRowsAndPlanes(copies->u, nx + 1, ny, nz, csy, csz);
+    fillGhostRowsAndPlanes(copies->v, nx, ny + 1, nz, csy, csz);
+    fillGhostRowsAndPlanes(copies->w, nx, ny, nz + 1, csy, csz);
+    copies->maxAbsMps = {static_cast<double>(largest(bigU)), static_cast<double>(largest(bigV)),
+                         static_cast<double>(largest(bigW))};
+  }
   return sumLanes(s);
 }
 

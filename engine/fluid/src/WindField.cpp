@@ -157,7 +157,8 @@ void advectRun(int c, const float* U, const float* V, const float* W, std::ptrdi
 }  // namespace
 
 WindField::WindField(const EnvironmentDef& def, Heightfield terrain, const Rng& rng, double lineLengthM)
-    : m_def(def), m_terrain(std::move(terrain)), m_pressure(std::make_unique<PressureSolver>()),
+    : m_def(def), m_terrain(std::move(terrain)), m_padCopies(std::make_unique<PaddedCopies>()),
+      m_pressure(std::make_unique<PressureSolver>()),
       m_gusts(def.wind, rng), m_speedMps(def.wind.speedMps), m_directionDeg(def.wind.directionDeg) {
   assert(def.solver.cells >= 4 && def.solver.cells <= 128);
   m_domain = resolveDomain(m_def, m_terrain, lineLengthM);
@@ -180,7 +181,7 @@ WindField::WindField(const EnvironmentDef& def, Heightfield terrain, const Rng& 
   fill(m_vel.v, 1, m_vel.nx, m_vel.ny + 1, m_vel.nz);
   fill(m_vel.w, 2, m_vel.nx, m_vel.ny, m_vel.nz + 1);
   applyBoundaries();
-  m_stats = m_pressure->project(m_vel, 1e-8, 10000);
+  m_stats = projectAndCopy(1e-8, 10000, Vec3::Zero());
   m_lastInflowMps = m_inflowMps;
 }
 
@@ -404,9 +405,14 @@ void WindField::advect(double dtS) {
   const double* w = m_vel.w.data();
   const double tx = dtS / m_vel.cellM.x(), ty = dtS / m_vel.cellM.y(), tz = dtS / m_vel.cellM.z();
   // The padded copies advectNear reads, and the largest speeds for its Courant test.
-  const double uMax = padReplicate(m_vel.u, nx + 1, ny, nz, m_lattice.sy, m_lattice.sz, m_padU);
-  const double vMax = padReplicate(m_vel.v, nx, ny + 1, nz, m_lattice.sy, m_lattice.sz, m_padV);
-  const double wMax = padReplicate(m_vel.w, nx, ny, nz + 1, m_lattice.sy, m_lattice.sz, m_padW);
+  PaddedCopies& copies = *m_padCopies;
+  if (!copies.fresh) {
+    copies.maxAbsMps = {padReplicate(m_vel.u, nx + 1, ny, nz, m_lattice.sy, m_lattice.sz, m_padU),
+                        padReplicate(m_vel.v, nx, ny + 1, nz, m_lattice.sy, m_lattice.sz, m_padV),
+                        padReplicate(m_vel.w, nx, ny, nz + 1, m_lattice.sy, m_lattice.sz, m_padW)};
+  }
+  copies.fresh = false;  // advection and the boundary pass change the field
+  const double uMax = copies.maxAbsMps[0], vMax = copies.maxAbsMps[1], wMax = copies.maxAbsMps[2];
   if (uMax * tx <= 1.0 && vMax * ty <= 1.0 && wMax * tz <= 1.0) {
     advectNear(dtS);
     return;
@@ -563,6 +569,15 @@ void WindField::imposeInflow(MacVelocity& field, const Vec3& inflowMps) const {
   }
 }
 
+SolverStats WindField::projectAndCopy(double tolerance, int maxIterations, const Vec3& inflowChange) {
+  // Why: the projection's last pass writes the single-precision copies the next
+  // advection reads (one pass less per step); advect() makes them itself when it did not.
+  PaddedCopies& copies = *m_padCopies;
+  copies = PaddedCopies{m_padU.data(), m_padV.data(), m_padW.data(), m_lattice.sy, m_lattice.sz, {}, false};
+  m_pressure->setPaddedCopies(&copies);
+  return m_pressure->project(m_vel, tolerance, maxIterations, inflowChange);
+}
+
 void WindField::step(double dtS) {
   TAKO_PROFILE_SCOPE("fluid.step");
   assert(dtS > 0.0);
@@ -570,8 +585,7 @@ void WindField::step(double dtS) {
   advect(dtS);
   if (m_def.solver.viscosityM2ps > 0.0) diffuse(dtS);
   applyBoundaries();
-  m_stats = m_pressure->project(m_vel, m_def.solver.tolerance, static_cast<int>(m_def.solver.maxIterations),
-                                m_inflowMps - m_lastInflowMps);
+  m_stats = projectAndCopy(m_def.solver.tolerance, static_cast<int>(m_def.solver.maxIterations), m_inflowMps - m_lastInflowMps);
   m_lastInflowMps = m_inflowMps;
   m_timeS += dtS;
 }

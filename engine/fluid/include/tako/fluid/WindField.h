@@ -44,6 +44,7 @@ struct WindSnapshot {
 };
 
 class PressureSolver;
+struct PaddedCopies;
 
 /// The domain's six faces, in the order −X, +X, −Y (ground), +Y (top), −Z, +Z.
 enum class Side { MinX = 0, MaxX = 1, MinY = 2, MaxY = 3, MinZ = 4, MaxZ = 5 };
@@ -114,6 +115,7 @@ class WindField {
   void advectNear(double dtS);
   void diffuse(double dtS);
   void applyBoundaries();
+  SolverStats projectAndCopy(double tolerance, int maxIterations, const Vec3& inflowChange);
 
   EnvironmentDef m_def;
   Heightfield m_terrain;
@@ -134,6 +136,9 @@ class WindField {
   };
   Lattice m_lattice;
   std::vector<float> m_padU, m_padV, m_padW, m_padOut;
+  // The projection writes the padded copies as it finishes (see PressureSolver's
+  // PaddedCopies), so advection need not make them; `fresh` says they are current.
+  std::unique_ptr<PaddedCopies> m_padCopies;
   std::array<std::vector<std::uint8_t>, 3> m_skipPlane;  // per component and z-plane: 1 = all overwritten by the boundary
   std::array<bool, 6> m_outflow{};
   std::unique_ptr<PressureSolver> m_pressure;
