@@ -8,6 +8,7 @@
 #include <bit>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 
 namespace tako::fluid {
 
@@ -146,6 +147,26 @@ TAKO_FLUID_SIMD void advectRunOf(const float* __restrict U, const float* __restr
   }
 }
 
+// Why: advection's results back into the double field, `rows` rows of n values (the
+// lattice rows `srcStride` apart, the field's contiguous), widened exactly. Explicit
+// four-lane vectors and one set-up for all the rows: at 16³ a row is 16 or 17 values,
+// and the compiler's per-row set-up of a vectorised loop cost more than the copy.
+TAKO_FLUID_SIMD
+void copyRowsToDouble(const float* __restrict src, std::ptrdiff_t srcStride, double* __restrict dst, int n, int rows) {
+  using Float4 = float __attribute__((vector_size(16)));
+  using Double4 = double __attribute__((vector_size(32)));
+  for (int j = 0; j < rows; ++j, src += srcStride, dst += n) {
+    int i = 0;
+    for (; i + 4 <= n; i += 4) {
+      Float4 f;
+      std::memcpy(&f, src + i, sizeof f);
+      const Double4 d = __builtin_convertvector(f, Double4);
+      std::memcpy(dst + i, &d, sizeof d);
+    }
+    for (; i < n; ++i) dst[i] = static_cast<double>(src[i]);
+  }
+}
+
 // Why: one loop per component, so each is straight-line code the compiler vectorises.
 void advectRun(int c, const float* U, const float* V, const float* W, std::ptrdiff_t sy, std::ptrdiff_t sz, float tx, float ty,
                float tz, std::ptrdiff_t first, std::ptrdiff_t n, float* out) {
@@ -155,6 +176,41 @@ void advectRun(int c, const float* U, const float* V, const float* W, std::ptrdi
 }
 
 }  // namespace
+
+// Why: the inner faces of one run, four at a time: the divisions (two per face) were most
+// of the boundary pass, and four-lane divisions cost little more than one. Each face is
+// (n_outer − sign·h·((a1 − a0)/h_a + (b1 − b0)/h_b))·keep, the same operations in the same
+// order as one at a time. No face of a run is read by another face of the same run (inner
+// faces are normal to the plane, the faces read are its outer and tangential faces).
+TAKO_FLUID_SIMD
+void WindField::innerFacesRun(double* n, const double* a, const double* b, double ha, double hb, const InnerRun& run) {
+  using Double4 = double __attribute__((vector_size(32)));
+  const std::size_t count = run.inner.size();
+  const std::uint32_t* in = run.inner.data();
+  const std::uint32_t* out = run.outer.data();
+  const std::uint32_t* a0 = run.a0.data();
+  const std::uint32_t* a1 = run.a1.data();
+  const std::uint32_t* b0 = run.b0.data();
+  const std::uint32_t* b1 = run.b1.data();
+  const double* signH = run.signH.data();
+  const double* keep = run.keep.data();
+  std::size_t q = 0;
+  for (; q + 4 <= count; q += 4) {
+    const Double4 da{a[a1[q]] - a[a0[q]], a[a1[q + 1]] - a[a0[q + 1]], a[a1[q + 2]] - a[a0[q + 2]], a[a1[q + 3]] - a[a0[q + 3]]};
+    const Double4 db{b[b1[q]] - b[b0[q]], b[b1[q + 1]] - b[b0[q + 1]], b[b1[q + 2]] - b[b0[q + 2]], b[b1[q + 3]] - b[b0[q + 3]]};
+    const Double4 outer{n[out[q]], n[out[q + 1]], n[out[q + 2]], n[out[q + 3]]};
+    Double4 sh, kp;
+    std::memcpy(&sh, signH + q, sizeof sh);
+    std::memcpy(&kp, keep + q, sizeof kp);
+    const Double4 tangential = da / ha + db / hb;
+    const Double4 value = (outer - sh * tangential) * kp;
+    for (std::size_t l = 0; l < 4; ++l) n[in[q + l]] = value[l];
+  }
+  for (; q < count; ++q) {
+    const double tangential = (a[a1[q]] - a[a0[q]]) / ha + (b[b1[q]] - b[b0[q]]) / hb;
+    n[in[q]] = (n[out[q]] - signH[q] * tangential) * keep[q];
+  }
+}
 
 WindField::WindField(const EnvironmentDef& def, Heightfield terrain, const Rng& rng, double lineLengthM)
     : m_def(def), m_terrain(std::move(terrain)), m_padCopies(std::make_unique<PaddedCopies>()),
@@ -378,6 +434,26 @@ void WindField::buildInnerFaces() {
         m_innerFaces.push_back(f);
       }
   }
+  m_innerRuns.clear();
+  const std::array<double, 3> h{m_vel.cellM.x(), m_vel.cellM.y(), m_vel.cellM.z()};
+  for (const InnerFace& f : m_innerFaces) {
+    if (m_innerRuns.empty() || m_innerRuns.back().axis != f.axis || m_innerRuns.back().tangentA != f.tangentAxis[0] ||
+        m_innerRuns.back().tangentB != f.tangentAxis[1]) {
+      m_innerRuns.emplace_back();
+      m_innerRuns.back().axis = f.axis;
+      m_innerRuns.back().tangentA = f.tangentAxis[0];
+      m_innerRuns.back().tangentB = f.tangentAxis[1];
+    }
+    InnerRun& run = m_innerRuns.back();
+    run.inner.push_back(f.inner);
+    run.outer.push_back(f.outer);
+    run.a0.push_back(f.tangent[0]);
+    run.a1.push_back(f.tangent[1]);
+    run.b0.push_back(f.tangent[2]);
+    run.b1.push_back(f.tangent[3]);
+    run.signH.push_back(f.sign * h[f.axis]);
+    run.keep.push_back(f.keep);
+  }
 }
 
 void WindField::setWind(double speedMps, double directionDeg) {
@@ -477,11 +553,8 @@ void WindField::advectNear(double dtS) {
       if (m_skipPlane[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)] != 0) continue;
       const std::ptrdiff_t first = L.at(0, rowFrom, k), last = L.at(sx - 1, rowTo - 1, k);
       advectRun(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, last - first + 1, out);
-      for (int j = rowFrom; j < rowTo; ++j) {
-        const float* src = out + L.at(0, j, k);
-        double* d = dst.data() + static_cast<std::size_t>(sx) * static_cast<std::size_t>(j + rows * k);
-        for (int i = 0; i < sx; ++i) d[i] = static_cast<double>(src[i]);
-      }
+      copyRowsToDouble(out + L.at(0, rowFrom, k), L.sy, dst.data() + static_cast<std::ptrdiff_t>(sx) * (rowFrom + rows * k), sx,
+                       rowTo - rowFrom);
     }
   };
   component(0, nx + 1, ny, 0, ny, nz, m_next.u);
@@ -558,15 +631,11 @@ void WindField::imposeInflow(MacVelocity& field, const Vec3& inflowMps) const {
   // Why: each cell of the inflow plane gets the inner normal face that makes it
   // divergence-free, so the plane is a complete, consistent boundary: the pressure
   // problem starts behind it and no step leaves divergence in it for CG to chase.
-  const std::array<const double*, 3> h{&field.cellM.x(), &field.cellM.y(), &field.cellM.z()};
-  for (const InnerFace& f : m_innerFaces) {
-    const std::vector<double>& a = *comps[f.tangentAxis[0]];
-    const std::vector<double>& b = *comps[f.tangentAxis[1]];
-    const double tangential = (a[f.tangent[1]] - a[f.tangent[0]]) / *h[f.tangentAxis[0]] +
-                              (b[f.tangent[3]] - b[f.tangent[2]]) / *h[f.tangentAxis[1]];
-    std::vector<double>& n = *comps[f.axis];
-    n[f.inner] = (n[f.outer] - f.sign * *h[f.axis] * tangential) * f.keep;
-  }
+  // (The ±X planes' run first: the ±Z planes' tangential faces include their inner faces.)
+  const std::array<double, 3> h{field.cellM.x(), field.cellM.y(), field.cellM.z()};
+  for (const InnerRun& run : m_innerRuns)
+    innerFacesRun(comps[run.axis]->data(), comps[run.tangentA]->data(), comps[run.tangentB]->data(), h[run.tangentA],
+                  h[run.tangentB], run);
 }
 
 SolverStats WindField::projectAndCopy(double tolerance, int maxIterations, const Vec3& inflowChange) {

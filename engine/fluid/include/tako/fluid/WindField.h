@@ -127,6 +127,15 @@ class WindField {
   // Faces forced to the inflow, indexed by Side (the ±Y lists stay empty) and component.
   std::array<std::array<std::vector<InflowFace>, 3>, 6> m_inflow;
   std::vector<InnerFace> m_innerFaces;
+  // The same faces as runs of one plane orientation (the ±X planes', then the ±Z planes'),
+  // each field in its own array, for the boundary pass's vectorised loop.
+  struct InnerRun {
+    std::uint8_t axis = 0, tangentA = 0, tangentB = 0;
+    std::vector<std::uint32_t> inner, outer, a0, a1, b0, b1;
+    std::vector<double> signH, keep;  // sign·h along the axis, and keep
+  };
+  std::vector<InnerRun> m_innerRuns;
+  static void innerFacesRun(double* n, const double* a, const double* b, double ha, double hb, const InnerRun& run);
   // Advection's ghost-padded single-precision copies and its output (scratch), all on
   // one lattice of (nx + 3)(ny + 3)(nz + 3) slots (see WindField.cpp).
   struct Lattice {
