@@ -1,0 +1,108 @@
+// The step's passes outside the CG iterations (fluid5a): the projection's last pass
+// writes the single-precision copies the next advection reads, and the fused passes run
+// on four-lane vectors with scalar tails. These tests drive the paths that arrangement
+// adds: a field moved between steps (the copies must move with it), grid sizes whose
+// rows are not whole vectors (the tails), and a step too long for the Courant ≤ 1 path
+// (advection then reads the double field, and the copies are remade).
+
+#include "tako/core/StateHash.h"
+#include "tako/fluid/WindField.h"
+
+#include "TestEnvironments.h"
+
+#include <gtest/gtest.h>
+
+#include <utility>
+
+namespace tako::fluid {
+namespace {
+
+using test::shippedDef;
+
+constexpr double kDtS = 0.01;
+
+WindField makeField(const EnvironmentDef& def, std::uint64_t seed = 7) {
+  return WindField(def, buildAnalyticTerrain(def), Rng(seed));
+}
+
+// The projection's report against a fresh measurement, as in
+// WindFieldTest.ProjectionReachesItsToleranceAndReportsIt (1e-9 relative: round-off of
+// the double divergence, far above 1e-16 per operation).
+void expectProjected(const WindField& wind, double tolerance, const char* what, int step) {
+  const SolverStats& s = wind.stats();
+  EXPECT_LE(s.relativeResidual(), tolerance) << what << " step " << step;
+  EXPECT_NEAR(wind.divergenceRms(), s.residualAfterRms, 1e-9 * s.residualBeforeRms + 1e-15) << what << " step " << step;
+}
+
+TEST(StepPasses, MovedFieldStepsExactlyLikeTheOriginal) {
+  const auto def = shippedDef("hill");
+  WindField a = makeField(def), b = makeField(def);
+  for (int i = 0; i < 30; ++i) {
+    a.step(kDtS);
+    b.step(kDtS);
+  }
+  // The copies the last projection wrote for the next advection belong to b's storage.
+  WindField c = std::move(b);
+  WindField d = makeField(shippedDef("flat-field"));
+  d = std::move(c);
+  for (int i = 0; i < 30; ++i) {
+    a.step(kDtS);
+    d.step(kDtS);
+  }
+  EXPECT_EQ(a.velocity().u, d.velocity().u);
+  EXPECT_EQ(a.velocity().v, d.velocity().v);
+  EXPECT_EQ(a.velocity().w, d.velocity().w);
+  StateHash ha, hd;
+  a.hashInto(ha);
+  d.hashInto(hd);
+  EXPECT_EQ(ha.value(), hd.value());
+}
+
+// Rows of 5, 6, 7, 13 and 23 cells (u rows one more): every four-lane row pass has a
+// scalar tail, and the norms' aligned groups straddle the rows' ends.
+TEST(StepPasses, GridsWhoseRowsAreNotWholeVectorsProjectAndReport) {
+  for (const char* name : {"flat-field", "hill"})
+    for (int cells : {5, 6, 7, 13, 23}) {
+      auto def = shippedDef(name);
+      def.solver.cells = cells;
+      WindField wind = makeField(def);
+      for (int i = 0; i < 30; ++i) {
+        wind.step(kDtS);
+        expectProjected(wind, def.solver.tolerance, name, i);
+      }
+    }
+}
+
+// 6 m/s over 3.9 m cells for 1 s is a Courant number of 1.5: advection takes the general
+// path (the double field, floor and clamp), then the short steps take the fast one again,
+// from copies the projection remade.
+TEST(StepPasses, LongStepTakesTheGeneralAdvectionThenTheFastOneAgain) {
+  const auto def = shippedDef("flat-field");
+  WindField wind = makeField(def);
+  for (int i = 0; i < 10; ++i) {
+    wind.step(i == 4 ? 1.0 : kDtS);
+    expectProjected(wind, def.solver.tolerance, "flat-field", i);
+  }
+  // The same steps again from the same seed give the same wind (nothing stale survives).
+  WindField again = makeField(def);
+  for (int i = 0; i < 10; ++i) again.step(i == 4 ? 1.0 : kDtS);
+  EXPECT_EQ(wind.velocity().u, again.velocity().u);
+  EXPECT_EQ(wind.velocity().w, again.velocity().w);
+}
+
+// After the wind turns across 90° the operator, its masks and the inflow faces change;
+// the fused passes must use the new ones from the first step on.
+TEST(StepPasses, TurnedWindProjectsWithTheNewOperatorAtOnce) {
+  const auto def = shippedDef("hill");
+  WindField wind = makeField(def);
+  for (int i = 0; i < 40; ++i) {
+    if (i == 20) wind.setWind(7.0, 200.0);
+    wind.step(kDtS);
+    expectProjected(wind, def.solver.tolerance, "hill", i);
+  }
+  EXPECT_TRUE(wind.isOutflow(Side::MinX));
+  EXPECT_FALSE(wind.isOutflow(Side::MaxX));
+}
+
+}  // namespace
+}  // namespace tako::fluid
