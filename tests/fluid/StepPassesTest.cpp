@@ -1,5 +1,6 @@
 // The step's passes outside the CG iterations (fluid5a): the projection's last pass
-// writes the single-precision copies the next advection reads, and the fused passes run
+// writes the single-precision copies the next advection reads (checked against a fresh
+// copy of the field after every step here), and the fused passes run
 // on four-lane vectors with scalar tails. These tests drive the paths that arrangement
 // adds: a field moved between steps (the copies must move with it), grid sizes whose
 // rows are not whole vectors (the tails), and a step too long for the Courant ≤ 1 path
@@ -29,6 +30,9 @@ WindField makeField(const EnvironmentDef& def, std::uint64_t seed = 7) {
 // WindFieldTest.ProjectionReachesItsToleranceAndReportsIt (1e-9 relative: round-off of
 // the double divergence, far above 1e-16 per operation).
 void expectProjected(const WindField& wind, double tolerance, const char* what, int step) {
+  // The copies the projection left for the next advection are the field, exactly (each
+  // value rounded once to single precision, each ghost the nearest edge value).
+  EXPECT_EQ(wind.advectionCopyMismatchMps(), 0.0) << what << " step " << step;
   const SolverStats& s = wind.stats();
   EXPECT_LE(s.relativeResidual(), tolerance) << what << " step " << step;
   EXPECT_NEAR(wind.divergenceRms(), s.residualAfterRms, 1e-9 * s.residualBeforeRms + 1e-15) << what << " step " << step;
@@ -49,6 +53,7 @@ TEST(StepPasses, MovedFieldStepsExactlyLikeTheOriginal) {
     a.step(kDtS);
     d.step(kDtS);
   }
+  EXPECT_EQ(d.advectionCopyMismatchMps(), 0.0);
   EXPECT_EQ(a.velocity().u, d.velocity().u);
   EXPECT_EQ(a.velocity().v, d.velocity().v);
   EXPECT_EQ(a.velocity().w, d.velocity().w);

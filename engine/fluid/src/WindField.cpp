@@ -674,6 +674,25 @@ std::shared_ptr<const WindSnapshot> WindField::snapshot() const {
 
 double WindField::divergenceRms() const { return m_pressure->divergenceRms(m_vel); }
 
+double WindField::advectionCopyMismatchMps() const {
+  const PaddedCopies& copies = *m_padCopies;
+  if (!copies.fresh) return -1.0;
+  const int nx = m_vel.nx, ny = m_vel.ny, nz = m_vel.nz;
+  std::vector<float> fresh(m_padU.size(), 0.0f);
+  double worst = 0.0;
+  const auto compare = [&](const std::vector<double>& f, int sx, int sy, int sz, const std::vector<float>& copy, double copyMax) {
+    std::fill(fresh.begin(), fresh.end(), 0.0f);
+    const double biggest = padReplicate(f, sx, sy, sz, m_lattice.sy, m_lattice.sz, fresh);
+    worst = std::max(worst, std::abs(biggest - copyMax));
+    for (std::size_t q = 0; q < fresh.size(); ++q)
+      worst = std::max(worst, std::abs(static_cast<double>(fresh[q]) - static_cast<double>(copy[q])));
+  };
+  compare(m_vel.u, nx + 1, ny, nz, m_padU, copies.maxAbsMps[0]);
+  compare(m_vel.v, nx, ny + 1, nz, m_padV, copies.maxAbsMps[1]);
+  compare(m_vel.w, nx, ny, nz + 1, m_padW, copies.maxAbsMps[2]);
+  return worst;
+}
+
 void WindField::hashInto(StateHash& h) const {
   h.add(m_timeS);
   h.add(m_speedMps);

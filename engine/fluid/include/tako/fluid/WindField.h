@@ -93,6 +93,11 @@ class WindField {
   double divergenceRms() const;
   double timeS() const { return m_timeS; }
   void hashInto(StateHash& h) const;
+  /// For tests: the largest difference (m/s) between the single-precision copies the next
+  /// advection will read (ghost layers and the Courant test's maxima included) and the
+  /// current field rounded to single precision; 0 when they agree, −1 when the next
+  /// advection will make them itself.
+  double advectionCopyMismatchMps() const;
 
  private:
   struct InflowFace {
