@@ -44,6 +44,7 @@ struct WindSnapshot {
 };
 
 class PressureSolver;
+struct PaddedCopies;
 
 /// The domain's six faces, in the order −X, +X, −Y (ground), +Y (top), −Z, +Z.
 enum class Side { MinX = 0, MaxX = 1, MinY = 2, MaxY = 3, MinZ = 4, MaxZ = 5 };
@@ -92,6 +93,11 @@ class WindField {
   double divergenceRms() const;
   double timeS() const { return m_timeS; }
   void hashInto(StateHash& h) const;
+  /// For tests: the largest difference (m/s) between the single-precision copies the next
+  /// advection will read (ghost layers and the Courant test's maxima included) and the
+  /// current field rounded to single precision; 0 when they agree, −1 when the next
+  /// advection will make them itself.
+  double advectionCopyMismatchMps() const;
 
  private:
   struct InflowFace {
@@ -114,6 +120,7 @@ class WindField {
   void advectNear(double dtS);
   void diffuse(double dtS);
   void applyBoundaries();
+  SolverStats projectAndCopy(double tolerance, int maxIterations, const Vec3& inflowChange);
 
   EnvironmentDef m_def;
   Heightfield m_terrain;
@@ -125,6 +132,15 @@ class WindField {
   // Faces forced to the inflow, indexed by Side (the ±Y lists stay empty) and component.
   std::array<std::array<std::vector<InflowFace>, 3>, 6> m_inflow;
   std::vector<InnerFace> m_innerFaces;
+  // The same faces as runs of one plane orientation (the ±X planes', then the ±Z planes'),
+  // each field in its own array, for the boundary pass's vectorised loop.
+  struct InnerRun {
+    std::uint8_t axis = 0, tangentA = 0, tangentB = 0;
+    std::vector<std::uint32_t> inner, outer, a0, a1, b0, b1;
+    std::vector<double> signH, keep;  // sign·h along the axis, and keep
+  };
+  std::vector<InnerRun> m_innerRuns;
+  static void innerFacesRun(double* n, const double* a, const double* b, double ha, double hb, const InnerRun& run);
   // Advection's ghost-padded single-precision copies and its output (scratch), all on
   // one lattice of (nx + 3)(ny + 3)(nz + 3) slots (see WindField.cpp).
   struct Lattice {
@@ -134,6 +150,9 @@ class WindField {
   };
   Lattice m_lattice;
   std::vector<float> m_padU, m_padV, m_padW, m_padOut;
+  // The projection writes the padded copies as it finishes (see PressureSolver's
+  // PaddedCopies), so advection need not make them; `fresh` says they are current.
+  std::unique_ptr<PaddedCopies> m_padCopies;
   std::array<std::vector<std::uint8_t>, 3> m_skipPlane;  // per component and z-plane: 1 = all overwritten by the boundary
   std::array<bool, 6> m_outflow{};
   std::unique_ptr<PressureSolver> m_pressure;
