@@ -263,6 +263,12 @@ void PressureSolver::buildCoarse() {
   // like the rest of the preconditioner.
   std::vector<double> inv(ac.size(), 0.0), y(static_cast<std::size_t>(nc));
   const auto L = [&](int r, int q) { return m_coarseL[static_cast<std::size_t>(r * nc + q)]; };
+  // Why: the backward solve runs down L's columns; a transposed copy makes them rows
+  // (contiguous, the same operations in the same order), which took the inverse at 64³
+  // (nc = 512) from most of a second to a fraction of that.
+  std::vector<double> lt(ac.size(), 0.0);
+  for (int r = 0; r < nc; ++r)
+    for (int q = 0; q <= r; ++q) lt[static_cast<std::size_t>(q * nc + r)] = L(r, q);
   for (int a = 0; a < nc; ++a) {
     for (int r = 0; r < nc; ++r) {
       double sum = r == a ? 1.0 : 0.0;
@@ -271,7 +277,8 @@ void PressureSolver::buildCoarse() {
     }
     for (int r = nc - 1; r >= 0; --r) {
       double sum = y[static_cast<std::size_t>(r)];
-      for (int t = r + 1; t < nc; ++t) sum -= L(t, r) * y[static_cast<std::size_t>(t)];
+      const double* ltr = lt.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(nc);
+      for (int t = r + 1; t < nc; ++t) sum -= ltr[t] * y[static_cast<std::size_t>(t)];
       y[static_cast<std::size_t>(r)] = sum / L(r, r);
     }
     for (int r = 0; r < nc; ++r) inv[static_cast<std::size_t>(r * nc + a)] = y[static_cast<std::size_t>(r)];
@@ -285,6 +292,10 @@ void PressureSolver::buildCoarse() {
   m_coarseR.assign(static_cast<std::size_t>(nc), 0.0f);
   m_coarseX.assign(static_cast<std::size_t>(nc), 0.0f);
   m_coarseRows.assign(static_cast<std::size_t>(m_nx) * static_cast<std::size_t>(m_cy * m_cz), 0.0f);
+  m_blockRowOfJ.resize(static_cast<std::size_t>(m_ny));
+  for (int j = 0; j < m_ny; ++j) m_blockRowOfJ[static_cast<std::size_t>(j)] = j / m_by;
+  m_blockRowOfK.resize(static_cast<std::size_t>(m_nz));
+  for (int k = 0; k < m_nz; ++k) m_blockRowOfK[static_cast<std::size_t>(k)] = m_cy * (k / m_bz);
 }
 
 TAKO_FLUID_SIMD
@@ -320,9 +331,13 @@ void PressureSolver::applyA(const std::vector<double>& s, std::vector<double>& o
 }
 
 TAKO_FLUID_SIMD
-double PressureSolver::applyAf(const float* s, float* out) const {
+double PressureSolver::applyAf(const float* z, float beta, bool restart, float* s, float* out) const {
   // The 7-point product in single precision over the same linear run as stencil7Run,
   // and s·(A s) in the same pass (summed as in updateCorrection; ghosts add 0).
+  // Why: CG's new direction s = z + β s (s = z when restarting) is formed in the same
+  // pass, one plane and a block ahead of the product that reads it, instead of in a
+  // pass of its own over z and s. Ghost cells outside the run are 0 in z and s and stay
+  // so; inside it z is 0 at ghosts, so s stays 0 there too. Same operations as before.
   const std::ptrdiff_t first = static_cast<std::ptrdiff_t>(padded(0, 0, 0));
   const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(padded(m_nx - 1, m_ny - 1, m_nz - 1));
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
@@ -330,15 +345,32 @@ double PressureSolver::applyAf(const float* s, float* out) const {
   const float* ox = m_fOffX.data();
   const float* oy = m_fOffY.data();
   const float* oz = m_fOffZ.data();
+  // s is final below `ready`; the product of block c reads s up to c + 7 + sz.
+  std::ptrdiff_t ready = first;
+#define TAKO_DIRECTION_UPTO(limit)                                                                        \
+  do {                                                                                                     \
+    const std::ptrdiff_t to = std::min<std::ptrdiff_t>((limit), last + 1);                                 \
+    if (restart) {                                                                                         \
+      for (; ready + 8 <= to; ready += 8) at8(s + ready) = at8(z + ready);                                  \
+      for (; ready < to; ++ready) s[ready] = z[ready];                                                     \
+    } else {                                                                                               \
+      for (; ready + 8 <= to; ready += 8) at8(s + ready) = at8(z + ready) + beta * at8(s + ready);          \
+      for (; ready < to; ++ready) s[ready] = z[ready] + beta * s[ready];                                   \
+    }                                                                                                      \
+  } while (false)
+  TAKO_DIRECTION_UPTO(first + sz + 8);
   Float8 acc{};
   std::ptrdiff_t c = first;
   for (; c + 8 <= last + 1; c += 8) {
+    TAKO_DIRECTION_UPTO(c + sz + 16);
     const Float8 o = at8(d + c) * at8(s + c) - at8(ox + c) * at8(s + c + 1) - at8(ox + c - 1) * at8(s + c - 1) -
                      at8(oy + c) * at8(s + c + sy) - at8(oy + c - sy) * at8(s + c - sy) - at8(oz + c) * at8(s + c + sz) -
                      at8(oz + c - sz) * at8(s + c - sz);
     at8(out + c) = o;
     acc += at8(s + c) * o;
   }
+  TAKO_DIRECTION_UPTO(last + 1);
+#undef TAKO_DIRECTION_UPTO
   float sum = TAKO_SUM_LANES8(acc);
   for (; c <= last; ++c) {
     out[c] = d[c] * s[c] - ox[c] * s[c + 1] - ox[c - 1] * s[c - 1] - oy[c] * s[c + sy] - oy[c - sy] * s[c - sy] -
@@ -377,6 +409,11 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   float* v = m_rowScratch.data() + 3;  // one row, three zeros on either side
   const float* fx = m_chainForward.data();
   const float* bx = m_chainBackward.data();
+  // Why: the coarse restriction Pᵀ r is gathered during the forward sweep, which reads r
+  // anyway (row accumulators, added to in the same row order as a pass of its own would:
+  // the same sums bit for bit), and its adds fill the gaps of the sweep's row-to-row
+  // dependency chain.
+  std::fill(m_coarseRows.begin(), m_coarseRows.end(), 0.0f);
   if (nx % 8 == 0) {
     // Why: rows that are whole multiples of eight cells are solved in registers. The
     // row's v never goes through memory: the series needs v shifted by one to three
@@ -389,9 +426,12 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
     for (int k = 0; k < m_nz; ++k)
       for (int j = 0; j < m_ny; ++j) {
         const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
+        float* acc = coarseRow(j, k);
         Vec8 prev{};
         for (std::ptrdiff_t b = 0, c = c0; b < blocks; ++b, c += 8) {
-          const Vec8 vb = (Vec8(at8(r + c)) + Vec8(at8(my + c - sy)) * Vec8(at8(q + c - sy)) +
+          const Vec8 rb = at8(r + c);
+          at8(acc + 8 * b) += rb;
+          const Vec8 vb = (rb + Vec8(at8(my + c - sy)) * Vec8(at8(q + c - sy)) +
                            Vec8(at8(mz + c - sz)) * Vec8(at8(q + c - sz))) * Vec8(at8(prec + c));
           const Vec8 v1 = __builtin_shuffle(prev, vb, kBack1);
           const Vec8 v2 = __builtin_shuffle(prev, vb, kBack2);
@@ -424,6 +464,8 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
         const float* mzb = mz + c0 - sz;
         const float* qyb = q + c0 - sy;
         const float* qzb = q + c0 - sz;
+        float* acc = coarseRow(j, k);
+        for (int i = 0; i < nx; ++i) acc[i] += rr[i];
         for (int i = 0; i < nx; ++i) v[i] = (rr[i] + myb[i] * qyb[i] + mzb[i] * qzb[i]) * pr[i];
         float* qr = q + c0;
         // In Horner form: v[c] + fx[c]·(v[c−1] + fx[c−1]·(v[c−2] + fx[c−2]·v[c−3])).
@@ -444,18 +486,11 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   }
   // Coarse correction: z += P Ac⁻¹ Pᵀ r. Aggregates are blocks of m_bx × m_by × m_bz
   // cells, so the restriction first adds whole rows into one accumulator row per
-  // block row (j / m_by, k / m_bz), vectorised along x, then sums each accumulator's
-  // runs of m_bx; the prolongation likewise expands each block row's coarse values
+  // block row (j / m_by, k / m_bz), vectorised along x (in the forward sweep above),
+  // then sums each accumulator's runs of m_bx; the prolongation likewise expands each block row's coarse values
   // into one row and adds it, masked to fluid cells, to every row of the block row.
   const int nc = m_cx * m_cy * m_cz;
   const std::size_t rowLen = static_cast<std::size_t>(nx);
-  std::fill(m_coarseRows.begin(), m_coarseRows.end(), 0.0f);
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j) {
-      const float* rr = r + padded(0, j, k);
-      float* acc = m_coarseRows.data() + rowLen * static_cast<std::size_t>(j / m_by + m_cy * (k / m_bz));
-      for (int i = 0; i < nx; ++i) acc[i] += rr[i];
-    }
   float* cr = m_coarseR.data();
   for (int block = 0; block < m_cy * m_cz; ++block) {
     const float* acc = m_coarseRows.data() + rowLen * static_cast<std::size_t>(block);
@@ -512,7 +547,7 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
       float* zr = zp + c0;
       const float* rr = r + c0;
       const float* fl = m_fFluid.data() + c0;
-      const float* row = m_coarseRows.data() + rowLen * static_cast<std::size_t>(j / m_by + m_cy * (k / m_bz));
+      const float* row = coarseRow(j, k);
       int i = 0;
       for (; i + 8 <= nx; i += 8) {
         const Float8 zi = at8(zr + i) + at8(row + i) * at8(fl + i);
@@ -788,17 +823,17 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
     if (static_cast<double>(rr) <= target2) return 0;
   }
   double sigma = applyPreconditioner(r, z);
-  std::copy(z, z + n, s);
+  float beta = 0.0f;
   int iterations = 0;
   for (int it = 0; it < maxIterations; ++it) {
-    const double st = applyAf(s, t);
+    // (the direction s = z + β s, or z on the first iteration, is formed inside applyAf)
+    const double st = applyAf(z, beta, it == 0, s, t);
     if (st <= 0.0 || sigma <= 0.0) break;
     iterations = it + 1;
     if (updateCorrection(static_cast<float>(sigma / st)) <= target2) break;
     const double sigmaNew = applyPreconditioner(r, z);
-    const float beta = static_cast<float>(sigmaNew / sigma);
+    beta = static_cast<float>(sigmaNew / sigma);
     sigma = sigmaNew;
-    for (std::size_t c = 0; c < n; ++c) s[c] = z[c] + beta * s[c];
   }
   return iterations;
 }
