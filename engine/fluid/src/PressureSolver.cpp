@@ -41,12 +41,17 @@ inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
 using Float8 = float __attribute__((vector_size(32), aligned(4), may_alias));
 inline Float8& at8(float* p) { return *reinterpret_cast<Float8*>(p); }
 inline const Float8& at8(const float* p) { return *reinterpret_cast<const Float8*>(p); }
-// Eight floats as a value (register), and the shuffles that shift a block by one to three
-// lanes, taking the missing lanes from the block before (Back) or after (Ahead).
+// Eight floats as a value (register).
 using Vec8 = float __attribute__((vector_size(32)));
-using Lanes8 = std::int32_t __attribute__((vector_size(32)));
-constexpr Lanes8 kBack1{7, 8, 9, 10, 11, 12, 13, 14}, kBack2{6, 7, 8, 9, 10, 11, 12, 13}, kBack3{5, 6, 7, 8, 9, 10, 11, 12};
-constexpr Lanes8 kAhead1{1, 2, 3, 4, 5, 6, 7, 8}, kAhead2{2, 3, 4, 5, 6, 7, 8, 9}, kAhead3{3, 4, 5, 6, 7, 8, 9, 10};
+// Four floats as a value and in place, and the shuffles that shift a block by one to
+// three lanes, taking the missing lanes from the block before (Back) or after (Ahead).
+using Vec4 = float __attribute__((vector_size(16)));
+using Float4Ref = float __attribute__((vector_size(16), aligned(4), may_alias));
+using Lanes4 = std::int32_t __attribute__((vector_size(16)));
+inline Float4Ref& at4(float* p) { return *reinterpret_cast<Float4Ref*>(p); }
+inline const Float4Ref& at4(const float* p) { return *reinterpret_cast<const Float4Ref*>(p); }
+constexpr Lanes4 k4Back1{3, 4, 5, 6}, k4Back2{2, 3, 4, 5}, k4Back3{1, 2, 3, 4};
+constexpr Lanes4 k4Ahead1{1, 2, 3, 4}, k4Ahead2{2, 3, 4, 5}, k4Ahead3{3, 4, 5, 6};
 #define TAKO_SUM_LANES8(v) ((((v)[0] + (v)[1]) + ((v)[2] + (v)[3])) + (((v)[4] + (v)[5]) + ((v)[6] + (v)[7])))
 #define TAKO_WIDEN(v) __builtin_convertvector((v), Double4)
 #define TAKO_SUM_LANES(v) (((v)[0] + (v)[1]) + ((v)[2] + (v)[3]))
@@ -194,6 +199,18 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   toFloat([&](std::size_t c) { return c == 0 ? 0.0 : m_offX[c - 1] * prec[c - 1] * prec[c]; }, m_chainForward);
   toFloat([&](std::size_t c) { return m_offX[c] * prec[c] * prec[c]; }, m_chainBackward);
   m_rowScratch.assign(static_cast<std::size_t>(m_nx + 6), 0.0f);
+  // Why: the couplings between two unknowns are all 1/h² along their axis unless a face
+  // between two of them is prescribed (none is in WindField's set-up, but configure()
+  // does not rely on it). When they are, the inner CG's 7-point product uses the three
+  // constants instead of loading six coupling arrays (see applyAf).
+  m_uniformCouplings = true;
+  for (std::size_t c = 0; c + m_sz < n && m_uniformCouplings; ++c) {
+    if (m_fluid[c] == 0.0) continue;
+    if (m_fluid[c + 1] != 0.0 && m_offX[c] != ix2) m_uniformCouplings = false;
+    if (m_fluid[c + m_sy] != 0.0 && m_offY[c] != iy2) m_uniformCouplings = false;
+    if (m_fluid[c + m_sz] != 0.0 && m_offZ[c] != iz2) m_uniformCouplings = false;
+  }
+  m_fCouplings = {static_cast<float>(ix2), static_cast<float>(iy2), static_cast<float>(iz2)};
   for (auto* v : {&m_rhs, &m_r, &m_t}) v->assign(n, 0.0);
   for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe, &m_fAe}) v->assign(n, 0.0f);
   clearHistory();
@@ -331,13 +348,9 @@ void PressureSolver::applyA(const std::vector<double>& s, std::vector<double>& o
 }
 
 TAKO_FLUID_SIMD
-double PressureSolver::applyAf(const float* z, float beta, bool restart, float* s, float* out) const {
+double PressureSolver::applyAf(const float* s, float* out) const {
   // The 7-point product in single precision over the same linear run as stencil7Run,
   // and s·(A s) in the same pass (summed as in updateCorrection; ghosts add 0).
-  // Why: CG's new direction s = z + β s (s = z when restarting) is formed in the same
-  // pass, one plane and a block ahead of the product that reads it, instead of in a
-  // pass of its own over z and s. Ghost cells outside the run are 0 in z and s and stay
-  // so; inside it z is 0 at ghosts, so s stays 0 there too. Same operations as before.
   const std::ptrdiff_t first = static_cast<std::ptrdiff_t>(padded(0, 0, 0));
   const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(padded(m_nx - 1, m_ny - 1, m_nz - 1));
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
@@ -345,32 +358,31 @@ double PressureSolver::applyAf(const float* z, float beta, bool restart, float* 
   const float* ox = m_fOffX.data();
   const float* oy = m_fOffY.data();
   const float* oz = m_fOffZ.data();
-  // s is final below `ready`; the product of block c reads s up to c + 7 + sz.
-  std::ptrdiff_t ready = first;
-#define TAKO_DIRECTION_UPTO(limit)                                                                        \
-  do {                                                                                                     \
-    const std::ptrdiff_t to = std::min<std::ptrdiff_t>((limit), last + 1);                                 \
-    if (restart) {                                                                                         \
-      for (; ready + 8 <= to; ready += 8) at8(s + ready) = at8(z + ready);                                  \
-      for (; ready < to; ++ready) s[ready] = z[ready];                                                     \
-    } else {                                                                                               \
-      for (; ready + 8 <= to; ready += 8) at8(s + ready) = at8(z + ready) + beta * at8(s + ready);          \
-      for (; ready < to; ++ready) s[ready] = z[ready] + beta * s[ready];                                   \
-    }                                                                                                      \
-  } while (false)
-  TAKO_DIRECTION_UPTO(first + sz + 8);
   Float8 acc{};
   std::ptrdiff_t c = first;
+  if (m_uniformCouplings) {
+    // Why: s is 0 wherever there is no unknown (MIC(0)'s factor and the coarse
+    // correction are 0 there, and so is z), so the coupling to such a neighbour does
+    // not matter and every coupling can be its axis's 1/h²; the product is then masked
+    // to the unknowns. Nine loads per block instead of fourteen, the same sums (a
+    // product with s = 0 is 0 either way).
+    const float* fl = m_fFluid.data();
+    const float kx = m_fCouplings[0], ky = m_fCouplings[1], kz = m_fCouplings[2];
+    for (; c + 8 <= last + 1; c += 8) {
+      const Float8 o = (at8(d + c) * at8(s + c) - kx * at8(s + c + 1) - kx * at8(s + c - 1) - ky * at8(s + c + sy) -
+                        ky * at8(s + c - sy) - kz * at8(s + c + sz) - kz * at8(s + c - sz)) *
+                       at8(fl + c);
+      at8(out + c) = o;
+      acc += at8(s + c) * o;
+    }
+  }
   for (; c + 8 <= last + 1; c += 8) {
-    TAKO_DIRECTION_UPTO(c + sz + 16);
     const Float8 o = at8(d + c) * at8(s + c) - at8(ox + c) * at8(s + c + 1) - at8(ox + c - 1) * at8(s + c - 1) -
                      at8(oy + c) * at8(s + c + sy) - at8(oy + c - sy) * at8(s + c - sy) - at8(oz + c) * at8(s + c + sz) -
                      at8(oz + c - sz) * at8(s + c - sz);
     at8(out + c) = o;
     acc += at8(s + c) * o;
   }
-  TAKO_DIRECTION_UPTO(last + 1);
-#undef TAKO_DIRECTION_UPTO
   float sum = TAKO_SUM_LANES8(acc);
   for (; c <= last; ++c) {
     out[c] = d[c] * s[c] - ox[c] * s[c + 1] - ox[c - 1] * s[c - 1] - oy[c] * s[c + sy] - oy[c - sy] * s[c - sy] -
@@ -414,43 +426,46 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   // the same sums bit for bit), and its adds fill the gaps of the sweep's row-to-row
   // dependency chain.
   std::fill(m_coarseRows.begin(), m_coarseRows.end(), 0.0f);
-  if (nx % 8 == 0) {
-    // Why: rows that are whole multiples of eight cells are solved in registers. The
+  if (nx % 4 == 0) {
+    // Why: rows that are whole multiples of four cells are solved in registers. The
     // row's v never goes through memory: the series needs v shifted by one to three
     // cells, and reading those from a row just stored spans two stores, which the CPU
     // cannot forward, so every row waited for its stores to reach the cache, and rows
     // depend on each other (the next row reads this one's q). The shifted vectors are
-    // built by shuffling the block with its neighbour instead. Same operations in the
-    // same order as the general loops below, so the same result bit for bit.
-    const std::ptrdiff_t blocks = nx / 8;
+    // built by shuffling the block with its neighbour instead. Blocks of four, not
+    // eight: a shift across eight lanes needs a shuffle across the two 128-bit halves,
+    // which this machine's AMD EPYC (Zen 1, 256-bit operations split in two) executes as
+    // eight micro-operations; within four lanes it is one. Same operations in the same
+    // order as the general loops below, so the same result bit for bit.
+    const std::ptrdiff_t blocks = nx / 4;
     for (int k = 0; k < m_nz; ++k)
       for (int j = 0; j < m_ny; ++j) {
         const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
         float* acc = coarseRow(j, k);
-        Vec8 prev{};
-        for (std::ptrdiff_t b = 0, c = c0; b < blocks; ++b, c += 8) {
-          const Vec8 rb = at8(r + c);
-          at8(acc + 8 * b) += rb;
-          const Vec8 vb = (rb + Vec8(at8(my + c - sy)) * Vec8(at8(q + c - sy)) +
-                           Vec8(at8(mz + c - sz)) * Vec8(at8(q + c - sz))) * Vec8(at8(prec + c));
-          const Vec8 v1 = __builtin_shuffle(prev, vb, kBack1);
-          const Vec8 v2 = __builtin_shuffle(prev, vb, kBack2);
-          const Vec8 v3 = __builtin_shuffle(prev, vb, kBack3);
-          at8(q + c) = vb + Vec8(at8(fx + c)) * (v1 + Vec8(at8(fx + c - 1)) * (v2 + Vec8(at8(fx + c - 2)) * v3));
+        Vec4 prev{};
+        for (std::ptrdiff_t b = 0, c = c0; b < blocks; ++b, c += 4) {
+          const Vec4 rb = at4(r + c);
+          at4(acc + 4 * b) += rb;
+          const Vec4 vb = (rb + Vec4(at4(my + c - sy)) * Vec4(at4(q + c - sy)) +
+                           Vec4(at4(mz + c - sz)) * Vec4(at4(q + c - sz))) * Vec4(at4(prec + c));
+          const Vec4 v1 = __builtin_shuffle(prev, vb, k4Back1);
+          const Vec4 v2 = __builtin_shuffle(prev, vb, k4Back2);
+          const Vec4 v3 = __builtin_shuffle(prev, vb, k4Back3);
+          at4(q + c) = vb + Vec4(at4(fx + c)) * (v1 + Vec4(at4(fx + c - 1)) * (v2 + Vec4(at4(fx + c - 2)) * v3));
           prev = vb;
         }
       }
     for (int k = m_nz - 1; k >= 0; --k)
       for (int j = m_ny - 1; j >= 0; --j) {
         const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
-        Vec8 next{};
-        for (std::ptrdiff_t b = blocks - 1, c = c0 + 8 * (blocks - 1); b >= 0; --b, c -= 8) {
-          const Vec8 vb = (Vec8(at8(zp + c)) + Vec8(at8(my + c)) * Vec8(at8(zp + c + sy)) +
-                           Vec8(at8(mz + c)) * Vec8(at8(zp + c + sz))) * Vec8(at8(prec + c));
-          const Vec8 v1 = __builtin_shuffle(vb, next, kAhead1);
-          const Vec8 v2 = __builtin_shuffle(vb, next, kAhead2);
-          const Vec8 v3 = __builtin_shuffle(vb, next, kAhead3);
-          at8(zp + c) = vb + Vec8(at8(bx + c)) * (v1 + Vec8(at8(bx + c + 1)) * (v2 + Vec8(at8(bx + c + 2)) * v3));
+        Vec4 next{};
+        for (std::ptrdiff_t b = blocks - 1, c = c0 + 4 * (blocks - 1); b >= 0; --b, c -= 4) {
+          const Vec4 vb = (Vec4(at4(zp + c)) + Vec4(at4(my + c)) * Vec4(at4(zp + c + sy)) +
+                           Vec4(at4(mz + c)) * Vec4(at4(zp + c + sz))) * Vec4(at4(prec + c));
+          const Vec4 v1 = __builtin_shuffle(vb, next, k4Ahead1);
+          const Vec4 v2 = __builtin_shuffle(vb, next, k4Ahead2);
+          const Vec4 v3 = __builtin_shuffle(vb, next, k4Ahead3);
+          at4(zp + c) = vb + Vec4(at4(bx + c)) * (v1 + Vec4(at4(bx + c + 1)) * (v2 + Vec4(at4(bx + c + 2)) * v3));
           next = vb;
         }
       }
@@ -823,17 +838,17 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
     if (static_cast<double>(rr) <= target2) return 0;
   }
   double sigma = applyPreconditioner(r, z);
-  float beta = 0.0f;
+  std::copy(z, z + n, s);
   int iterations = 0;
   for (int it = 0; it < maxIterations; ++it) {
-    // (the direction s = z + β s, or z on the first iteration, is formed inside applyAf)
-    const double st = applyAf(z, beta, it == 0, s, t);
+    const double st = applyAf(s, t);
     if (st <= 0.0 || sigma <= 0.0) break;
     iterations = it + 1;
     if (updateCorrection(static_cast<float>(sigma / st)) <= target2) break;
     const double sigmaNew = applyPreconditioner(r, z);
-    beta = static_cast<float>(sigmaNew / sigma);
+    const float beta = static_cast<float>(sigmaNew / sigma);
     sigma = sigmaNew;
+    for (std::size_t c = 0; c < n; ++c) s[c] = z[c] + beta * s[c];
   }
   return iterations;
 }

@@ -58,8 +58,7 @@ class PressureSolver {
   double dot(const std::vector<double>& a, const std::vector<double>& b) const;
   void addInflowResponse(const Vec3& amount);
   // Single-precision CG on A e = r (the correction to m_phi), see solve().
-  // out = A s with s = z + β s first (s = z when restart), returns s·(A s)
-  double applyAf(const float* z, float beta, bool restart, float* s, float* out) const;
+  double applyAf(const float* s, float* out) const;  // returns s·(A s)
   double applyPreconditioner(const float* r, float* z);  // returns z·r
   double updateCorrection(float alpha);
   int solveCorrection(double target2, int maxIterations, bool fromHistory = false);
@@ -92,6 +91,9 @@ class PressureSolver {
   std::vector<float> m_coarseInv;            // Ac⁻¹ (symmetric, nc × nc)
   std::vector<float> m_coarseR, m_coarseX;   // coarse residual and correction
   std::vector<float> m_coarseRows;           // one row of nx per block row (j / m_by, k / m_bz), scratch
+  // fluid5b: every coupling between two unknowns is its axis's 1/h² (see configure()).
+  bool m_uniformCouplings = false;
+  std::array<float, 3> m_fCouplings{};
   // fluid5b: the block row of each fine row, without a division per row.
   std::vector<int> m_blockRowOfJ, m_blockRowOfK;  // j / m_by and m_cy·(k / m_bz)
   float* coarseRow(int j, int k) {
