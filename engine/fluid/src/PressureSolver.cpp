@@ -199,16 +199,23 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   toFloat([&](std::size_t c) { return c == 0 ? 0.0 : m_offX[c - 1] * prec[c - 1] * prec[c]; }, m_chainForward);
   toFloat([&](std::size_t c) { return m_offX[c] * prec[c] * prec[c]; }, m_chainBackward);
   m_rowScratch.assign(static_cast<std::size_t>(m_nx + 6), 0.0f);
-  // Why: the couplings between two unknowns are all 1/h² along their axis unless a face
-  // between two of them is prescribed (none is in WindField's set-up, but configure()
-  // does not rely on it). When they are, the inner CG's 7-point product uses the three
-  // constants instead of loading six coupling arrays (see applyAf).
-  m_uniformCouplings = true;
-  for (std::size_t c = 0; c + m_sz < n && m_uniformCouplings; ++c) {
-    if (m_fluid[c] == 0.0) continue;
-    if (m_fluid[c + 1] != 0.0 && m_offX[c] != ix2) m_uniformCouplings = false;
-    if (m_fluid[c + m_sy] != 0.0 && m_offY[c] != iy2) m_uniformCouplings = false;
-    if (m_fluid[c + m_sz] != 0.0 && m_offZ[c] != iz2) m_uniformCouplings = false;
+  // Why: the couplings between two unknowns are 1/h² along their axis except across a
+  // prescribed face between two of them (at the edges of the inflow planes, where a
+  // plane cell touches an outflow side and so is an unknown). The inner CG's 7-point
+  // product uses the three constants instead of loading six coupling arrays, except in
+  // the 8-cell blocks of its run (see applyAf) that hold a cell with another coupling.
+  {
+    const std::size_t first = padded(0, 0, 0), last = padded(m_nx - 1, m_ny - 1, m_nz - 1);
+    m_generalBlock.assign((last + 1 - first) / 8 + 1, 0);
+    const auto differs = [&](std::size_t c, std::size_t d, double off, double k) {
+      return m_fluid[c] != 0.0 && m_fluid[d] != 0.0 && off != k;
+    };
+    for (std::size_t c = first; c <= last; ++c) {
+      const bool general = differs(c, c + 1, m_offX[c], ix2) || differs(c, c - 1, m_offX[c - 1], ix2) ||
+                           differs(c, c + m_sy, m_offY[c], iy2) || differs(c, c - m_sy, m_offY[c - m_sy], iy2) ||
+                           differs(c, c + m_sz, m_offZ[c], iz2) || differs(c, c - m_sz, m_offZ[c - m_sz], iz2);
+      if (general) m_generalBlock[(c - first) / 8] = 1;
+    }
   }
   m_fCouplings = {static_cast<float>(ix2), static_cast<float>(iy2), static_cast<float>(iz2)};
   for (auto* v : {&m_rhs, &m_r, &m_t}) v->assign(n, 0.0);
@@ -360,26 +367,25 @@ double PressureSolver::applyAf(const float* s, float* out) const {
   const float* oz = m_fOffZ.data();
   Float8 acc{};
   std::ptrdiff_t c = first;
-  if (m_uniformCouplings) {
-    // Why: s is 0 wherever there is no unknown (MIC(0)'s factor and the coarse
-    // correction are 0 there, and so is z), so the coupling to such a neighbour does
-    // not matter and every coupling can be its axis's 1/h²; the product is then masked
-    // to the unknowns. Nine loads per block instead of fourteen, the same sums (a
-    // product with s = 0 is 0 either way).
-    const float* fl = m_fFluid.data();
-    const float kx = m_fCouplings[0], ky = m_fCouplings[1], kz = m_fCouplings[2];
-    for (; c + 8 <= last + 1; c += 8) {
-      const Float8 o = (at8(d + c) * at8(s + c) - kx * at8(s + c + 1) - kx * at8(s + c - 1) - ky * at8(s + c + sy) -
-                        ky * at8(s + c - sy) - kz * at8(s + c + sz) - kz * at8(s + c - sz)) *
-                       at8(fl + c);
-      at8(out + c) = o;
-      acc += at8(s + c) * o;
-    }
-  }
-  for (; c + 8 <= last + 1; c += 8) {
-    const Float8 o = at8(d + c) * at8(s + c) - at8(ox + c) * at8(s + c + 1) - at8(ox + c - 1) * at8(s + c - 1) -
-                     at8(oy + c) * at8(s + c + sy) - at8(oy + c - sy) * at8(s + c - sy) - at8(oz + c) * at8(s + c + sz) -
-                     at8(oz + c - sz) * at8(s + c - sz);
+  // Why: s is 0 wherever there is no unknown (MIC(0)'s factor and the coarse correction
+  // are 0 there, and so is z), so the coupling to such a neighbour does not matter and,
+  // in blocks whose cells couple to their unknown neighbours by 1/h² only, every
+  // coupling can be its axis's constant; the product is then masked to the unknowns.
+  // Nine loads per block instead of fourteen, the same sums (a product with s = 0 is 0
+  // either way); the other blocks load the couplings.
+  const float* fl = m_fFluid.data();
+  const float kx = m_fCouplings[0], ky = m_fCouplings[1], kz = m_fCouplings[2];
+  const std::uint8_t* general = m_generalBlock.data();
+  for (std::size_t b = 0; c + 8 <= last + 1; c += 8, ++b) {
+    Float8 o;
+    if (general[b] == 0)
+      o = (at8(d + c) * at8(s + c) - kx * at8(s + c + 1) - kx * at8(s + c - 1) - ky * at8(s + c + sy) -
+           ky * at8(s + c - sy) - kz * at8(s + c + sz) - kz * at8(s + c - sz)) *
+          at8(fl + c);
+    else
+      o = at8(d + c) * at8(s + c) - at8(ox + c) * at8(s + c + 1) - at8(ox + c - 1) * at8(s + c - 1) -
+          at8(oy + c) * at8(s + c + sy) - at8(oy + c - sy) * at8(s + c - sy) - at8(oz + c) * at8(s + c + sz) -
+          at8(oz + c - sz) * at8(s + c - sz);
     at8(out + c) = o;
     acc += at8(s + c) * o;
   }

@@ -91,9 +91,10 @@ class PressureSolver {
   std::vector<float> m_coarseInv;            // Ac⁻¹ (symmetric, nc × nc)
   std::vector<float> m_coarseR, m_coarseX;   // coarse residual and correction
   std::vector<float> m_coarseRows;           // one row of nx per block row (j / m_by, k / m_bz), scratch
-  // fluid5b: every coupling between two unknowns is its axis's 1/h² (see configure()).
-  bool m_uniformCouplings = false;
+  // fluid5b: each axis's coupling 1/h², and the 8-cell blocks of the 7-point run where
+  // some coupling between unknowns is not (see configure() and applyAf()).
   std::array<float, 3> m_fCouplings{};
+  std::vector<std::uint8_t> m_generalBlock;
   // fluid5b: the block row of each fine row, without a division per row.
   std::vector<int> m_blockRowOfJ, m_blockRowOfK;  // j / m_by and m_cy·(k / m_bz)
   float* coarseRow(int j, int k) {
