@@ -41,6 +41,9 @@ inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
 using Float8 = float __attribute__((vector_size(32), aligned(4), may_alias));
 inline Float8& at8(float* p) { return *reinterpret_cast<Float8*>(p); }
 inline const Float8& at8(const float* p) { return *reinterpret_cast<const Float8*>(p); }
+// Four doubles at any double address, read in place (as Float8 for floats).
+using Double4Ref = double __attribute__((vector_size(32), aligned(8), may_alias));
+inline const Double4Ref& at4d(const double* p) { return *reinterpret_cast<const Double4Ref*>(p); }
 // Eight floats as a value (register).
 using Vec8 = float __attribute__((vector_size(32)));
 // Four floats as a value and in place, and the shuffles that shift a block by one to
@@ -586,19 +589,23 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
 TAKO_FLUID_SIMD
 double PressureSolver::dot(const std::vector<double>& a, const std::vector<double>& b) const {
   // Why: a fixed summation order (ghosts included, they are zero) keeps results bit-identical.
-  // Four interleaved partial sums break the add latency chain; n is a multiple of 4 or the tail is added last.
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  const std::size_t n = a.size(), n4 = n - n % 4;
+  // Sixteen interleaved partial sums (four vectors of four lanes) break the add latency
+  // chain (four scalar sums left the loop waiting on it); n is a multiple of 16 or the
+  // tail is added last.
+  Double4 s0{}, s1{}, s2{}, s3{};
+  const std::size_t n = a.size(), n16 = n - n % 16;
   const double* pa = a.data();
   const double* pb = b.data();
-  for (std::size_t c = 0; c < n4; c += 4) {
-    s0 += pa[c] * pb[c];
-    s1 += pa[c + 1] * pb[c + 1];
-    s2 += pa[c + 2] * pb[c + 2];
-    s3 += pa[c + 3] * pb[c + 3];
+  for (std::size_t c = 0; c < n16; c += 16) {
+    s0 += at4d(pa + c) * at4d(pb + c);
+    s1 += at4d(pa + c + 4) * at4d(pb + c + 4);
+    s2 += at4d(pa + c + 8) * at4d(pb + c + 8);
+    s3 += at4d(pa + c + 12) * at4d(pb + c + 12);
   }
-  for (std::size_t c = n4; c < n; ++c) s0 += pa[c] * pb[c];
-  return (s0 + s1) + (s2 + s3);
+  const Double4 sum4 = (s0 + s1) + (s2 + s3);
+  double sum = TAKO_SUM_LANES(sum4);
+  for (std::size_t c = n16; c < n; ++c) sum += pa[c] * pb[c];
+  return sum;
 }
 
 TAKO_FLUID_SIMD
