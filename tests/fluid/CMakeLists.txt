@@ -1,3 +1,3 @@
 tako_add_test(fluid
-  SOURCES EnvironmentDefTest.cpp WindFieldTest.cpp GustsTest.cpp
+  SOURCES EnvironmentDefTest.cpp WindFieldTest.cpp GustsTest.cpp PreconditionerTest.cpp
   LIBS tako::fluid)
