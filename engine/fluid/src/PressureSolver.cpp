@@ -451,7 +451,7 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
       for (int j = 0; j < m_ny; ++j) {
         const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
         float* acc = coarseRow(j, k);
-        Vec4 prev{};
+        Vec4 prev{}, fxPrev{};
         for (std::ptrdiff_t b = 0, c = c0; b < blocks; ++b, c += 4) {
           const Vec4 rb = at4(r + c);
           at4(acc + 4 * b) += rb;
@@ -460,22 +460,32 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
           const Vec4 v1 = __builtin_shuffle(prev, vb, k4Back1);
           const Vec4 v2 = __builtin_shuffle(prev, vb, k4Back2);
           const Vec4 v3 = __builtin_shuffle(prev, vb, k4Back3);
-          at4(q + c) = vb + Vec4(at4(fx + c)) * (v1 + Vec4(at4(fx + c - 1)) * (v2 + Vec4(at4(fx + c - 2)) * v3));
+          // fx one and two cells back, shuffled from this block's and the last one's (0
+          // before the row: the row's ghost cells and those of the row before it are 0).
+          const Vec4 f0 = at4(fx + c);
+          const Vec4 f1 = __builtin_shuffle(fxPrev, f0, k4Back1);
+          const Vec4 f2 = __builtin_shuffle(fxPrev, f0, k4Back2);
+          at4(q + c) = vb + f0 * (v1 + f1 * (v2 + f2 * v3));
           prev = vb;
+          fxPrev = f0;
         }
       }
     for (int k = m_nz - 1; k >= 0; --k)
       for (int j = m_ny - 1; j >= 0; --j) {
         const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
-        Vec4 next{};
+        Vec4 next{}, bxNext{};
         for (std::ptrdiff_t b = blocks - 1, c = c0 + 4 * (blocks - 1); b >= 0; --b, c -= 4) {
           const Vec4 vb = (Vec4(at4(zp + c)) + Vec4(at4(my + c)) * Vec4(at4(zp + c + sy)) +
                            Vec4(at4(mz + c)) * Vec4(at4(zp + c + sz))) * Vec4(at4(prec + c));
           const Vec4 v1 = __builtin_shuffle(vb, next, k4Ahead1);
           const Vec4 v2 = __builtin_shuffle(vb, next, k4Ahead2);
           const Vec4 v3 = __builtin_shuffle(vb, next, k4Ahead3);
-          at4(zp + c) = vb + Vec4(at4(bx + c)) * (v1 + Vec4(at4(bx + c + 1)) * (v2 + Vec4(at4(bx + c + 2)) * v3));
+          const Vec4 g0 = at4(bx + c);
+          const Vec4 g1 = __builtin_shuffle(g0, bxNext, k4Ahead1);
+          const Vec4 g2 = __builtin_shuffle(g0, bxNext, k4Ahead2);
+          at4(zp + c) = vb + g0 * (v1 + g1 * (v2 + g2 * v3));
           next = vb;
+          bxNext = g0;
         }
       }
   } else {
