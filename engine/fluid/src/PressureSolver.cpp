@@ -435,6 +435,19 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   // the same sums bit for bit), and its adds fill the gaps of the sweep's row-to-row
   // dependency chain.
   std::fill(m_coarseRows.begin(), m_coarseRows.end(), 0.0f);
+  // Why: the loops store through may-alias vector pointers, after which the compiler
+  // must reload every member it reads (it cannot tell the stores do not hit them); the
+  // row starts and block rows therefore come from locals.
+  const int nyL = m_ny, nzL = m_nz;
+  const std::ptrdiff_t firstCell = static_cast<std::ptrdiff_t>(padded(0, 0, 0));
+  float* const rowsBase = m_coarseRows.data();
+  const int* const rowOfJ = m_blockRowOfJ.data();
+  const int* const rowOfK = m_blockRowOfK.data();
+  const float* const fluidMask = m_fFluid.data();
+  const auto rowStart = [firstCell, sy, sz](int j, int k) { return firstCell + j * sy + k * sz; };
+  const auto blockRow = [rowsBase, rowOfJ, rowOfK, nx](int j, int k) {
+    return rowsBase + static_cast<std::size_t>(nx) * static_cast<std::size_t>(rowOfJ[j] + rowOfK[k]);
+  };
   if (nx % 4 == 0) {
     // Why: rows that are whole multiples of four cells are solved in registers. The
     // row's v never goes through memory: the series needs v shifted by one to three
@@ -447,10 +460,10 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
     // eight micro-operations; within four lanes it is one. Same operations in the same
     // order as the general loops below, so the same result bit for bit.
     const std::ptrdiff_t blocks = nx / 4;
-    for (int k = 0; k < m_nz; ++k)
-      for (int j = 0; j < m_ny; ++j) {
-        const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
-        float* acc = coarseRow(j, k);
+    for (int k = 0; k < nzL; ++k)
+      for (int j = 0; j < nyL; ++j) {
+        const std::ptrdiff_t c0 = rowStart(j, k);
+        float* acc = blockRow(j, k);
         Vec4 prev{}, fxPrev{};
         for (std::ptrdiff_t b = 0, c = c0; b < blocks; ++b, c += 4) {
           const Vec4 rb = at4(r + c);
@@ -470,9 +483,9 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
           fxPrev = f0;
         }
       }
-    for (int k = m_nz - 1; k >= 0; --k)
-      for (int j = m_ny - 1; j >= 0; --j) {
-        const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
+    for (int k = nzL - 1; k >= 0; --k)
+      for (int j = nyL - 1; j >= 0; --j) {
+        const std::ptrdiff_t c0 = rowStart(j, k);
         Vec4 next{}, bxNext{};
         for (std::ptrdiff_t b = blocks - 1, c = c0 + 4 * (blocks - 1); b >= 0; --b, c -= 4) {
           const Vec4 vb = (Vec4(at4(zp + c)) + Vec4(at4(my + c)) * Vec4(at4(zp + c + sy)) +
@@ -575,13 +588,13 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   // ... and z·r, CG's next σ, in the same pass (summed as in updateCorrection; z is final here).
   Float8 acc{};
   float tail = 0.0f;
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j) {
-      const std::size_t c0 = padded(0, j, k);
+  for (int k = 0; k < nzL; ++k)
+    for (int j = 0; j < nyL; ++j) {
+      const std::ptrdiff_t c0 = rowStart(j, k);
       float* zr = zp + c0;
       const float* rr = r + c0;
-      const float* fl = m_fFluid.data() + c0;
-      const float* row = coarseRow(j, k);
+      const float* fl = fluidMask + c0;
+      const float* row = blockRow(j, k);
       int i = 0;
       for (; i + 8 <= nx; i += 8) {
         const Float8 zi = at8(zr + i) + at8(row + i) * at8(fl + i);
