@@ -288,7 +288,7 @@ void PressureSolver::buildCoarse() {
   // inverse that is one dependency-free matrix–vector product instead of two
   // triangular solves. Column a = L⁻ᵀ L⁻¹ e_a; stored symmetrised, in single precision
   // like the rest of the preconditioner.
-  std::vector<double> inv(ac.size(), 0.0), y(static_cast<std::size_t>(nc));
+  std::vector<double> inv(ac.size(), 0.0);
   const auto L = [&](int r, int q) { return m_coarseL[static_cast<std::size_t>(r * nc + q)]; };
   // Why: the backward solve runs down L's columns; a transposed copy makes them rows
   // (contiguous, the same operations in the same order), which took the inverse at 64³
@@ -296,19 +296,38 @@ void PressureSolver::buildCoarse() {
   std::vector<double> lt(ac.size(), 0.0);
   for (int r = 0; r < nc; ++r)
     for (int q = 0; q <= r; ++q) lt[static_cast<std::size_t>(q * nc + r)] = L(r, q);
-  for (int a = 0; a < nc; ++a) {
+  // Why: each column's solves are chains of dependent multiply-adds; four columns in
+  // lockstep are four independent chains. Column a + l starts l rows later than column
+  // a: its extra leading terms multiply an exact 0 and leave its sums unchanged, so
+  // every column gets the same operations in the same order as alone.
+  constexpr int kLanes = 4;
+  std::vector<double> ys(static_cast<std::size_t>(nc) * kLanes, 0.0);
+  for (int a0 = 0; a0 < nc; a0 += kLanes) {
+    const int lanes = std::min(kLanes, nc - a0);
     for (int r = 0; r < nc; ++r) {
-      double sum = r == a ? 1.0 : 0.0;
-      for (int t = a; t < r; ++t) sum -= L(r, t) * y[static_cast<std::size_t>(t)];
-      y[static_cast<std::size_t>(r)] = r < a ? 0.0 : sum / L(r, r);
+      std::array<double, kLanes> sum{};
+      for (int l = 0; l < kLanes; ++l) sum[static_cast<std::size_t>(l)] = r == a0 + l ? 1.0 : 0.0;
+      for (int t = a0; t < r; ++t) {
+        const double lrt = L(r, t);
+        const double* yt = ys.data() + static_cast<std::size_t>(t) * kLanes;
+        for (int l = 0; l < kLanes; ++l) sum[static_cast<std::size_t>(l)] -= lrt * yt[l];
+      }
+      double* yr = ys.data() + static_cast<std::size_t>(r) * kLanes;
+      for (int l = 0; l < kLanes; ++l) yr[l] = r < a0 + l ? 0.0 : sum[static_cast<std::size_t>(l)] / L(r, r);
     }
     for (int r = nc - 1; r >= 0; --r) {
-      double sum = y[static_cast<std::size_t>(r)];
+      double* yr = ys.data() + static_cast<std::size_t>(r) * kLanes;
+      std::array<double, kLanes> sum{yr[0], yr[1], yr[2], yr[3]};
       const double* ltr = lt.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(nc);
-      for (int t = r + 1; t < nc; ++t) sum -= ltr[t] * y[static_cast<std::size_t>(t)];
-      y[static_cast<std::size_t>(r)] = sum / L(r, r);
+      for (int t = r + 1; t < nc; ++t) {
+        const double* yt = ys.data() + static_cast<std::size_t>(t) * kLanes;
+        for (int l = 0; l < kLanes; ++l) sum[static_cast<std::size_t>(l)] -= ltr[t] * yt[l];
+      }
+      for (int l = 0; l < kLanes; ++l) yr[l] = sum[static_cast<std::size_t>(l)] / L(r, r);
     }
-    for (int r = 0; r < nc; ++r) inv[static_cast<std::size_t>(r * nc + a)] = y[static_cast<std::size_t>(r)];
+    for (int r = 0; r < nc; ++r)
+      for (int l = 0; l < lanes; ++l)
+        inv[static_cast<std::size_t>(r * nc + a0 + l)] = ys[static_cast<std::size_t>(r) * kLanes + static_cast<std::size_t>(l)];
   }
   m_coarseInv.assign(inv.size(), 0.0f);
   for (int r = 0; r < nc; ++r)
