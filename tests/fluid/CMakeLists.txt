@@ -1,3 +1,3 @@
 tako_add_test(fluid
-  SOURCES EnvironmentDefTest.cpp WindFieldTest.cpp GustsTest.cpp StepPassesTest.cpp
+  SOURCES EnvironmentDefTest.cpp WindFieldTest.cpp GustsTest.cpp StepPassesTest.cpp PreconditionerTest.cpp
   LIBS tako::fluid)

@@ -41,17 +41,25 @@ inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
 using Float8 = float __attribute__((vector_size(32), aligned(4), may_alias));
 inline Float8& at8(float* p) { return *reinterpret_cast<Float8*>(p); }
 inline const Float8& at8(const float* p) { return *reinterpret_cast<const Float8*>(p); }
-// Eight floats as a value (register), and the shuffles that shift a block by one to three
-// lanes, taking the missing lanes from the block before (Back) or after (Ahead).
+// Four doubles at any double address, read in place (as Float8 for floats).
+using Double4Ref = double __attribute__((vector_size(32), aligned(8), may_alias));
+inline const Double4Ref& at4d(const double* p) { return *reinterpret_cast<const Double4Ref*>(p); }
+// Eight floats as a value (register).
 using Vec8 = float __attribute__((vector_size(32)));
+// Four floats as a value and in place, and the shuffles that shift a block by one to
+// three lanes, taking the missing lanes from the block before (Back) or after (Ahead).
+using Vec4 = float __attribute__((vector_size(16)));
+using Float4Ref = float __attribute__((vector_size(16), aligned(4), may_alias));
+inline Float4Ref& at4(float* p) { return *reinterpret_cast<Float4Ref*>(p); }
+inline const Float4Ref& at4(const float* p) { return *reinterpret_cast<const Float4Ref*>(p); }
 // (__builtin_shufflevector, which GCC ≥ 12 and clang both have: clang, which builds the
 // fuzzers, has no __builtin_shuffle. Macros, because the lanes must be constants.)
-#define TAKO_BACK1(before, block) __builtin_shufflevector((before), (block), 7, 8, 9, 10, 11, 12, 13, 14)
-#define TAKO_BACK2(before, block) __builtin_shufflevector((before), (block), 6, 7, 8, 9, 10, 11, 12, 13)
-#define TAKO_BACK3(before, block) __builtin_shufflevector((before), (block), 5, 6, 7, 8, 9, 10, 11, 12)
-#define TAKO_AHEAD1(block, after) __builtin_shufflevector((block), (after), 1, 2, 3, 4, 5, 6, 7, 8)
-#define TAKO_AHEAD2(block, after) __builtin_shufflevector((block), (after), 2, 3, 4, 5, 6, 7, 8, 9)
-#define TAKO_AHEAD3(block, after) __builtin_shufflevector((block), (after), 3, 4, 5, 6, 7, 8, 9, 10)
+#define TAKO_BACK1(before, block) __builtin_shufflevector((before), (block), 3, 4, 5, 6)
+#define TAKO_BACK2(before, block) __builtin_shufflevector((before), (block), 2, 3, 4, 5)
+#define TAKO_BACK3(before, block) __builtin_shufflevector((before), (block), 1, 2, 3, 4)
+#define TAKO_AHEAD1(block, after) __builtin_shufflevector((block), (after), 1, 2, 3, 4)
+#define TAKO_AHEAD2(block, after) __builtin_shufflevector((block), (after), 2, 3, 4, 5)
+#define TAKO_AHEAD3(block, after) __builtin_shufflevector((block), (after), 3, 4, 5, 6)
 #define TAKO_SUM_LANES8(v) ((((v)[0] + (v)[1]) + ((v)[2] + (v)[3])) + (((v)[4] + (v)[5]) + ((v)[6] + (v)[7])))
 #define TAKO_WIDEN(v) __builtin_convertvector((v), Double4)
 #define TAKO_SUM_LANES(v) (((v)[0] + (v)[1]) + ((v)[2] + (v)[3]))
@@ -199,6 +207,25 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   toFloat([&](std::size_t c) { return c == 0 ? 0.0 : m_offX[c - 1] * prec[c - 1] * prec[c]; }, m_chainForward);
   toFloat([&](std::size_t c) { return m_offX[c] * prec[c] * prec[c]; }, m_chainBackward);
   m_rowScratch.assign(static_cast<std::size_t>(m_nx + 6), 0.0f);
+  // Why: the couplings between two unknowns are 1/h² along their axis except across a
+  // prescribed face between two of them (at the edges of the inflow planes, where a
+  // plane cell touches an outflow side and so is an unknown). The inner CG's 7-point
+  // product uses the three constants instead of loading six coupling arrays, except in
+  // the 8-cell blocks of its run (see applyAf) that hold a cell with another coupling.
+  {
+    const std::size_t first = padded(0, 0, 0), last = padded(m_nx - 1, m_ny - 1, m_nz - 1);
+    m_generalBlock.assign((last + 1 - first) / 8 + 1, 0);
+    const auto differs = [&](std::size_t c, std::size_t d, double off, double k) {
+      return m_fluid[c] != 0.0 && m_fluid[d] != 0.0 && off != k;
+    };
+    for (std::size_t c = first; c <= last; ++c) {
+      const bool general = differs(c, c + 1, m_offX[c], ix2) || differs(c, c - 1, m_offX[c - 1], ix2) ||
+                           differs(c, c + m_sy, m_offY[c], iy2) || differs(c, c - m_sy, m_offY[c - m_sy], iy2) ||
+                           differs(c, c + m_sz, m_offZ[c], iz2) || differs(c, c - m_sz, m_offZ[c - m_sz], iz2);
+      if (general) m_generalBlock[(c - first) / 8] = 1;
+    }
+  }
+  m_fCouplings = {static_cast<float>(ix2), static_cast<float>(iy2), static_cast<float>(iz2)};
   for (auto* v : {&m_rhs, &m_r, &m_t}) v->assign(n, 0.0);
   for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe, &m_fAe}) v->assign(n, 0.0f);
   clearHistory();
@@ -266,20 +293,46 @@ void PressureSolver::buildCoarse() {
   // inverse that is one dependency-free matrix–vector product instead of two
   // triangular solves. Column a = L⁻ᵀ L⁻¹ e_a; stored symmetrised, in single precision
   // like the rest of the preconditioner.
-  std::vector<double> inv(ac.size(), 0.0), y(static_cast<std::size_t>(nc));
+  std::vector<double> inv(ac.size(), 0.0);
   const auto L = [&](int r, int q) { return m_coarseL[static_cast<std::size_t>(r * nc + q)]; };
-  for (int a = 0; a < nc; ++a) {
+  // Why: the backward solve runs down L's columns; a transposed copy makes them rows
+  // (contiguous, the same operations in the same order), which took the inverse at 64³
+  // (nc = 512) from most of a second to a fraction of that.
+  std::vector<double> lt(ac.size(), 0.0);
+  for (int r = 0; r < nc; ++r)
+    for (int q = 0; q <= r; ++q) lt[static_cast<std::size_t>(q * nc + r)] = L(r, q);
+  // Why: each column's solves are chains of dependent multiply-adds; four columns in
+  // lockstep are four independent chains. Column a + l starts l rows later than column
+  // a: its extra leading terms multiply an exact 0 and leave its sums unchanged, so
+  // every column gets the same operations in the same order as alone.
+  constexpr int kLanes = 4;
+  std::vector<double> ys(static_cast<std::size_t>(nc) * kLanes, 0.0);
+  for (int a0 = 0; a0 < nc; a0 += kLanes) {
+    const int lanes = std::min(kLanes, nc - a0);
     for (int r = 0; r < nc; ++r) {
-      double sum = r == a ? 1.0 : 0.0;
-      for (int t = a; t < r; ++t) sum -= L(r, t) * y[static_cast<std::size_t>(t)];
-      y[static_cast<std::size_t>(r)] = r < a ? 0.0 : sum / L(r, r);
+      std::array<double, kLanes> sum{};
+      for (int l = 0; l < kLanes; ++l) sum[static_cast<std::size_t>(l)] = r == a0 + l ? 1.0 : 0.0;
+      for (int t = a0; t < r; ++t) {
+        const double lrt = L(r, t);
+        const double* yt = ys.data() + static_cast<std::size_t>(t) * kLanes;
+        for (int l = 0; l < kLanes; ++l) sum[static_cast<std::size_t>(l)] -= lrt * yt[l];
+      }
+      double* yr = ys.data() + static_cast<std::size_t>(r) * kLanes;
+      for (int l = 0; l < kLanes; ++l) yr[l] = r < a0 + l ? 0.0 : sum[static_cast<std::size_t>(l)] / L(r, r);
     }
     for (int r = nc - 1; r >= 0; --r) {
-      double sum = y[static_cast<std::size_t>(r)];
-      for (int t = r + 1; t < nc; ++t) sum -= L(t, r) * y[static_cast<std::size_t>(t)];
-      y[static_cast<std::size_t>(r)] = sum / L(r, r);
+      double* yr = ys.data() + static_cast<std::size_t>(r) * kLanes;
+      std::array<double, kLanes> sum{yr[0], yr[1], yr[2], yr[3]};
+      const double* ltr = lt.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(nc);
+      for (int t = r + 1; t < nc; ++t) {
+        const double* yt = ys.data() + static_cast<std::size_t>(t) * kLanes;
+        for (int l = 0; l < kLanes; ++l) sum[static_cast<std::size_t>(l)] -= ltr[t] * yt[l];
+      }
+      for (int l = 0; l < kLanes; ++l) yr[l] = sum[static_cast<std::size_t>(l)] / L(r, r);
     }
-    for (int r = 0; r < nc; ++r) inv[static_cast<std::size_t>(r * nc + a)] = y[static_cast<std::size_t>(r)];
+    for (int r = 0; r < nc; ++r)
+      for (int l = 0; l < lanes; ++l)
+        inv[static_cast<std::size_t>(r * nc + a0 + l)] = ys[static_cast<std::size_t>(r) * kLanes + static_cast<std::size_t>(l)];
   }
   m_coarseInv.assign(inv.size(), 0.0f);
   for (int r = 0; r < nc; ++r)
@@ -290,6 +343,10 @@ void PressureSolver::buildCoarse() {
   m_coarseR.assign(static_cast<std::size_t>(nc), 0.0f);
   m_coarseX.assign(static_cast<std::size_t>(nc), 0.0f);
   m_coarseRows.assign(static_cast<std::size_t>(m_nx) * static_cast<std::size_t>(m_cy * m_cz), 0.0f);
+  m_blockRowOfJ.resize(static_cast<std::size_t>(m_ny));
+  for (int j = 0; j < m_ny; ++j) m_blockRowOfJ[static_cast<std::size_t>(j)] = j / m_by;
+  m_blockRowOfK.resize(static_cast<std::size_t>(m_nz));
+  for (int k = 0; k < m_nz; ++k) m_blockRowOfK[static_cast<std::size_t>(k)] = m_cy * (k / m_bz);
 }
 
 TAKO_FLUID_SIMD
@@ -337,10 +394,25 @@ double PressureSolver::applyAf(const float* s, float* out) const {
   const float* oz = m_fOffZ.data();
   Float8 acc{};
   std::ptrdiff_t c = first;
-  for (; c + 8 <= last + 1; c += 8) {
-    const Float8 o = at8(d + c) * at8(s + c) - at8(ox + c) * at8(s + c + 1) - at8(ox + c - 1) * at8(s + c - 1) -
-                     at8(oy + c) * at8(s + c + sy) - at8(oy + c - sy) * at8(s + c - sy) - at8(oz + c) * at8(s + c + sz) -
-                     at8(oz + c - sz) * at8(s + c - sz);
+  // Why: s is 0 wherever there is no unknown (MIC(0)'s factor and the coarse correction
+  // are 0 there, and so is z), so the coupling to such a neighbour does not matter and,
+  // in blocks whose cells couple to their unknown neighbours by 1/h² only, every
+  // coupling can be its axis's constant; the product is then masked to the unknowns.
+  // Nine loads per block instead of fourteen, the same sums (a product with s = 0 is 0
+  // either way); the other blocks load the couplings.
+  const float* fl = m_fFluid.data();
+  const float kx = m_fCouplings[0], ky = m_fCouplings[1], kz = m_fCouplings[2];
+  const std::uint8_t* general = m_generalBlock.data();
+  for (std::size_t b = 0; c + 8 <= last + 1; c += 8, ++b) {
+    Float8 o;
+    if (general[b] == 0)
+      o = (at8(d + c) * at8(s + c) - kx * at8(s + c + 1) - kx * at8(s + c - 1) - ky * at8(s + c + sy) -
+           ky * at8(s + c - sy) - kz * at8(s + c + sz) - kz * at8(s + c - sz)) *
+          at8(fl + c);
+    else
+      o = at8(d + c) * at8(s + c) - at8(ox + c) * at8(s + c + 1) - at8(ox + c - 1) * at8(s + c - 1) -
+          at8(oy + c) * at8(s + c + sy) - at8(oy + c - sy) * at8(s + c - sy) - at8(oz + c) * at8(s + c + sz) -
+          at8(oz + c - sz) * at8(s + c - sz);
     at8(out + c) = o;
     acc += at8(s + c) * o;
   }
@@ -382,41 +454,75 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   float* v = m_rowScratch.data() + 3;  // one row, three zeros on either side
   const float* fx = m_chainForward.data();
   const float* bx = m_chainBackward.data();
-  if (nx % 8 == 0) {
-    // Why: rows that are whole multiples of eight cells are solved in registers. The
+  // Why: the coarse restriction Pᵀ r is gathered during the forward sweep, which reads r
+  // anyway (row accumulators, added to in the same row order as a pass of its own would:
+  // the same sums bit for bit), and its adds fill the gaps of the sweep's row-to-row
+  // dependency chain.
+  std::fill(m_coarseRows.begin(), m_coarseRows.end(), 0.0f);
+  // Why: the loops store through may-alias vector pointers, after which the compiler
+  // must reload every member it reads (it cannot tell the stores do not hit them); the
+  // row starts and block rows therefore come from locals.
+  const int nyL = m_ny, nzL = m_nz;
+  const std::ptrdiff_t firstCell = static_cast<std::ptrdiff_t>(padded(0, 0, 0));
+  float* const rowsBase = m_coarseRows.data();
+  const int* const rowOfJ = m_blockRowOfJ.data();
+  const int* const rowOfK = m_blockRowOfK.data();
+  const float* const fluidMask = m_fFluid.data();
+  const auto rowStart = [firstCell, sy, sz](int j, int k) { return firstCell + j * sy + k * sz; };
+  const auto blockRow = [rowsBase, rowOfJ, rowOfK, nx](int j, int k) {
+    return rowsBase + static_cast<std::size_t>(nx) * static_cast<std::size_t>(rowOfJ[j] + rowOfK[k]);
+  };
+  if (nx % 4 == 0) {
+    // Why: rows that are whole multiples of four cells are solved in registers. The
     // row's v never goes through memory: the series needs v shifted by one to three
     // cells, and reading those from a row just stored spans two stores, which the CPU
     // cannot forward, so every row waited for its stores to reach the cache, and rows
     // depend on each other (the next row reads this one's q). The shifted vectors are
-    // built by shuffling the block with its neighbour instead. Same operations in the
-    // same order as the general loops below, so the same result bit for bit.
-    const std::ptrdiff_t blocks = nx / 8;
-    for (int k = 0; k < m_nz; ++k)
-      for (int j = 0; j < m_ny; ++j) {
-        const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
-        Vec8 prev{};
-        for (std::ptrdiff_t b = 0, c = c0; b < blocks; ++b, c += 8) {
-          const Vec8 vb = (Vec8(at8(r + c)) + Vec8(at8(my + c - sy)) * Vec8(at8(q + c - sy)) +
-                           Vec8(at8(mz + c - sz)) * Vec8(at8(q + c - sz))) * Vec8(at8(prec + c));
-          const Vec8 v1 = TAKO_BACK1(prev, vb);
-          const Vec8 v2 = TAKO_BACK2(prev, vb);
-          const Vec8 v3 = TAKO_BACK3(prev, vb);
-          at8(q + c) = vb + Vec8(at8(fx + c)) * (v1 + Vec8(at8(fx + c - 1)) * (v2 + Vec8(at8(fx + c - 2)) * v3));
+    // built by shuffling the block with its neighbour instead. Blocks of four, not
+    // eight: a shift across eight lanes needs a shuffle across the two 128-bit halves,
+    // which this machine's AMD EPYC (Zen 1, 256-bit operations split in two) executes as
+    // eight micro-operations; within four lanes it is one. Same operations in the same
+    // order as the general loops below, so the same result bit for bit.
+    const std::ptrdiff_t blocks = nx / 4;
+    for (int k = 0; k < nzL; ++k)
+      for (int j = 0; j < nyL; ++j) {
+        const std::ptrdiff_t c0 = rowStart(j, k);
+        float* acc = blockRow(j, k);
+        Vec4 prev{}, fxPrev{};
+        for (std::ptrdiff_t b = 0, c = c0; b < blocks; ++b, c += 4) {
+          const Vec4 rb = at4(r + c);
+          at4(acc + 4 * b) += rb;
+          const Vec4 vb = (rb + Vec4(at4(my + c - sy)) * Vec4(at4(q + c - sy)) +
+                           Vec4(at4(mz + c - sz)) * Vec4(at4(q + c - sz))) * Vec4(at4(prec + c));
+          const Vec4 v1 = TAKO_BACK1(prev, vb);
+          const Vec4 v2 = TAKO_BACK2(prev, vb);
+          const Vec4 v3 = TAKO_BACK3(prev, vb);
+          // fx one and two cells back, shuffled from this block's and the last one's (0
+          // before the row: the row's ghost cells and those of the row before it are 0).
+          const Vec4 f0 = at4(fx + c);
+          const Vec4 f1 = TAKO_BACK1(fxPrev, f0);
+          const Vec4 f2 = TAKO_BACK2(fxPrev, f0);
+          at4(q + c) = vb + f0 * (v1 + f1 * (v2 + f2 * v3));
           prev = vb;
+          fxPrev = f0;
         }
       }
-    for (int k = m_nz - 1; k >= 0; --k)
-      for (int j = m_ny - 1; j >= 0; --j) {
-        const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
-        Vec8 next{};
-        for (std::ptrdiff_t b = blocks - 1, c = c0 + 8 * (blocks - 1); b >= 0; --b, c -= 8) {
-          const Vec8 vb = (Vec8(at8(zp + c)) + Vec8(at8(my + c)) * Vec8(at8(zp + c + sy)) +
-                           Vec8(at8(mz + c)) * Vec8(at8(zp + c + sz))) * Vec8(at8(prec + c));
-          const Vec8 v1 = TAKO_AHEAD1(vb, next);
-          const Vec8 v2 = TAKO_AHEAD2(vb, next);
-          const Vec8 v3 = TAKO_AHEAD3(vb, next);
-          at8(zp + c) = vb + Vec8(at8(bx + c)) * (v1 + Vec8(at8(bx + c + 1)) * (v2 + Vec8(at8(bx + c + 2)) * v3));
+    for (int k = nzL - 1; k >= 0; --k)
+      for (int j = nyL - 1; j >= 0; --j) {
+        const std::ptrdiff_t c0 = rowStart(j, k);
+        Vec4 next{}, bxNext{};
+        for (std::ptrdiff_t b = blocks - 1, c = c0 + 4 * (blocks - 1); b >= 0; --b, c -= 4) {
+          const Vec4 vb = (Vec4(at4(zp + c)) + Vec4(at4(my + c)) * Vec4(at4(zp + c + sy)) +
+                           Vec4(at4(mz + c)) * Vec4(at4(zp + c + sz))) * Vec4(at4(prec + c));
+          const Vec4 v1 = TAKO_AHEAD1(vb, next);
+          const Vec4 v2 = TAKO_AHEAD2(vb, next);
+          const Vec4 v3 = TAKO_AHEAD3(vb, next);
+          const Vec4 g0 = at4(bx + c);
+          const Vec4 g1 = TAKO_AHEAD1(g0, bxNext);
+          const Vec4 g2 = TAKO_AHEAD2(g0, bxNext);
+          at4(zp + c) = vb + g0 * (v1 + g1 * (v2 + g2 * v3));
           next = vb;
+          bxNext = g0;
         }
       }
   } else {
@@ -429,6 +535,8 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
         const float* mzb = mz + c0 - sz;
         const float* qyb = q + c0 - sy;
         const float* qzb = q + c0 - sz;
+        float* acc = coarseRow(j, k);
+        for (int i = 0; i < nx; ++i) acc[i] += rr[i];
         for (int i = 0; i < nx; ++i) v[i] = (rr[i] + myb[i] * qyb[i] + mzb[i] * qzb[i]) * pr[i];
         float* qr = q + c0;
         // In Horner form: v[c] + fx[c]·(v[c−1] + fx[c−1]·(v[c−2] + fx[c−2]·v[c−3])).
@@ -449,18 +557,11 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   }
   // Coarse correction: z += P Ac⁻¹ Pᵀ r. Aggregates are blocks of m_bx × m_by × m_bz
   // cells, so the restriction first adds whole rows into one accumulator row per
-  // block row (j / m_by, k / m_bz), vectorised along x, then sums each accumulator's
-  // runs of m_bx; the prolongation likewise expands each block row's coarse values
+  // block row (j / m_by, k / m_bz), vectorised along x (in the forward sweep above),
+  // then sums each accumulator's runs of m_bx; the prolongation likewise expands each block row's coarse values
   // into one row and adds it, masked to fluid cells, to every row of the block row.
   const int nc = m_cx * m_cy * m_cz;
   const std::size_t rowLen = static_cast<std::size_t>(nx);
-  std::fill(m_coarseRows.begin(), m_coarseRows.end(), 0.0f);
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j) {
-      const float* rr = r + padded(0, j, k);
-      float* acc = m_coarseRows.data() + rowLen * static_cast<std::size_t>(j / m_by + m_cy * (k / m_bz));
-      for (int i = 0; i < nx; ++i) acc[i] += rr[i];
-    }
   float* cr = m_coarseR.data();
   for (int block = 0; block < m_cy * m_cz; ++block) {
     const float* acc = m_coarseRows.data() + rowLen * static_cast<std::size_t>(block);
@@ -511,13 +612,13 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   // ... and z·r, CG's next σ, in the same pass (summed as in updateCorrection; z is final here).
   Float8 acc{};
   float tail = 0.0f;
-  for (int k = 0; k < m_nz; ++k)
-    for (int j = 0; j < m_ny; ++j) {
-      const std::size_t c0 = padded(0, j, k);
+  for (int k = 0; k < nzL; ++k)
+    for (int j = 0; j < nyL; ++j) {
+      const std::ptrdiff_t c0 = rowStart(j, k);
       float* zr = zp + c0;
       const float* rr = r + c0;
-      const float* fl = m_fFluid.data() + c0;
-      const float* row = m_coarseRows.data() + rowLen * static_cast<std::size_t>(j / m_by + m_cy * (k / m_bz));
+      const float* fl = fluidMask + c0;
+      const float* row = blockRow(j, k);
       int i = 0;
       for (; i + 8 <= nx; i += 8) {
         const Float8 zi = at8(zr + i) + at8(row + i) * at8(fl + i);
@@ -535,19 +636,23 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
 TAKO_FLUID_SIMD
 double PressureSolver::dot(const std::vector<double>& a, const std::vector<double>& b) const {
   // Why: a fixed summation order (ghosts included, they are zero) keeps results bit-identical.
-  // Four interleaved partial sums break the add latency chain; n is a multiple of 4 or the tail is added last.
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  const std::size_t n = a.size(), n4 = n - n % 4;
+  // Sixteen interleaved partial sums (four vectors of four lanes) break the add latency
+  // chain (four scalar sums left the loop waiting on it); n is a multiple of 16 or the
+  // tail is added last.
+  Double4 s0{}, s1{}, s2{}, s3{};
+  const std::size_t n = a.size(), n16 = n - n % 16;
   const double* pa = a.data();
   const double* pb = b.data();
-  for (std::size_t c = 0; c < n4; c += 4) {
-    s0 += pa[c] * pb[c];
-    s1 += pa[c + 1] * pb[c + 1];
-    s2 += pa[c + 2] * pb[c + 2];
-    s3 += pa[c + 3] * pb[c + 3];
+  for (std::size_t c = 0; c < n16; c += 16) {
+    s0 += at4d(pa + c) * at4d(pb + c);
+    s1 += at4d(pa + c + 4) * at4d(pb + c + 4);
+    s2 += at4d(pa + c + 8) * at4d(pb + c + 8);
+    s3 += at4d(pa + c + 12) * at4d(pb + c + 12);
   }
-  for (std::size_t c = n4; c < n; ++c) s0 += pa[c] * pb[c];
-  return (s0 + s1) + (s2 + s3);
+  const Double4 sum4 = (s0 + s1) + (s2 + s3);
+  double sum = TAKO_SUM_LANES(sum4);
+  for (std::size_t c = n16; c < n; ++c) sum += pa[c] * pb[c];
+  return sum;
 }
 
 TAKO_FLUID_SIMD
