@@ -3,6 +3,7 @@
 // solver's relative divergence residual reported as a counter. One core, no threads.
 
 #include "StamReference.h"
+#include "BenchEnvironment.h"
 #include "tako/core/Rng.h"
 #include "tako/fluid/EnvironmentDef.h"
 #include "tako/fluid/Gusts.h"
@@ -11,34 +12,16 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 namespace {
 
 using namespace tako;
 
-fluid::EnvironmentDef loadDef(const std::string& name, int cells) {
-  const std::string path = std::string(TAKO_SOURCE_DIR) + "/content/environments/" + name + ".json";
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  auto def = fluid::parseEnvironmentText(text.str(), path);
-  if (!def.ok()) {
-    std::fprintf(stderr, "%s\n", def.error().describe().c_str());
-    std::abort();
-  }
-  def->solver.cells = cells;
-  return *def;
-}
-
 constexpr double kDtS = 0.01;  // the simulation's default wind step (DESIGN.md)
 
 void windStep(benchmark::State& state, const std::string& env) {
-  const auto def = loadDef(env, static_cast<int>(state.range(0)));
+  const auto def = bench::loadBenchEnvironment(env, static_cast<int>(state.range(0)));
   fluid::WindField wind(def, fluid::buildAnalyticTerrain(def), Rng(7));
   // Settle past the start (1 s of wind; 0.1 s on the big grids, whose steps are slow),
   // so the warm-started solver is in its running regime.
@@ -63,7 +46,7 @@ void BM_StamReference(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   // flat-field's wind (6 m/s, z0 0.03 m, the same gusts from the same seed) in a cube
   // as wide as its box (2·(30 + 1) m), with the original simulator's viscosity 0.0007.
-  const auto def = loadDef("flat-field", n);
+  const auto def = bench::loadBenchEnvironment("flat-field", n);
   bench::StamReference stam(n, 62.0, 0.0007, def.wind.referenceHeightM, def.wind.roughnessLengthM);
   fluid::GustModel gusts(def.wind, Rng(7));
   const auto drive = [&] {

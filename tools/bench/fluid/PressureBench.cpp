@@ -4,38 +4,21 @@
 // basis rebuilt, then one step). These run when a level loads and when the wind turns,
 // not every step, so they are timed apart from tako-bench-fluid's step benchmarks.
 
+#include "BenchEnvironment.h"
 #include "tako/core/Rng.h"
 #include "tako/fluid/EnvironmentDef.h"
 #include "tako/fluid/WindField.h"
 
 #include <benchmark/benchmark.h>
 
-#include <cstdio>
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 namespace {
 
 using namespace tako;
 
-fluid::EnvironmentDef pressureBenchDef(const std::string& name, int cells) {
-  const std::string path = std::string(TAKO_SOURCE_DIR) + "/content/environments/" + name + ".json";
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  auto def = fluid::parseEnvironmentText(text.str(), path);
-  if (!def.ok()) {
-    std::fprintf(stderr, "%s\n", def.error().describe().c_str());
-    std::abort();
-  }
-  def->solver.cells = cells;
-  return *def;
-}
-
 void BM_WindFieldBuild(benchmark::State& state) {
-  const auto def = pressureBenchDef("hill", static_cast<int>(state.range(0)));
+  const auto def = bench::loadBenchEnvironment("hill", static_cast<int>(state.range(0)));
   const Heightfield terrain = fluid::buildAnalyticTerrain(def);
   for (auto _ : state) {
     fluid::WindField wind(def, terrain, Rng(7));
@@ -44,7 +27,7 @@ void BM_WindFieldBuild(benchmark::State& state) {
 }
 
 void BM_WindTurn90(benchmark::State& state) {
-  const auto def = pressureBenchDef("hill", static_cast<int>(state.range(0)));
+  const auto def = bench::loadBenchEnvironment("hill", static_cast<int>(state.range(0)));
   fluid::WindField wind(def, fluid::buildAnalyticTerrain(def), Rng(7));
   double directionDeg = def.wind.directionDeg;
   for (auto _ : state) {
