@@ -143,17 +143,35 @@ TEST(Flight, PullingTheLineMakesTheKiteClimb) {
   EXPECT_LE(b.summary.kites[0].maxStrain, kStrainLimit);
 }
 
-TEST(Flight, KiteNearTheHillWandersMoreThanOverTheFlatField) {
-  // The same kite, launch and gusts; only the ground differs.
-  Track flat = fly(load("flat-gusty"), 90.0), hill = fly(load("hill-unsteady"), 90.0);
-  ASSERT_EQ(hill.summary.status, RunStatus::Ok) << hill.summary.message;
-  const KiteSummary& f = flat.summary.kites[0];
-  const KiteSummary& h = hill.summary.kites[0];
-  // The paper's Fig. 12: the slope's updraft and its wake shake the kite. Require more
-  // lateral wander and more attitude change than over the flat field.
-  EXPECT_GT(h.lateralStdM, f.lateralStdM) << "hill " << h.lateralStdM << " m, flat " << f.lateralStdM << " m";
-  EXPECT_GT(h.angleOfAttackStdDeg, f.angleOfAttackStdDeg);
-  EXPECT_LE(h.maxStrain, kStrainLimit);
+TEST(Flight, KiteNearTheHillIsShakenMoreThanOverTheFlatField) {
+  // The same kite, launch and gusts; only the ground differs. The paper's Fig. 12: the
+  // slope's updraft and the shear above it shake the kite. What the slope changes is the
+  // vertical wind and its shear, so the kite's attitude (angle of attack) and height
+  // vary more; its lateral wander comes from the cross-wind turbulence, the same in both
+  // environments, and is not a discriminator (seeds 11–16 on a6c3958: hill/flat lateral
+  // std 0.88–1.43, two of six below 1). Each run is one realisation of chaotic flight,
+  // so the claim is checked on three seeds:
+  // - per seed, the angle of attack's standard deviation is at least 1.2× the flat
+  //   field's (measured on seeds 11–16: 1.33–4.1×);
+  // - over the three seeds, the mean altitude standard deviation is larger (measured
+  //   over 11–16: 0.288 m against 0.218 m, 1.32×; per seed it ties once, seed 15).
+  double flatAltitudeStd = 0.0, hillAltitudeStd = 0.0;
+  for (std::uint64_t seed : {11u, 12u, 13u}) {
+    WorldDef flatDef = load("flat-gusty"), hillDef = load("hill-unsteady");
+    flatDef.scenario.seed = seed;
+    hillDef.scenario.seed = seed;
+    Track flat = fly(flatDef, 90.0), hill = fly(hillDef, 90.0);
+    ASSERT_EQ(flat.summary.status, RunStatus::Ok) << flat.summary.message;
+    ASSERT_EQ(hill.summary.status, RunStatus::Ok) << hill.summary.message;
+    const KiteSummary& f = flat.summary.kites[0];
+    const KiteSummary& h = hill.summary.kites[0];
+    EXPECT_GT(h.angleOfAttackStdDeg, 1.2 * f.angleOfAttackStdDeg)
+        << "seed " << seed << ": hill " << h.angleOfAttackStdDeg << " deg, flat " << f.angleOfAttackStdDeg << " deg";
+    EXPECT_LE(h.maxStrain, kStrainLimit) << "seed " << seed;
+    flatAltitudeStd += f.altitudeStdM / 3.0;
+    hillAltitudeStd += h.altitudeStdM / 3.0;
+  }
+  EXPECT_GT(hillAltitudeStd, flatAltitudeStd) << "hill " << hillAltitudeStd << " m, flat " << flatAltitudeStd << " m";
 }
 
 TEST(Flight, ThreeKitesAllFly) {
