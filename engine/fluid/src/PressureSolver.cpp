@@ -64,6 +64,78 @@ inline const Float4Ref& at4(const float* p) { return *reinterpret_cast<const Flo
 #define TAKO_WIDEN(v) __builtin_convertvector((v), Double4)
 #define TAKO_SUM_LANES(v) (((v)[0] + (v)[1]) + ((v)[2] + (v)[3]))
 
+// fluid6a: one row of MIC(0)'s sweeps on whole four-cell blocks (see
+// applyPreconditioner): the factor's diagonal prec, and the couplings either loaded
+// (general rows) or the axes' constants.
+struct MicRow {
+  const float* prec;
+  const float* ox;
+  const float* oy;
+  const float* oz;
+  Vec4 kx, ky, kz;
+  std::ptrdiff_t sy, sz, blocks;
+};
+
+// Forward: v = (r + c_y·y₋y + c_z·y₋z)·prec, q = v + fx·(v₋₁ + fx₋₁·(v₋₂ + fx₋₂·v₋₃)) with
+// fx = (c_x₋₁·prec₋₁)·prec, stored as y = prec·q; r added to the row's coarse accumulator.
+// (General is a constant at every call; inlined, each call gets its own loop. A plain
+// parameter, not a template one: GCC 12 warns wrongly about the shuffled vectors in a template.)
+inline __attribute__((always_inline)) void micForwardRow(const MicRow& m, bool general, const float* r, float* q,
+                                                         std::ptrdiff_t c0, float* acc) {
+  Vec4 prev{}, pPrev{}, fPrev{}, oxPrev{};
+  for (std::ptrdiff_t b = 0, c = c0; b < m.blocks; ++b, c += 4) {
+    const Vec4 rb = at4(r + c);
+    at4(acc + 4 * b) += rb;
+    const Vec4 p0 = at4(m.prec + c);
+    Vec4 cx = m.kx, cy = m.ky, cz = m.kz;
+    if (general) {
+      const Vec4 ox0 = at4(m.ox + c);
+      cx = TAKO_BACK1(oxPrev, ox0);
+      oxPrev = ox0;
+      cy = at4(m.oy + c - m.sy);
+      cz = at4(m.oz + c - m.sz);
+    }
+    const Vec4 vb = ((rb + cy * Vec4(at4(q + c - m.sy))) + cz * Vec4(at4(q + c - m.sz))) * p0;
+    const Vec4 v1 = TAKO_BACK1(prev, vb);
+    const Vec4 v2 = TAKO_BACK2(prev, vb);
+    const Vec4 v3 = TAKO_BACK3(prev, vb);
+    // fx one and two cells back, shuffled from this block's and the last one's (0
+    // before the row: the row's ghost cells have prec = 0).
+    const Vec4 f0 = (cx * TAKO_BACK1(pPrev, p0)) * p0;
+    const Vec4 f1 = TAKO_BACK1(fPrev, f0);
+    const Vec4 f2 = TAKO_BACK2(fPrev, f0);
+    at4(q + c) = p0 * (vb + f0 * (v1 + f1 * (v2 + f2 * v3)));
+    prev = vb;
+    pPrev = p0;
+    fPrev = f0;
+  }
+}
+
+// Backward, in place: v = y + prec²·(c_y·z₊y + c_z·z₊z), z = v + bx·(v₊₁ + bx₊₁·(v₊₂ +
+// bx₊₂·v₊₃)) with bx = (c_x·prec)·prec.
+inline __attribute__((always_inline)) void micBackwardRow(const MicRow& m, bool general, float* z, std::ptrdiff_t c0) {
+  Vec4 next{}, gNext{};
+  for (std::ptrdiff_t b = m.blocks - 1, c = c0 + 4 * (m.blocks - 1); b >= 0; --b, c -= 4) {
+    const Vec4 p0 = at4(m.prec + c);
+    Vec4 cx = m.kx, cy = m.ky, cz = m.kz;
+    if (general) {
+      cx = at4(m.ox + c);
+      cy = at4(m.oy + c);
+      cz = at4(m.oz + c);
+    }
+    const Vec4 vb = Vec4(at4(z + c)) + (p0 * p0) * (cy * Vec4(at4(z + c + m.sy)) + cz * Vec4(at4(z + c + m.sz)));
+    const Vec4 v1 = TAKO_AHEAD1(vb, next);
+    const Vec4 v2 = TAKO_AHEAD2(vb, next);
+    const Vec4 v3 = TAKO_AHEAD3(vb, next);
+    const Vec4 g0 = (cx * p0) * p0;
+    const Vec4 g1 = TAKO_AHEAD1(g0, gNext);
+    const Vec4 g2 = TAKO_AHEAD2(g0, gNext);
+    at4(z + c) = vb + g0 * (v1 + g1 * (v2 + g2 * v3));
+    next = vb;
+    gNext = g0;
+  }
+}
+
 // MIC(0) parameters (Bridson 2015, §5.4): the tuning τ and the safety fallback σ.
 // Bridson suggests τ = 0.97; on our warm-started, anisotropic (h_y = h_x / 2) systems
 // τ = 0.93 needs fewer iterations: 3.1 instead of 4.5 per step at 16³ flat-field, 3.2
@@ -199,14 +271,11 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   toFloat([&](std::size_t c) { return m_offZ[c]; }, m_fOffZ);
   toFloat([&](std::size_t c) { return m_fluid[c]; }, m_fFluid);
   toFloat([&](std::size_t c) { return prec[c]; }, m_prec);
-  toFloat([&](std::size_t c) { return m_offY[c] * prec[c]; }, m_my);
-  toFloat([&](std::size_t c) { return m_offZ[c] * prec[c]; }, m_mz);
-  // The coefficients of each row's x-system (see applyPreconditioner): forward fx[c] =
-  // offX[c−1]·prec[c−1]·prec[c], backward bx[c] = offX[c]·prec[c]² (the transposed
-  // system, scaled by prec). Both are 0 at a row's ends, where offX is.
-  toFloat([&](std::size_t c) { return c == 0 ? 0.0 : m_offX[c - 1] * prec[c - 1] * prec[c]; }, m_chainForward);
-  toFloat([&](std::size_t c) { return m_offX[c] * prec[c] * prec[c]; }, m_chainBackward);
+  // (The factor's off-diagonal terms follow from prec and the couplings, see
+  // applyPreconditioner: forward fx[c] = offX[c−1]·prec[c−1]·prec[c], backward bx[c] =
+  // offX[c]·prec[c]², the transposed system scaled by prec; my = offY·prec, mz = offZ·prec.)
   m_rowScratch.assign(static_cast<std::size_t>(m_nx + 6), 0.0f);
+  m_chainScratch.assign(static_cast<std::size_t>(m_nx + 6), 0.0f);
   // Why: the couplings between two unknowns are 1/h² along their axis except across a
   // prescribed face between two of them (at the edges of the inflow planes, where a
   // plane cell touches an outflow side and so is an unknown). The inner CG's 7-point
@@ -215,6 +284,7 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   {
     const std::size_t first = padded(0, 0, 0), last = padded(m_nx - 1, m_ny - 1, m_nz - 1);
     m_generalBlock.assign((last + 1 - first) / 8 + 1, 0);
+    m_generalRow.assign(static_cast<std::size_t>(m_ny * m_nz), 0);
     const auto differs = [&](std::size_t c, std::size_t d, double off, double k) {
       return m_fluid[c] != 0.0 && m_fluid[d] != 0.0 && off != k;
     };
@@ -223,6 +293,12 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
                            differs(c, c + m_sy, m_offY[c], iy2) || differs(c, c - m_sy, m_offY[c - m_sy], iy2) ||
                            differs(c, c + m_sz, m_offZ[c], iz2) || differs(c, c - m_sz, m_offZ[c - m_sz], iz2);
       if (general) m_generalBlock[(c - first) / 8] = 1;
+      // (row of cell c: its j + ny·k; only fluid cells can be general)
+      if (general) {
+        const std::size_t jk = c / m_sy;  // (j + 1) + py·(k + 1)
+        const std::size_t j = jk % static_cast<std::size_t>(m_py) - 1, k = jk / static_cast<std::size_t>(m_py) - 1;
+        m_generalRow[j + static_cast<std::size_t>(m_ny) * k] = 1;
+      }
     }
   }
   m_fCouplings = {static_cast<float>(ix2), static_cast<float>(iy2), static_cast<float>(iz2)};
@@ -444,16 +520,30 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   // truncated row inverses; backward Gᵀ). The forward result q is stored in z and the
   // backward solve overwrites it in place (each row reads its own q first, and z only of
   // rows already final).
-  float* q = z;
-  float* zp = z;
-  const float* prec = m_prec.data();
-  const float* my = m_my.data();
-  const float* mz = m_mz.data();
+  // Why (fluid6a): the sweeps read only the factor's diagonal prec and r (and z), not
+  // four coefficient arrays each. Every coupling between two unknowns is its axis's
+  // 1/h² except in the rows marked general (see configure()), and q and z are 0 where
+  // there is no unknown, so the factor's off-diagonal terms follow from prec: my = k_y·prec,
+  // mz = k_z·prec, the row chains fx[c] = k_x·prec[c−1]·prec[c] and bx[c] = k_x·prec[c]².
+  // The forward sweep stores y = prec·q instead of q: the next rows need q only as
+  // my·q = k_y·y, and the backward sweep's (q + my·z₊y + mz·z₊z)·prec is
+  // y + prec²·(k_y·z₊y + k_z·z₊z). Per application that is 3 + 4 loads a block instead
+  // of 7 + 7, and at 64³ (vectors far larger than the L2) about 24 bytes a cell less.
+  // The general rows load the couplings (m_fOff*, which hold the same constants where
+  // the coupling is 1/h²): the same expressions either way, so both row paths and both
+  // kinds of row give the same result bit for bit.
+  float* const q = z;
+  float* const zp = z;
+  const float* const prec = m_prec.data();
+  const float* const oxA = m_fOffX.data();
+  const float* const oyA = m_fOffY.data();
+  const float* const ozA = m_fOffZ.data();
+  const float kxs = m_fCouplings[0], kys = m_fCouplings[1], kzs = m_fCouplings[2];
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
   const int nx = m_nx;
-  float* v = m_rowScratch.data() + 3;  // one row, three zeros on either side
-  const float* fx = m_chainForward.data();
-  const float* bx = m_chainBackward.data();
+  float* const v = m_rowScratch.data() + 3;    // one row, three zeros on either side
+  float* const ch = m_chainScratch.data() + 3;  // the row's chain coefficients, likewise
+  const std::uint8_t* const generalRow = m_generalRow.data();
   // Why: the coarse restriction Pᵀ r is gathered during the forward sweep, which reads r
   // anyway (row accumulators, added to in the same row order as a pass of its own would:
   // the same sums bit for bit), and its adds fill the gaps of the sweep's row-to-row
@@ -484,75 +574,51 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
     // eight micro-operations; within four lanes it is one. Same operations in the same
     // order as the general loops below, so the same result bit for bit.
     const std::ptrdiff_t blocks = nx / 4;
+    const MicRow row{prec, oxA, oyA, ozA, Vec4{kxs, kxs, kxs, kxs}, Vec4{kys, kys, kys, kys}, Vec4{kzs, kzs, kzs, kzs},
+                     sy, sz, blocks};
     for (int k = 0; k < nzL; ++k)
       for (int j = 0; j < nyL; ++j) {
-        const std::ptrdiff_t c0 = rowStart(j, k);
-        float* acc = blockRow(j, k);
-        Vec4 prev{}, fxPrev{};
-        for (std::ptrdiff_t b = 0, c = c0; b < blocks; ++b, c += 4) {
-          const Vec4 rb = at4(r + c);
-          at4(acc + 4 * b) += rb;
-          const Vec4 vb = (rb + Vec4(at4(my + c - sy)) * Vec4(at4(q + c - sy)) +
-                           Vec4(at4(mz + c - sz)) * Vec4(at4(q + c - sz))) * Vec4(at4(prec + c));
-          const Vec4 v1 = TAKO_BACK1(prev, vb);
-          const Vec4 v2 = TAKO_BACK2(prev, vb);
-          const Vec4 v3 = TAKO_BACK3(prev, vb);
-          // fx one and two cells back, shuffled from this block's and the last one's (0
-          // before the row: the row's ghost cells and those of the row before it are 0).
-          const Vec4 f0 = at4(fx + c);
-          const Vec4 f1 = TAKO_BACK1(fxPrev, f0);
-          const Vec4 f2 = TAKO_BACK2(fxPrev, f0);
-          at4(q + c) = vb + f0 * (v1 + f1 * (v2 + f2 * v3));
-          prev = vb;
-          fxPrev = f0;
-        }
+        if (generalRow[j + nyL * k] != 0) micForwardRow(row, true, r, q, rowStart(j, k), blockRow(j, k));
+        else micForwardRow(row, false, r, q, rowStart(j, k), blockRow(j, k));
       }
     for (int k = nzL - 1; k >= 0; --k)
       for (int j = nyL - 1; j >= 0; --j) {
-        const std::ptrdiff_t c0 = rowStart(j, k);
-        Vec4 next{}, bxNext{};
-        for (std::ptrdiff_t b = blocks - 1, c = c0 + 4 * (blocks - 1); b >= 0; --b, c -= 4) {
-          const Vec4 vb = (Vec4(at4(zp + c)) + Vec4(at4(my + c)) * Vec4(at4(zp + c + sy)) +
-                           Vec4(at4(mz + c)) * Vec4(at4(zp + c + sz))) * Vec4(at4(prec + c));
-          const Vec4 v1 = TAKO_AHEAD1(vb, next);
-          const Vec4 v2 = TAKO_AHEAD2(vb, next);
-          const Vec4 v3 = TAKO_AHEAD3(vb, next);
-          const Vec4 g0 = at4(bx + c);
-          const Vec4 g1 = TAKO_AHEAD1(g0, bxNext);
-          const Vec4 g2 = TAKO_AHEAD2(g0, bxNext);
-          at4(zp + c) = vb + g0 * (v1 + g1 * (v2 + g2 * v3));
-          next = vb;
-          bxNext = g0;
-        }
+        if (generalRow[j + nyL * k] != 0) micBackwardRow(row, true, zp, rowStart(j, k));
+        else micBackwardRow(row, false, zp, rowStart(j, k));
       }
   } else {
-    for (int k = 0; k < m_nz; ++k)
-      for (int j = 0; j < m_ny; ++j) {
-        const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
+    for (int k = 0; k < nzL; ++k)
+      for (int j = 0; j < nyL; ++j) {
+        const std::ptrdiff_t c0 = rowStart(j, k);
         const float* rr = r + c0;
         const float* pr = prec + c0;
-        const float* myb = my + c0 - sy;
-        const float* mzb = mz + c0 - sz;
+        const float* oyb = oyA + c0 - sy;
+        const float* ozb = ozA + c0 - sz;
         const float* qyb = q + c0 - sy;
         const float* qzb = q + c0 - sz;
-        float* acc = coarseRow(j, k);
+        const float* oxb = oxA + c0 - 1;
+        float* acc = blockRow(j, k);
         for (int i = 0; i < nx; ++i) acc[i] += rr[i];
-        for (int i = 0; i < nx; ++i) v[i] = (rr[i] + myb[i] * qyb[i] + mzb[i] * qzb[i]) * pr[i];
+        for (int i = 0; i < nx; ++i) v[i] = ((rr[i] + oyb[i] * qyb[i]) + ozb[i] * qzb[i]) * pr[i];
+        // fx[c] = (offX[c−1]·prec[c−1])·prec[c] (prec[c−1] = 0 before the row: a ghost).
+        for (int i = 0; i < nx; ++i) ch[i] = (oxb[i] * pr[i - 1]) * pr[i];
         float* qr = q + c0;
-        // In Horner form: v[c] + fx[c]·(v[c−1] + fx[c−1]·(v[c−2] + fx[c−2]·v[c−3])).
-        const float* g = fx + c0;
-        for (int i = 0; i < nx; ++i) qr[i] = v[i] + g[i] * (v[i - 1] + g[i - 1] * (v[i - 2] + g[i - 2] * v[i - 3]));
+        // In Horner form: v[c] + fx[c]·(v[c−1] + fx[c−1]·(v[c−2] + fx[c−2]·v[c−3])), stored as prec·q.
+        for (int i = 0; i < nx; ++i) qr[i] = pr[i] * (v[i] + ch[i] * (v[i - 1] + ch[i - 1] * (v[i - 2] + ch[i - 2] * v[i - 3])));
       }
-    for (int k = m_nz - 1; k >= 0; --k)
-      for (int j = m_ny - 1; j >= 0; --j) {
-        const std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(padded(0, j, k));
+    // (the forward chains leave ch[] with a row's values; the backward ones need zeros
+    // after the row, which the scratch keeps, and write only ch[0..nx))
+    for (int k = nzL - 1; k >= 0; --k)
+      for (int j = nyL - 1; j >= 0; --j) {
+        const std::ptrdiff_t c0 = rowStart(j, k);
         float* zr = zp + c0;
         const float* pr = prec + c0;
-        const float* myr = my + c0;
-        const float* mzr = mz + c0;
-        for (int i = 0; i < nx; ++i) v[i] = (zr[i] + myr[i] * zr[i + sy] + mzr[i] * zr[i + sz]) * pr[i];
-        const float* h = bx + c0;
-        for (int i = 0; i < nx; ++i) zr[i] = v[i] + h[i] * (v[i + 1] + h[i + 1] * (v[i + 2] + h[i + 2] * v[i + 3]));
+        const float* oxr = oxA + c0;
+        const float* oyr = oyA + c0;
+        const float* ozr = ozA + c0;
+        for (int i = 0; i < nx; ++i) v[i] = zr[i] + (pr[i] * pr[i]) * (oyr[i] * zr[i + sy] + ozr[i] * zr[i + sz]);
+        for (int i = 0; i < nx; ++i) ch[i] = (oxr[i] * pr[i]) * pr[i];
+        for (int i = 0; i < nx; ++i) zr[i] = v[i] + ch[i] * (v[i + 1] + ch[i + 1] * (v[i + 2] + ch[i + 2] * v[i + 3]));
       }
   }
   // Coarse correction: z += P Ac⁻¹ Pᵀ r. Aggregates are blocks of m_bx × m_by × m_bz

@@ -92,10 +92,8 @@ class PressureSolver {
   std::vector<double> m_diag, m_offX, m_offY, m_offZ, m_fluid;
   // The same operator and its MIC(0) factor in single precision, for the inner CG.
   std::vector<float> m_fDiag, m_fOffX, m_fOffY, m_fOffZ, m_fFluid;
-  std::vector<float> m_prec, m_my, m_mz;
-  // Each row's x-system (see applyPreconditioner): forward and backward couplings.
-  std::vector<float> m_chainForward, m_chainBackward;
-  std::vector<float> m_rowScratch;  // one row with three zeros on either side
+  std::vector<float> m_prec;  // MIC(0)'s diagonal; its other terms follow from it (applyPreconditioner)
+  std::vector<float> m_rowScratch, m_chainScratch;  // one row with three zeros on either side
   void buildCoarse();
   // Two-level preconditioner: cells grouped into 4³ to 10³ aggregates; the
   // coarse operator Pᵀ A P (P piecewise constant on fluid cells) is inverted densely.
@@ -109,6 +107,8 @@ class PressureSolver {
   // some coupling between unknowns is not (see configure() and applyAf()).
   std::array<float, 3> m_fCouplings{};
   std::vector<std::uint8_t> m_generalBlock;
+  // fluid6a: the cell rows (j + ny·k) holding such a cell, for the MIC(0) sweeps.
+  std::vector<std::uint8_t> m_generalRow;
   // fluid5b: the block row of each fine row, without a division per row.
   std::vector<int> m_blockRowOfJ, m_blockRowOfK;  // j / m_by and m_cy·(k / m_bz)
   float* coarseRow(int j, int k) {
