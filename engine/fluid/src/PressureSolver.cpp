@@ -302,7 +302,7 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
     }
   }
   m_fCouplings = {static_cast<float>(ix2), static_cast<float>(iy2), static_cast<float>(iz2)};
-  for (auto* v : {&m_rhs, &m_r, &m_t}) v->assign(n, 0.0);
+  for (auto* v : {&m_rhs, &m_rhsNext, &m_r, &m_t}) v->assign(n, 0.0);
   for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe}) v->assign(n, 0.0f);
   clearHistory();
   buildCoarse();
@@ -751,7 +751,7 @@ double PressureSolver::updateCorrection(float alpha) {
 
 TAKO_FLUID_SIMD
 void PressureSolver::addInflowResponse(const Vec3& amount) {
-  // φ += Σ_c amount_c · φ_c, in one pass, and A φ (m_t) with it while it is valid.
+  // φ += Σ_c amount_c · φ_c, in one pass (A φ is then recomputed or follows in rhsAndWarmStart).
   for (std::size_t c = 0; c < 3; ++c)
     if (m_basisPhi[c].size() != m_phi.size() || m_basisA[c].size() != m_phi.size()) return;
   const double a0 = amount.x(), a1 = amount.y(), a2 = amount.z();
@@ -760,12 +760,6 @@ void PressureSolver::addInflowResponse(const Vec3& amount) {
   const double* b2 = m_basisPhi[2].data();
   double* phi = m_phi.data();
   for (std::size_t q = 0; q < m_phi.size(); ++q) phi[q] += (a0 * b0[q] + a1 * b1[q]) + a2 * b2[q];
-  if (!m_tValid) return;
-  const double* t0 = m_basisA[0].data();
-  const double* t1 = m_basisA[1].data();
-  const double* t2 = m_basisA[2].data();
-  double* t = m_t.data();
-  for (std::size_t q = 0; q < m_t.size(); ++q) t[q] += (a0 * t0[q] + a1 * t1[q]) + a2 * t2[q];
 }
 
 void PressureSolver::clearHistory() {
@@ -984,23 +978,29 @@ TAKO_FLUID_SIMD
 SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxIterations, const Vec3& inflowChange) {
   SolverStats stats;
   // A φ = −∇·u*: afterwards ∇·(u* − ∇φ) = −(b − A φ), so the CG residual IS the divergence left.
-  const double bNorm2 = negDivergenceNorm2(vel, m_rhs);
-  const double count = static_cast<double>(std::max<std::size_t>(m_fluidCount, 1));
-  stats.residualBeforeRms = std::sqrt(bNorm2 / count);
-  if (bNorm2 == 0.0) {
-    m_copies = nullptr;  // (not written: the caller makes its own)
-    return stats;
-  }
-  const double target2 = tolerance * tolerance * bNorm2;
-
   // Warm start: the pressure that balanced advection last step (without its inflow
   // part: that answered last step's inflow change, which is not repeated) plus the
   // exact response to this step's inflow change; both in one pass, as the difference
   // of the two changes.
-  // Why: m_t holds A φ from the end of the last solve (exact, in double), and the basis
-  // responses A φ_c are stored, so the warm start's A φ is updated in the same pass
+  // Why: A φ = m_rhs − m_r from the end of the last solve (the gradient pass's fresh
+  // residual; exact, in double), and the basis responses A φ_c are stored, so the warm
+  // start's A φ follows in the same pass as the new right-hand side (rhsAndWarmStart)
   // instead of being recomputed; it is recomputed after any change of the operator.
-  double rNorm2 = warmStartResidual(inflowChange - m_pendingInflow);
+  double rNorm2 = 0.0;
+  const bool fused = m_tValid;
+  const double bNorm2 = fused ? rhsAndWarmStart(vel, inflowChange - m_pendingInflow, rNorm2) : negDivergenceNorm2(vel, m_rhs);
+  const double count = static_cast<double>(std::max<std::size_t>(m_fluidCount, 1));
+  stats.residualBeforeRms = std::sqrt(bNorm2 / count);
+  if (bNorm2 == 0.0) {
+    // (the residual no longer pairs with m_rhs: A φ is recomputed next time; φ holds
+    // this step's inflow response if the fused pass added it)
+    if (fused) m_pendingInflow = inflowChange;
+    m_tValid = false;
+    m_copies = nullptr;  // (not written: the caller makes its own)
+    return stats;
+  }
+  const double target2 = tolerance * tolerance * bNorm2;
+  if (!fused) rNorm2 = warmStartResidual(inflowChange - m_pendingInflow);
   m_pendingInflow = inflowChange;
   stats.residualWarmStartRms = std::sqrt(rNorm2 / count);
 

@@ -121,8 +121,9 @@ class PressureSolver {
   // only the difference to its own change (one pass instead of adding and removing).
   Vec3 m_pendingInflow = Vec3::Zero();
   std::array<std::vector<double>, 3> m_basisA;  // A φ_c
-  bool m_tValid = false;                        // m_t = A m_phi (kept from the last solve)
-  std::vector<double> m_phi, m_rhs, m_r, m_t;
+  bool m_tValid = false;                        // A m_phi = m_rhs − m_r (from the last gradient pass)
+  std::vector<double> m_phi, m_rhs, m_r, m_t;  // (m_t: A φ where it is recomputed, and scratch)
+  std::vector<double> m_rhsNext;  // the new right-hand side while the warm start reads the old (rhsAndWarmStart)
   // The last kHistory steps' corrections X_i, A-orthogonal to each other, with A X_i and
   // X_iᵀ A X_i (0 marks an empty slot); m_histNext is the slot the next one replaces.
   // Three: 2, 3, 4, 6 and 8 cost the same per step within the machine's noise at 16³
@@ -146,9 +147,12 @@ class PressureSolver {
   PaddedCopies* m_copies = nullptr;
   // out = −∇·u on the fluid cells; returns |out|² (summed as dot() sums).
   double negDivergenceNorm2(const MacVelocity& vel, std::vector<double>& out) const;
-  // addInflowResponse(amount), then m_r = m_rhs − A φ; returns |m_r|².
+  // addInflowResponse(amount), then m_r = m_rhs − A φ with A φ computed; returns |m_r|².
   double warmStartResidual(const Vec3& amount);
-  // u ← u − ∇p on the faces where the gradient acts, then m_r = −∇·u (measured afresh), m_t = m_rhs − m_r; returns |m_r|².
+  // fluid6a: with A φ = m_rhs − m_r (m_tValid): m_rhs = −∇·u (returns its |·|²), then
+  // φ += Σ_c amount_c·φ_c, A φ with it, m_r = m_rhs − A φ (|m_r|² into rNorm2).
+  double rhsAndWarmStart(const MacVelocity& vel, const Vec3& amount, double& rNorm2);
+  // u ← u − ∇p on the faces where the gradient acts, then m_r = −∇·u (measured afresh); returns |m_r|².
   double gradientAndResidual(MacVelocity& vel, const double* p);
   std::vector<double> m_correction;  // a later round's correction, widened to double
 };

@@ -92,25 +92,19 @@ inline __attribute__((always_inline)) void moveFaces(double* __restrict f, const
   for (; i < n; ++i) f[i] -= mask[i] * (p[i] - p[i - back]) * ih;
 }
 
-// One row of the fresh residual: r = −∇·u (as negDivergenceRow) and t = b − r.
+// One row of the fresh residual: r = −∇·u (as negDivergenceRow).
 inline __attribute__((always_inline)) void residualRow(const double* __restrict ur, const double* __restrict vr,
                                                        const double* __restrict vr1, const double* __restrict wr,
                                                        const double* __restrict wr1, const double* __restrict f,
-                                                       const double* __restrict rhs, double ihx, double ihy, double ihz,
-                                                       int nx, double* __restrict r, double* __restrict t) {
+                                                       double ihx, double ihy, double ihz, int nx, double* __restrict r) {
   int i = 0;
   for (; i + 4 <= nx; i += 4) {
     const Double4 du = Double4(at4(ur + i + 1)) - Double4(at4(ur + i));
     const Double4 dv = Double4(at4(vr1 + i)) - Double4(at4(vr + i));
     const Double4 dw = Double4(at4(wr1 + i)) - Double4(at4(wr + i));
-    const Double4 rc = -(Double4(at4(f + i)) * ((du * ihx + dv * ihy) + dw * ihz));
-    at4(r + i) = rc;
-    at4(t + i) = Double4(at4(rhs + i)) - rc;
+    at4(r + i) = -(Double4(at4(f + i)) * ((du * ihx + dv * ihy) + dw * ihz));
   }
-  for (; i < nx; ++i) {
-    r[i] = -(f[i] * ((ur[i + 1] - ur[i]) * ihx + (vr1[i] - vr[i]) * ihy + (wr1[i] - wr[i]) * ihz));
-    t[i] = rhs[i] - r[i];
-  }
+  for (; i < nx; ++i) r[i] = -(f[i] * ((ur[i + 1] - ur[i]) * ihx + (vr1[i] - vr[i]) * ihy + (wr1[i] - wr[i]) * ihz));
 }
 
 inline double sumLanes(const Double4& s) { return (s[0] + s[1]) + (s[2] + s[3]); }
@@ -141,49 +135,72 @@ double PressureSolver::negDivergenceNorm2(const MacVelocity& g, std::vector<doub
   return sumLanes(s);
 }
 
-TAKO_FLUID_SIMD
 double PressureSolver::warmStartResidual(const Vec3& amount) {
-  // Why: the warm start's three passes in one: φ += Σ_c amount_c·φ_c and A φ with it
-  // (addInflowResponse), r = b − A φ, and |r|² (dot). Needs the basis and a valid A φ;
-  // otherwise the passes run one by one.
-  bool basis = m_tValid;
+  // The warm start where A φ is not known (the first step, or the operator changed):
+  // φ += Σ_c amount_c·φ_c, A φ afresh, r = b − A φ, and |r|² (dot).
+  addInflowResponse(amount);
+  applyA(m_phi, m_t);
+  m_tValid = true;
+  for (std::size_t c = 0; c < m_r.size(); ++c) m_r[c] = m_rhs[c] - m_t[c];
+  return dot(m_r, m_r);
+}
+
+TAKO_FLUID_SIMD
+double PressureSolver::rhsAndWarmStart(const MacVelocity& g, const Vec3& amount, double& rNorm2) {
+  // Why: the gradient pass used to store A φ = b − r for the warm start (a vector
+  // written and read back every step): now the new right-hand side goes to a second
+  // vector, and the warm start forms A φ from the old b and r where it needs it (the
+  // same expression, so the same values bit for bit), then the two right-hand sides
+  // swap. The warm start's streams are as many as before, and the gradient pass writes
+  // one vector less. One long loop over the padded grid (ghosts are 0 in every vector
+  // here): per row it would be short at 16³, with sixteen streams and their set-up.
+  const double bNorm2 = negDivergenceNorm2(g, m_rhsNext);
+  bool basis = true;
   for (std::size_t c = 0; c < 3; ++c)
     basis = basis && m_basisPhi[c].size() == m_phi.size() && m_basisA[c].size() == m_phi.size();
-  if (!basis) {
-    addInflowResponse(amount);
-    if (!m_tValid) applyA(m_phi, m_t);
-    m_tValid = true;
-    for (std::size_t c = 0; c < m_r.size(); ++c) m_r[c] = m_rhs[c] - m_t[c];
-    return dot(m_r, m_r);
-  }
-  const double a0 = amount.x(), a1 = amount.y(), a2 = amount.z();
-  const double* b0 = m_basisPhi[0].data();
-  const double* b1 = m_basisPhi[1].data();
-  const double* b2 = m_basisPhi[2].data();
-  const double* t0 = m_basisA[0].data();
-  const double* t1 = m_basisA[1].data();
-  const double* t2 = m_basisA[2].data();
-  const double* rhs = m_rhs.data();
-  double* phi = m_phi.data();
-  double* t = m_t.data();
+  const double* rhsOld = m_rhs.data();
+  const double* rhs = m_rhsNext.data();
   double* r = m_r.data();
   const std::size_t n = m_phi.size(), n4 = n - n % 4;
   Double4 s{};
-  for (std::size_t c = 0; c < n4; c += 4) {
-    at4(phi + c) += (a0 * Double4(at4(b0 + c)) + a1 * Double4(at4(b1 + c))) + a2 * Double4(at4(b2 + c));
-    const Double4 tc = Double4(at4(t + c)) + ((a0 * Double4(at4(t0 + c)) + a1 * Double4(at4(t1 + c))) + a2 * Double4(at4(t2 + c)));
-    at4(t + c) = tc;
-    const Double4 rc = Double4(at4(rhs + c)) - tc;
-    at4(r + c) = rc;
-    s += rc * rc;
+  if (!basis) {
+    for (std::size_t c = 0; c < n4; c += 4) {
+      const Double4 tc = Double4(at4(rhsOld + c)) - Double4(at4(r + c));
+      const Double4 rc = Double4(at4(rhs + c)) - tc;
+      at4(r + c) = rc;
+      s += rc * rc;
+    }
+    for (std::size_t c = n4; c < n; ++c) {
+      r[c] = rhs[c] - (rhsOld[c] - r[c]);
+      s[0] += r[c] * r[c];
+    }
+  } else {
+    const double a0 = amount.x(), a1 = amount.y(), a2 = amount.z();
+    const double* b0 = m_basisPhi[0].data();
+    const double* b1 = m_basisPhi[1].data();
+    const double* b2 = m_basisPhi[2].data();
+    const double* t0 = m_basisA[0].data();
+    const double* t1 = m_basisA[1].data();
+    const double* t2 = m_basisA[2].data();
+    double* phi = m_phi.data();
+    for (std::size_t c = 0; c < n4; c += 4) {
+      at4(phi + c) += (a0 * Double4(at4(b0 + c)) + a1 * Double4(at4(b1 + c))) + a2 * Double4(at4(b2 + c));
+      const Double4 tc = (Double4(at4(rhsOld + c)) - Double4(at4(r + c))) +
+                         ((a0 * Double4(at4(t0 + c)) + a1 * Double4(at4(t1 + c))) + a2 * Double4(at4(t2 + c)));
+      const Double4 rc = Double4(at4(rhs + c)) - tc;
+      at4(r + c) = rc;
+      s += rc * rc;
+    }
+    for (std::size_t c = n4; c < n; ++c) {
+      phi[c] += (a0 * b0[c] + a1 * b1[c]) + a2 * b2[c];
+      const double tc = (rhsOld[c] - r[c]) + ((a0 * t0[c] + a1 * t1[c]) + a2 * t2[c]);
+      r[c] = rhs[c] - tc;
+      s[0] += r[c] * r[c];
+    }
   }
-  for (std::size_t c = n4; c < n; ++c) {
-    phi[c] += (a0 * b0[c] + a1 * b1[c]) + a2 * b2[c];
-    t[c] += (a0 * t0[c] + a1 * t1[c]) + a2 * t2[c];
-    r[c] = rhs[c] - t[c];
-    s[0] += r[c] * r[c];
-  }
-  return sumLanes(s);
+  m_rhs.swap(m_rhsNext);
+  rNorm2 = sumLanes(s);
+  return bNorm2;
 }
 
 // One row of a component into the padded lattice, in single precision, with its two ghost
@@ -220,8 +237,8 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, const double* p) {
   // x-faces, its upper y-faces (row j + 1) and its upper z-faces (plane k + 1); the
   // lower ones were moved by the rows before it (or, for j = 0 and k = 0, first), so
   // the row's six faces are final when its divergence is taken, still in the cache.
-  // Then r = −∇·u, A φ = b − r (kept for the next warm start) and |r|², as project()'s
-  // measurement did. Each face moves once, u −= mask·(p_c − p_c−1)/h as before.
+  // Then r = −∇·u and |r|², as project()'s measurement did (A φ = b − r for the next
+  // warm start follows from r there). Each face moves once, u −= mask·(p_c − p_c−1)/h as before.
   const double ihx = 1.0 / m_cellM.x(), ihy = 1.0 / m_cellM.y(), ihz = 1.0 / m_cellM.z();
   // (Sizes and strides in locals, pointers advanced per row: the rows are short at 16³,
   // and their set-up, not their arithmetic, was most of the pass.)
@@ -236,9 +253,7 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, const double* p) {
   const double* const gv = m_vGrad.data();
   const double* const gw = m_wGrad.data();
   const double* const fluid = m_fluid.data();
-  const double* const rhs = m_rhs.data();
   double* const r = m_r.data();
-  double* const t = m_t.data();
   // The single-precision copies for the next advection (see PaddedCopies), row by row as
   // the rows become final.
   PaddedCopies* const copies = m_copies;
@@ -268,8 +283,7 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, const double* p) {
         publishRow(v + qv + vRow, nx, slot(copies->v, j + 1, k), bigV);
         publishRow(w + qw + wPlane, nx, slot(copies->w, j, k + 1), bigW);
       }
-      residualRow(u + qu, v + qv, v + qv + vRow, w + qw, w + qw + wPlane, fluid + c0, rhs + c0, ihx, ihy, ihz, nx, r + c0,
-                  t + c0);
+      residualRow(u + qu, v + qv, v + qv + vRow, w + qw, w + qw + wPlane, fluid + c0, ihx, ihy, ihz, nx, r + c0);
       addSquares(r, static_cast<std::size_t>(c0), static_cast<std::size_t>(nx), s);
     }
   if (copies != nullptr) {
