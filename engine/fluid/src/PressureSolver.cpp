@@ -1008,15 +1008,15 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   // divergenceRms() reports); A φ = b + ∇·u then follows for the next warm start.
   // The first round moves u by the whole φ (warm start and correction), later ones by
   // their correction only.
+  // (φ += e is done in the gradient pass, row by row.)
   int iterations = 0;
+  const float* correction = nullptr;
   if (rNorm2 > target2 && maxIterations > 0) {
     iterations += solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations, true);
-    double* phi = m_phi.data();
-    const float* e = m_fe.data();
-    for (std::size_t c = 0; c < m_phi.size(); ++c) phi[c] += static_cast<double>(e[c]);
+    correction = m_fe.data();
     if (iterations > 0) addToHistory();
   }
-  rNorm2 = gradientAndResidual(vel, m_phi.data());
+  rNorm2 = gradientAndResidual(vel, m_phi.data(), correction);
   for (int round = 1; round < 100 && rNorm2 > target2 && iterations < maxIterations; ++round) {
     const int done = solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations - iterations);
     if (done == 0) break;

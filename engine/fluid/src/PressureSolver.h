@@ -154,7 +154,8 @@ class PressureSolver {
   // φ += Σ_c amount_c·φ_c, A φ with it, m_r = m_rhs − A φ (|m_r|² into rNorm2).
   double rhsAndWarmStart(const MacVelocity& vel, const Vec3& amount, double& rNorm2);
   // u ← u − ∇p on the faces where the gradient acts, then m_r = −∇·u (measured afresh); returns |m_r|².
-  double gradientAndResidual(MacVelocity& vel, const double* p);
+  // With `add`: first p += add (in the pass, row by row; fluid6a).
+  double gradientAndResidual(MacVelocity& vel, double* p, const float* add = nullptr);
   std::vector<double> m_correction;  // a later round's correction, widened to double
 };
 

@@ -107,6 +107,14 @@ inline __attribute__((always_inline)) void residualRow(const double* __restrict 
   for (; i < nx; ++i) r[i] = -(f[i] * ((ur[i + 1] - ur[i]) * ihx + (vr1[i] - vr[i]) * ihy + (wr1[i] - wr[i]) * ihz));
 }
 
+// Four floats read as four doubles (exact). A macro: a 32-byte vector is never returned by value.
+#define TAKO_WIDEN4(p) __builtin_convertvector(load4f(p), Double4)
+inline Float4 load4f(const float* p) {
+  Float4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
 inline double sumLanes(const Double4& s) { return (s[0] + s[1]) + (s[2] + s[3]); }
 
 }  // namespace
@@ -230,7 +238,7 @@ inline float largest(const Bits4& b) {
 }
 
 TAKO_FLUID_SIMD
-double PressureSolver::gradientAndResidual(MacVelocity& vel, const double* p) {
+double PressureSolver::gradientAndResidual(MacVelocity& vel, double* p, const float* add) {
   // Why: u ← u − ∇p on the faces where the gradient acts (the masks; a ghost's p = 0 is
   // the outflow's ambient pressure), in double, and the fresh measurement of what divergence is
   // left (computeDivergence), in one sweep over the cell rows: row (j, k) moves its
@@ -259,12 +267,26 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, const double* p) {
   PaddedCopies* const copies = m_copies;
   const std::ptrdiff_t csy = copies != nullptr ? copies->sy : 0, csz = copies != nullptr ? copies->sz : 0;
   const auto slot = [csy, csz](float* f, int j, int k) { return f + 1 + csy * (j + 1) + csz * (k + 1); };
+  // Why (fluid6a): with `add` (the inner CG's correction e), p += e is done here, a row
+  // at a time just before a row first reads it (plane 0 first, then each row's plane-ahead
+  // row as the row is reached; the other rows it reads are in its own plane, done
+  // already), instead of in a pass of its own over φ. The same sums, bit for bit.
+  const auto addRow = [p, add, nx](std::ptrdiff_t c0) __attribute__((always_inline)) {
+    double* __restrict pr = p + c0;
+    const float* __restrict er = add + c0;
+    int i = 0;
+    for (; i + 4 <= nx; i += 4) at4(pr + i) = Double4(at4(pr + i)) + TAKO_WIDEN4(er + i);
+    for (; i < nx; ++i) pr[i] += static_cast<double>(er[i]);
+  };
+  if (add != nullptr)
+    for (int j = 0; j < ny; ++j) addRow(1 + sy * (j + 1) + sz);
   Bits4 bigU{}, bigV{}, bigW{};
   Double4 s{};
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
       const std::ptrdiff_t c0 = 1 + sy * (j + 1) + sz * (k + 1);  // padded(0, j, k)
       const std::ptrdiff_t qu = uRow * j + uPlane * k, qv = vRow * j + vPlane * k, qw = wRow * j + wPlane * k;
+      if (add != nullptr && k + 1 < nz) addRow(c0 + sz);
       // The row's lower y-faces (j = 0 only) and lower z-faces (k = 0 only), then its
       // x-faces, upper y-faces (row j + 1) and upper z-faces (plane k + 1).
       if (j == 0) {
