@@ -303,7 +303,7 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   }
   m_fCouplings = {static_cast<float>(ix2), static_cast<float>(iy2), static_cast<float>(iz2)};
   for (auto* v : {&m_rhs, &m_rhsNext, &m_r, &m_t}) v->assign(n, 0.0);
-  for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe, &m_fAe}) v->assign(n, 0.0f);
+  for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe}) v->assign(n, 0.0f);
   clearHistory();
   buildCoarse();
   // Why: keep the warm start across re-configuration only when the grid is unchanged.
@@ -731,13 +731,11 @@ double PressureSolver::updateCorrection(float alpha) {
   const std::size_t n = m_fr.size(), n8 = n - n % 8;
   float* e = m_fe.data();
   float* r = m_fr.data();
-  float* ae = m_fAe.data();
   const float* s = m_fs.data();
   const float* t = m_ft.data();
   Float8 acc{};
   for (std::size_t c = 0; c < n8; c += 8) {
     at8(e + c) += alpha * at8(s + c);
-    at8(ae + c) += alpha * at8(t + c);
     const Float8 rc = at8(r + c) - alpha * at8(t + c);
     at8(r + c) = rc;
     acc += rc * rc;
@@ -745,7 +743,6 @@ double PressureSolver::updateCorrection(float alpha) {
   float sum = TAKO_SUM_LANES8(acc);
   for (std::size_t c = n8; c < n; ++c) {
     e[c] += alpha * s[c];
-    ae[c] += alpha * t[c];
     r[c] -= alpha * t[c];
     sum += r[c] * r[c];
   }
@@ -776,7 +773,7 @@ void PressureSolver::clearHistory() {
 
 TAKO_FLUID_SIMD
 void PressureSolver::addToHistory() {
-  // The correction just found (e, with A e from the inner CG), made A-orthogonal to the
+  // The correction just found (e, with A e from the inner CG's residuals, below), made A-orthogonal to the
   // stored ones that stay (Gram–Schmidt in the energy inner product; single precision
   // like the CG that found it: orthogonality to 1e-5 is all the projection needs),
   // replaces the oldest.
@@ -785,8 +782,14 @@ void PressureSolver::addToHistory() {
   m_histNext = (m_histNext + 1) % kHistory;
   m_histNorm[slot] = 0.0;
   const std::size_t n = m_fe.size(), n8 = n - n % 8;
+  // Why (fluid6a): the inner CG's residual is r = r₀ − A e, r₀ the residual it was
+  // given (m_r, still the warm start's), so A e = r₀ − r follows from two vectors it has
+  // instead of being accumulated in a vector of its own every iteration (one stream
+  // less per iteration and in the projection's start). The difference of the two
+  // rounds like the accumulated sum (both are the same sums of α·A s, in float).
   const float* e = m_fe.data();
-  const float* ae = m_fAe.data();
+  const double* r0 = m_r.data();
+  const float* rf = m_fr.data();
   std::array<const float*, H> x{}, ax{};
   for (std::size_t i = 0; i < H; ++i) {
     x[i] = m_histX[i].data();
@@ -807,7 +810,9 @@ void PressureSolver::addToHistory() {
   float* as = m_histAX[slot].data();
   Vec8 norm8{};
   for (std::size_t c = 0; c < n8; c += 8) {
-    Float8 xc = at8(e + c), ac = at8(ae + c);
+    Vec8 r0c;
+    for (std::size_t l = 0; l < 8; ++l) r0c[l] = static_cast<float>(r0[c + l]);
+    Float8 xc = at8(e + c), ac = r0c - at8(rf + c);
     for (std::size_t i = 0; i < H; ++i) {
       xc -= h[i] * at8(x[i] + c);
       ac -= h[i] * at8(ax[i] + c);
@@ -818,7 +823,7 @@ void PressureSolver::addToHistory() {
   }
   float norm = TAKO_SUM_LANES8(norm8);
   for (std::size_t c = n8; c < n; ++c) {
-    float xc = e[c], ac = ae[c];
+    float xc = e[c], ac = static_cast<float>(r0[c]) - rf[c];
     for (std::size_t i = 0; i < H; ++i) {
       xc -= h[i] * x[i][c];
       ac -= h[i] * ax[i][c];
@@ -889,7 +894,6 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
   float* z = m_fz.data();
   float* s = m_fs.data();
   float* t = m_ft.data();
-  float* ae = m_fAe.data();
   constexpr std::size_t H = static_cast<std::size_t>(kHistory);
   bool any = false;
   for (std::size_t i = 0; i < H; ++i) any = any || (fromHistory && m_histNorm[i] > 0.0);
@@ -897,7 +901,6 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
     for (std::size_t c = 0; c < n; ++c) {
       r[c] = static_cast<float>(m_r[c]);
       e[c] = 0.0f;
-      ae[c] = 0.0f;
     }
   } else {
     // Why: successive steps' pressure problems are alike (the same operator, right-hand
@@ -907,7 +910,7 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
     // right-hand sides", Comput. Methods Appl. Mech. Engrg. 163, 1998), one coefficient
     // γ_i = X_iᵀ r / X_iᵀ A X_i per stored correction, is the best start in their span
     // in the energy norm, and it costs two passes instead of CG iterations. CG then
-    // starts from e = Σ γ_i X_i with r − Σ γ_i A X_i (A e accumulated alongside).
+    // starts from e = Σ γ_i X_i with r − Σ γ_i A X_i.
     const std::size_t n8 = n - n % 8;
     std::array<const float*, H> x{}, ax{};
     for (std::size_t i = 0; i < H; ++i) {
@@ -938,7 +941,6 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
         ac += g[i] * at8(ax[i] + c);
       }
       at8(e + c) = ec;
-      at8(ae + c) = ac;
       const Vec8 rc = at8(r + c) - ac;
       at8(r + c) = rc;
       rr8 += rc * rc;
@@ -951,7 +953,6 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
         ac += g[i] * ax[i][c];
       }
       e[c] = ec;
-      ae[c] = ac;
       r[c] -= ac;
       rr += r[c] * r[c];
     }

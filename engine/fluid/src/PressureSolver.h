@@ -134,7 +134,6 @@ class PressureSolver {
   std::array<std::vector<float>, kHistory> m_histX, m_histAX;
   std::array<double, kHistory> m_histNorm{};
   int m_histNext = 0;
-  std::vector<float> m_fAe;  // A e, accumulated by the inner CG alongside e
   std::vector<float> m_fr, m_fz, m_fs, m_ft, m_fe;  // the inner CG's residual, z, direction, A·direction, correction
   std::size_t m_fluidCount = 0;
 
