@@ -9,6 +9,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 namespace tako::fluid {
 
@@ -98,52 +99,146 @@ double padReplicate(const std::vector<double>& f, int sx, int sy, int sz, std::p
   return static_cast<double>(std::bit_cast<float>(biggest));
 }
 
-// Why: the Courant ≤ 1 semi-Lagrangian lookup (see sampleNear) for n consecutive
-// lattice positions from `first`, written so that the compiler vectorises it: every
-// candidate neighbour is loaded and the upwind one chosen by a bit mask instead of a
-// branch or an index. `c` is the component advected (0 = u, 1 = v, 2 = w); the
-// velocity at its face is its own value along its axis and the average of the four
-// nearest faces of each other component (the same stencil as advect()).
+// Eight floats as a value (register), and read in place at any float address (the type
+// may alias float and needs only float alignment). Vectors of 32 bytes never cross a
+// function boundary by value (lambdas take and give them by reference): without AVX
+// that would change the ABI between the two clones.
+using Float8 = float __attribute__((vector_size(32)));
+using Float8Ref = float __attribute__((vector_size(32), aligned(4), may_alias));
+using Int8 = std::int32_t __attribute__((vector_size(32)));
+using Int4 = std::int32_t __attribute__((vector_size(16)));
+inline const Float8Ref& at8(const float* p) { return *reinterpret_cast<const Float8Ref*>(p); }
+// Every lambda of a kernel is inlined into it (else it would be compiled for the
+// baseline target, outside the clone).
+#define TAKO_INLINE __attribute__((always_inline))
+#define TAKO_BROADCAST8(x) (Float8{(x), (x), (x), (x), (x), (x), (x), (x)})
+
+// Why: the Courant ≤ 1 semi-Lagrangian lookup (see sampleNear) for n ≥ 8 consecutive
+// lattice positions from `first`, eight at a time (the last eight overlap the previous
+// block when n is not a multiple of eight: they are recomputed to the same values). `c`
+// is the component advected (0 = u, 1 = v, 2 = w); the velocity at its face is its own
+// value along its axis and the average of the four nearest faces of each other component
+// (the same stencil as advect()). Each block first finds whether all its lanes have the
+// same upwind side along x and along z (one AND across the lanes of the sign bits and
+// their complements), then runs the lookup compiled for that case: along the wind and
+// across it horizontally they nearly always agree (2 loads instead of 3 per axis), and
+// vertically about half the time, so the y rows are always picked lane by lane.
 template <int c>
 TAKO_FLUID_SIMD void advectRunOf(const float* __restrict U, const float* __restrict V, const float* __restrict W, std::ptrdiff_t sy,
                         std::ptrdiff_t sz, float tx, float ty, float tz, std::ptrdiff_t first, std::ptrdiff_t n,
                         float* __restrict out) {
+  assert(n >= 8);
   const float* F = c == 0 ? U : c == 1 ? V : W;
   // Offsets of the four faces of the other components around a face of component c:
   // {−e_c, 0} × {0, +e_a}, e the lattice step along an axis.
   const std::ptrdiff_t back = c == 0 ? 1 : c == 1 ? sy : sz;
-  const auto pick = [](std::uint32_t negative, float lo, float hi) {
-    return std::bit_cast<float>((std::bit_cast<std::uint32_t>(lo) & negative) | (std::bit_cast<std::uint32_t>(hi) & ~negative));
+  const Float8 quarter = TAKO_BROADCAST8(0.25f), ntx = TAKO_BROADCAST8(-tx), nty = TAKO_BROADCAST8(-ty), ntz = TAKO_BROADCAST8(-tz);
+  const Float8 zero = TAKO_BROADCAST8(0.0f);
+  const Int8 magnitude = {0x7fffffff, 0x7fffffff, 0x7fffffff, 0x7fffffff, 0x7fffffff, 0x7fffffff, 0x7fffffff, 0x7fffffff};
+  const auto avg = [&](const float* A, std::ptrdiff_t t, std::ptrdiff_t across, Float8& r) TAKO_INLINE {
+    r = quarter * (((at8(A + t - back) + at8(A + t)) + at8(A + t - back + across)) + at8(A + t + across));
   };
-  const auto avg = [back](const float* A, std::ptrdiff_t t, std::ptrdiff_t across) {
-    return 0.25f * (A[t - back] + A[t] + A[t - back + across] + A[t + across]);
-  };
-  for (std::ptrdiff_t t = first; t < first + n; ++t) {
-    const float vx = c == 0 ? U[t] : avg(U, t, 1);
-    const float vy = c == 1 ? V[t] : avg(V, t, sy);
-    const float vz = c == 2 ? W[t] : avg(W, t, sz);
-    const float dx = -tx * vx, dy = -ty * vy, dz = -tz * vz;
-    const float wx = std::abs(dx), wy = std::abs(dy), wz = std::abs(dz);
-    const std::uint32_t xm = std::uint32_t{0} - static_cast<std::uint32_t>(dx < 0.0f);
-    const std::uint32_t ym = std::uint32_t{0} - static_cast<std::uint32_t>(dy < 0.0f);
-    const std::uint32_t zm = std::uint32_t{0} - static_cast<std::uint32_t>(dz < 0.0f);
-    // Along x within the upwind rows: the value and its upwind neighbour's. The rows
-    // are chosen first, value by value (a choice commutes with the arithmetic, so this
-    // is the same result as interpolating every candidate row and choosing after, with
-    // four interpolations instead of nine).
-    const auto along = [&](float lo, float mid, float hi) { return mid + wx * (pick(xm, lo, hi) - mid); };
-    const auto rowY = [&](std::ptrdiff_t r, std::ptrdiff_t at) { return pick(ym, F[r - sy + at], F[r + sy + at]); };
-    const auto rowZ = [&](std::ptrdiff_t r, std::ptrdiff_t at) { return pick(zm, F[r - sz + at], F[r + sz + at]); };
-    const auto rowYZ = [&](std::ptrdiff_t r, std::ptrdiff_t at) {
-      return pick(zm, pick(ym, F[r - sy - sz + at], F[r + sy - sz + at]), pick(ym, F[r - sy + sz + at], F[r + sy + sz + at]));
+  // The lookup for the eight lanes at p (a pointer into F), into r. The upwind neighbour
+  // along an axis is, per lane, −step or +step; when all eight lanes agree (sideX or sideZ
+  // −1 or +1, known at compile time) it is one load, otherwise (0) both candidates are
+  // loaded and each lane's picked. A pick commutes with the arithmetic, so either way
+  // the eight corners and the seven interpolations are the same values in the same
+  // order as sampleNear's.
+  const float* p = F;
+  Int8 xm{}, ym{}, zm{};
+  Float8 wx{}, wy{}, wz{};
+  const auto upwindTrilinear = [&](auto sideX, auto sideZ, Float8& r) TAKO_INLINE {
+    const auto at = [&](std::ptrdiff_t o, Float8& v) TAKO_INLINE { v = at8(p + o); };
+    const auto X = [&](auto f, std::ptrdiff_t o, Float8& v) TAKO_INLINE {
+      if constexpr (decltype(sideX)::value == 0) {
+        Float8 lo, hi;
+        f(o - 1, lo);
+        f(o + 1, hi);
+        v = xm ? lo : hi;
+      } else {
+        f(o + decltype(sideX)::value, v);
+      }
     };
-    const float e00 = along(F[t - 1], F[t], F[t + 1]);
-    const float c10 = along(rowY(t, -1), rowY(t, 0), rowY(t, 1));
-    const float c01 = along(rowZ(t, -1), rowZ(t, 0), rowZ(t, 1));
-    const float c11 = along(rowYZ(t, -1), rowYZ(t, 0), rowYZ(t, 1));
-    const float c0 = e00 + wy * (c10 - e00);
-    const float c1 = c01 + wy * (c11 - c01);
-    out[t] = c0 + wz * (c1 - c0);
+    const auto Y = [&](auto f, std::ptrdiff_t o, Float8& v) TAKO_INLINE {
+      Float8 lo, hi;
+      f(o - sy, lo);
+      f(o + sy, hi);
+      v = ym ? lo : hi;
+    };
+    const auto Z = [&](auto f, std::ptrdiff_t o, Float8& v) TAKO_INLINE {
+      if constexpr (decltype(sideZ)::value == 0) {
+        Float8 lo, hi;
+        f(o - sz, lo);
+        f(o + sz, hi);
+        v = zm ? lo : hi;
+      } else {
+        f(o + decltype(sideZ)::value * sz, v);
+      }
+    };
+    const auto xAt = [&](std::ptrdiff_t o, Float8& v) TAKO_INLINE { X(at, o, v); };
+    const auto yAt = [&](std::ptrdiff_t o, Float8& v) TAKO_INLINE { Y(at, o, v); };
+    const auto yxAt = [&](std::ptrdiff_t o, Float8& v) TAKO_INLINE { Y(xAt, o, v); };
+    // Corners c<x><y><z>: 1 = the upwind neighbour along that axis.
+    Float8 c000, c100, c010, c110, c001, c101, c011, c111;
+    at(0, c000);
+    xAt(0, c100);
+    yAt(0, c010);
+    yxAt(0, c110);
+    Z(at, 0, c001);
+    Z(xAt, 0, c101);
+    Z(yAt, 0, c011);
+    Z(yxAt, 0, c111);
+    const Float8 e00 = c000 + wx * (c100 - c000);
+    const Float8 c10 = c010 + wx * (c110 - c010);
+    const Float8 c01 = c001 + wx * (c101 - c001);
+    const Float8 c11 = c011 + wx * (c111 - c011);
+    const Float8 c0 = e00 + wy * (c10 - e00);
+    const Float8 c1 = c01 + wy * (c11 - c01);
+    r = c0 + wz * (c1 - c0);
+  };
+  for (std::ptrdiff_t b = 0; b < n; b += 8) {
+    const std::ptrdiff_t t = first + std::min(b, n - 8);
+    Float8 vx, vy, vz;
+    if constexpr (c == 0) vx = at8(U + t);
+    else avg(U, t, 1, vx);
+    if constexpr (c == 1) vy = at8(V + t);
+    else avg(V, t, sy, vy);
+    if constexpr (c == 2) vz = at8(W + t);
+    else avg(W, t, sz, vz);
+    const Float8 dx = ntx * vx, dy = nty * vy, dz = ntz * vz;
+    wx = __builtin_bit_cast(Float8, __builtin_bit_cast(Int8, dx) & magnitude);
+    wy = __builtin_bit_cast(Float8, __builtin_bit_cast(Int8, dy) & magnitude);
+    wz = __builtin_bit_cast(Float8, __builtin_bit_cast(Int8, dz) & magnitude);
+    xm = dx < zero;
+    ym = dy < zero;
+    zm = dz < zero;
+    // Bits 0–1: the lane's upwind side is −1 along x, z; bits 2–3: it is +1.
+    const Int8 sides = (xm & 1) | (zm & 2);
+    const Int8 both = sides | ((sides ^ 3) << 2);
+    Int4 low, high;
+    std::memcpy(&low, &both, sizeof low);
+    std::memcpy(&high, reinterpret_cast<const char*>(&both) + sizeof low, sizeof high);
+    Int4 all = low & high;
+    all &= __builtin_shufflevector(all, all, 2, 3, 0, 1);
+    all &= __builtin_shufflevector(all, all, 1, 0, 3, 2);
+    const int allNegative = all[0] & 3, allPositive = (all[0] >> 2) & 3;
+    p = F + t;
+    // Branches, not a computed offset: the lookup's loads need not wait for the AND
+    // across lanes (the branch is predicted: the upwind side along x and z is that of
+    // the mean wind and the blocks before it).
+    using Neg = std::integral_constant<int, -1>;
+    using Both = std::integral_constant<int, 0>;
+    using Pos = std::integral_constant<int, 1>;
+    const auto alongZ = [&](auto sideX, Float8& v) TAKO_INLINE {
+      if ((allNegative & 2) != 0) upwindTrilinear(sideX, Neg{}, v);
+      else if ((allPositive & 2) != 0) upwindTrilinear(sideX, Pos{}, v);
+      else upwindTrilinear(sideX, Both{}, v);
+    };
+    Float8 r;
+    if ((allNegative & 1) != 0) alongZ(Neg{}, r);
+    else if ((allPositive & 1) != 0) alongZ(Pos{}, r);
+    else upwindTrilinear(Both{}, Both{}, r);
+    std::memcpy(out + t, &r, sizeof r);
   }
 }
 
