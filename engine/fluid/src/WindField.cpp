@@ -270,6 +270,23 @@ void advectRun(int c, const float* U, const float* V, const float* W, std::ptrdi
   else advectRunOf<2>(U, V, W, sy, sz, tx, ty, tz, first, n, out);
 }
 
+// Why: the boundary pass's faces as runs (WindField::FaceRun): a run of faces one apart
+// is a vectorised loop instead of one indexed store per face. Each face gets
+// factor × value (0 when there are no factors), as before.
+TAKO_FLUID_SIMD
+void setRunFaces(double* __restrict f, std::uint32_t start, std::uint32_t count, std::uint32_t stride,
+                 const double* __restrict factors, double value) {
+  double* dst = f + start;
+  if (factors == nullptr) {
+    if (stride == 1) std::fill_n(dst, count, 0.0);
+    else for (std::uint32_t q = 0; q < count; ++q) dst[static_cast<std::size_t>(q) * stride] = 0.0;
+  } else if (stride == 1) {
+    for (std::uint32_t q = 0; q < count; ++q) dst[q] = factors[q] * value;
+  } else {
+    for (std::uint32_t q = 0; q < count; ++q) dst[static_cast<std::size_t>(q) * stride] = factors[q] * value;
+  }
+}
+
 }  // namespace
 
 // Why: the inner faces of one run, four at a time: the divisions (two per face) were most
@@ -395,6 +412,7 @@ void WindField::buildGeometry() {
     m_closedFaces[c].clear();
     for (std::size_t q = 0; q < keeps[c]->size(); ++q)
       if ((*keeps[c])[q] == 0.0) m_closedFaces[c].push_back(static_cast<std::uint32_t>(q));
+    m_closedRuns[c] = faceRuns(m_closedFaces[c]);
   }
 
   // The inflow "plane" of each side (the paper forces the wind on a plane of grid
@@ -431,6 +449,35 @@ void WindField::buildGeometry() {
         if (j > 0) add(s, 1, i, j, layer);
       }
   }
+  for (std::size_t s = 0; s < 6; ++s)
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      std::vector<std::uint32_t> indices;
+      m_inflowFactors[s][axis].clear();
+      for (const InflowFace& face : m_inflow[s][axis]) {
+        indices.push_back(face.index);
+        m_inflowFactors[s][axis].push_back(face.factor);
+      }
+      m_inflowRuns[s][axis] = faceRuns(indices);
+    }
+}
+
+std::vector<WindField::FaceRun> WindField::faceRuns(const std::vector<std::uint32_t>& indices) {
+  // Greedy: each run extends while the next index is one stride on (the stride set by
+  // the run's first two faces), so the runs hold the faces in list order.
+  std::vector<FaceRun> runs;
+  for (std::size_t q = 0; q < indices.size();) {
+    FaceRun run;
+    run.start = indices[q];
+    run.from = static_cast<std::uint32_t>(q);
+    run.count = 1;
+    if (q + 1 < indices.size() && indices[q + 1] > indices[q]) {
+      run.stride = indices[q + 1] - indices[q];
+      while (q + run.count < indices.size() && indices[q + run.count] == indices[q + run.count - 1] + run.stride) ++run.count;
+    }
+    runs.push_back(run);
+    q += run.count;
+  }
+  return runs;
 }
 
 void WindField::classifySides() {
@@ -715,13 +762,14 @@ void WindField::imposeInflow(MacVelocity& field, const Vec3& inflowMps) const {
     for (std::size_t axis = 0; axis < 3; ++axis) {
       double* f = comps[axis]->data();
       const double value = inflowMps[static_cast<Eigen::Index>(axis)];
-      for (const InflowFace& face : m_inflow[s][axis]) f[face.index] = face.factor * value;
+      const double* factors = m_inflowFactors[s][axis].data();
+      for (const FaceRun& run : m_inflowRuns[s][axis]) setRunFaces(f, run.start, run.count, run.stride, factors + run.from, value);
     }
   }
   // Terrain faces and the ground/lid carry no normal flow.
   for (std::size_t c = 0; c < 3; ++c) {
     double* f = comps[c]->data();
-    for (std::uint32_t n : m_closedFaces[c]) f[n] = 0.0;
+    for (const FaceRun& run : m_closedRuns[c]) setRunFaces(f, run.start, run.count, run.stride, nullptr, 0.0);
   }
   // Why: each cell of the inflow plane gets the inner normal face that makes it
   // divergence-free, so the plane is a complete, consistent boundary: the pressure

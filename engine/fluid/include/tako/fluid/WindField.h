@@ -131,6 +131,16 @@ class WindField {
   std::array<std::vector<std::uint32_t>, 3> m_closedFaces;  // faces with keep 0: terrain, ground, lid
   // Faces forced to the inflow, indexed by Side (the ±Y lists stay empty) and component.
   std::array<std::array<std::vector<InflowFace>, 3>, 6> m_inflow;
+  // The same faces (and the closed ones) as runs of equally spaced indices, in list order,
+  // for the boundary pass: a run of faces one apart is one vectorised loop.
+  struct FaceRun {
+    std::uint32_t start = 0, count = 0, stride = 1;
+    std::uint32_t from = 0;  // the run's first face in its list (and factor array)
+  };
+  std::array<std::array<std::vector<FaceRun>, 3>, 6> m_inflowRuns;
+  std::array<std::array<std::vector<double>, 3>, 6> m_inflowFactors;  // factor per face, list order
+  std::array<std::vector<FaceRun>, 3> m_closedRuns;
+  static std::vector<FaceRun> faceRuns(const std::vector<std::uint32_t>& indices);
   std::vector<InnerFace> m_innerFaces;
   // The same faces as runs of one plane orientation (the ±X planes', then the ±Z planes'),
   // each field in its own array, for the boundary pass's vectorised loop.
