@@ -113,8 +113,9 @@ inline const Float8Ref& at8(const float* p) { return *reinterpret_cast<const Flo
 #define TAKO_INLINE __attribute__((always_inline))
 #define TAKO_BROADCAST8(x) (Float8{(x), (x), (x), (x), (x), (x), (x), (x)})
 
-// Why: the Courant ≤ 1 semi-Lagrangian lookup (see sampleNear) for n ≥ 8 consecutive
-// lattice positions from `first`, eight at a time (the last eight overlap the previous
+// Why: the Courant ≤ 1 semi-Lagrangian lookup (see sampleNear) for `runs` runs of n ≥ 8
+// consecutive lattice positions, the first from `first`, each one lattice row (sy) after
+// the one before, eight at a time (the last eight overlap the previous
 // block when n is not a multiple of eight: they are recomputed to the same values). `c`
 // is the component advected (0 = u, 1 = v, 2 = w); the velocity at its face is its own
 // value along its axis and the average of the four nearest faces of each other component
@@ -126,7 +127,7 @@ inline const Float8Ref& at8(const float* p) { return *reinterpret_cast<const Flo
 template <int c>
 TAKO_FLUID_SIMD void advectRunOf(const float* __restrict U, const float* __restrict V, const float* __restrict W, std::ptrdiff_t sy,
                         std::ptrdiff_t sz, float tx, float ty, float tz, std::ptrdiff_t first, std::ptrdiff_t n,
-                        float* __restrict out) {
+                        int runs, float* __restrict out) {
   assert(n >= 8);
   const float* F = c == 0 ? U : c == 1 ? V : W;
   // Offsets of the four faces of the other components around a face of component c:
@@ -196,6 +197,7 @@ TAKO_FLUID_SIMD void advectRunOf(const float* __restrict U, const float* __restr
     const Float8 c1 = c01 + wy * (c11 - c01);
     r = c0 + wz * (c1 - c0);
   };
+  for (int run = 0; run < runs; ++run, first += sy)
   for (std::ptrdiff_t b = 0; b < n; b += 8) {
     const std::ptrdiff_t t = first + std::min(b, n - 8);
     Float8 vx, vy, vz;
@@ -264,10 +266,10 @@ void copyRowsToDouble(const float* __restrict src, std::ptrdiff_t srcStride, dou
 
 // Why: one loop per component, so each is straight-line code the compiler vectorises.
 void advectRun(int c, const float* U, const float* V, const float* W, std::ptrdiff_t sy, std::ptrdiff_t sz, float tx, float ty,
-               float tz, std::ptrdiff_t first, std::ptrdiff_t n, float* out) {
-  if (c == 0) advectRunOf<0>(U, V, W, sy, sz, tx, ty, tz, first, n, out);
-  else if (c == 1) advectRunOf<1>(U, V, W, sy, sz, tx, ty, tz, first, n, out);
-  else advectRunOf<2>(U, V, W, sy, sz, tx, ty, tz, first, n, out);
+               float tz, std::ptrdiff_t first, std::ptrdiff_t n, int runs, float* out) {
+  if (c == 0) advectRunOf<0>(U, V, W, sy, sz, tx, ty, tz, first, n, runs, out);
+  else if (c == 1) advectRunOf<1>(U, V, W, sy, sz, tx, ty, tz, first, n, runs, out);
+  else advectRunOf<2>(U, V, W, sy, sz, tx, ty, tz, first, n, runs, out);
 }
 
 // Why: the boundary pass's faces as runs (WindField::FaceRun): a run of faces one apart
@@ -689,12 +691,16 @@ void WindField::advectNear(double dtS) {
   const float* V = m_padV.data();
   const float* W = m_padW.data();
   float* out = m_padOut.data();
-  // One run per plane: from the plane's first face to its last, ghost columns between rows included.
+  // Rows that are whole blocks (v and w at 16, 24, 32, 64 cells) are a run each; other
+  // rows (u's 17, 65, …) go as one run per plane, from the plane's first face to its last,
+  // ghost columns between rows included (fewer blocks than a run per row whose last
+  // block overlaps the one before).
   const auto component = [&](int c, int sx, int rows, int rowFrom, int rowTo, int planes, std::vector<double>& dst) {
     for (int k = 0; k < planes; ++k) {
       if (m_skipPlane[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)] != 0) continue;
       const std::ptrdiff_t first = L.at(0, rowFrom, k), last = L.at(sx - 1, rowTo - 1, k);
-      advectRun(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, last - first + 1, out);
+      if (sx % 8 == 0) advectRun(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, sx, rowTo - rowFrom, out);
+      else advectRun(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, last - first + 1, 1, out);
       copyRowsToDouble(out + L.at(0, rowFrom, k), L.sy, dst.data() + static_cast<std::ptrdiff_t>(sx) * (rowFrom + rows * k), sx,
                        rowTo - rowFrom);
     }
