@@ -1,5 +1,6 @@
 #include "tako/fluid/WindField.h"
 
+#include "Advection.h"
 #include "PressureSolver.h"
 #include "Simd.h"
 #include "tako/core/Profile.h"
@@ -264,13 +265,6 @@ void copyRowsToDouble(const float* __restrict src, std::ptrdiff_t srcStride, dou
   }
 }
 
-// Why: one loop per component, so each is straight-line code the compiler vectorises.
-void advectRun(int c, const float* U, const float* V, const float* W, std::ptrdiff_t sy, std::ptrdiff_t sz, float tx, float ty,
-               float tz, std::ptrdiff_t first, std::ptrdiff_t n, int runs, float* out) {
-  if (c == 0) advectRunOf<0>(U, V, W, sy, sz, tx, ty, tz, first, n, runs, out);
-  else if (c == 1) advectRunOf<1>(U, V, W, sy, sz, tx, ty, tz, first, n, runs, out);
-  else advectRunOf<2>(U, V, W, sy, sz, tx, ty, tz, first, n, runs, out);
-}
 
 // Why: the boundary pass's faces as runs (WindField::FaceRun): a run of faces one apart
 // is a vectorised loop instead of one indexed store per face. Each face gets
@@ -290,6 +284,14 @@ void setRunFaces(double* __restrict f, std::uint32_t start, std::uint32_t count,
 }
 
 }  // namespace
+
+// Why: one kernel per component, so each is straight-line code (see Advection.h).
+void advectLatticeRuns(int c, const float* U, const float* V, const float* W, std::ptrdiff_t sy, std::ptrdiff_t sz, float tx,
+                       float ty, float tz, std::ptrdiff_t first, std::ptrdiff_t n, int runs, float* out) {
+  if (c == 0) advectRunOf<0>(U, V, W, sy, sz, tx, ty, tz, first, n, runs, out);
+  else if (c == 1) advectRunOf<1>(U, V, W, sy, sz, tx, ty, tz, first, n, runs, out);
+  else advectRunOf<2>(U, V, W, sy, sz, tx, ty, tz, first, n, runs, out);
+}
 
 // Why: the inner faces of one run, four at a time: the divisions (two per face) were most
 // of the boundary pass, and four-lane divisions cost little more than one. Each face is
@@ -699,8 +701,8 @@ void WindField::advectNear(double dtS) {
     for (int k = 0; k < planes; ++k) {
       if (m_skipPlane[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)] != 0) continue;
       const std::ptrdiff_t first = L.at(0, rowFrom, k), last = L.at(sx - 1, rowTo - 1, k);
-      if (sx % 8 == 0) advectRun(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, sx, rowTo - rowFrom, out);
-      else advectRun(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, last - first + 1, 1, out);
+      if (sx % 8 == 0) advectLatticeRuns(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, sx, rowTo - rowFrom, out);
+      else advectLatticeRuns(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, last - first + 1, 1, out);
       copyRowsToDouble(out + L.at(0, rowFrom, k), L.sy, dst.data() + static_cast<std::ptrdiff_t>(sx) * (rowFrom + rows * k), sx,
                        rowTo - rowFrom);
     }
