@@ -250,10 +250,11 @@ TAKO_FLUID_SIMD void advectRunOf(const float* __restrict U, const float* __restr
 // four-lane vectors and one set-up for all the rows: at 16³ a row is 16 or 17 values,
 // and the compiler's per-row set-up of a vectorised loop cost more than the copy.
 TAKO_FLUID_SIMD
-void copyRowsToDouble(const float* __restrict src, std::ptrdiff_t srcStride, double* __restrict dst, int n, int rows) {
+void copyRowsToDouble(const float* __restrict src, std::ptrdiff_t srcStride, double* __restrict dst, std::ptrdiff_t dstStride, int n,
+                      int rows) {
   using Float4 = float __attribute__((vector_size(16)));
   using Double4 = double __attribute__((vector_size(32)));
-  for (int j = 0; j < rows; ++j, src += srcStride, dst += n) {
+  for (int j = 0; j < rows; ++j, src += srcStride, dst += dstStride) {
     int i = 0;
     for (; i + 4 <= n; i += 4) {
       Float4 f;
@@ -514,6 +515,12 @@ void WindField::classifySides() {
   // Why: a z-plane of a component whose every face the boundary pass overwrites (the
   // inflow planes and far-field walls on ±Z) need not be advected. Only without
   // diffusion, which reads the advected values before the boundary pass.
+  // Likewise u's columns on the ±X sides that are prescribed (at least one always is: a
+  // side is outflow only when the wind leaves through it): with them left out a row of u
+  // is nx faces, whole blocks at 16, 24, 32, 64 cells.
+  const bool diffusing = m_def.solver.viscosityM2ps > 0.0;
+  m_uColumns[0] = !diffusing && !m_outflow[static_cast<std::size_t>(Side::MinX)] ? 1 : 0;
+  m_uColumns[1] = m_vel.nx + 1 - m_uColumns[0] - (!diffusing && !m_outflow[static_cast<std::size_t>(Side::MaxX)] ? 1 : 0);
   const std::array<const std::vector<double>*, 3> keeps{&m_uKeep, &m_vKeep, &m_wKeep};
   for (std::size_t c = 0; c < 3; ++c) {
     const std::size_t planes = c == 2 ? static_cast<std::size_t>(m_vel.nz) + 1 : static_cast<std::size_t>(m_vel.nz);
@@ -697,24 +704,27 @@ void WindField::advectNear(double dtS) {
   // rows (u's 17, 65, …) go as one run per plane, from the plane's first face to its last,
   // ghost columns between rows included (fewer blocks than a run per row whose last
   // block overlaps the one before).
-  const auto component = [&](int c, int sx, int rows, int rowFrom, int rowTo, int planes, std::vector<double>& dst) {
+  // Columns i0 … i0 + count − 1 of each row (u: without the prescribed ±X columns, see
+  // m_uColumns).
+  const auto component = [&](int c, int sx, int rows, int rowFrom, int rowTo, int planes, std::vector<double>& dst, int i0,
+                             int count) {
     for (int k = 0; k < planes; ++k) {
       if (m_skipPlane[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)] != 0) continue;
-      const std::ptrdiff_t first = L.at(0, rowFrom, k), last = L.at(sx - 1, rowTo - 1, k);
-      if (sx % 8 == 0) advectLatticeRuns(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, sx, rowTo - rowFrom, out);
+      const std::ptrdiff_t first = L.at(i0, rowFrom, k), last = L.at(i0 + count - 1, rowTo - 1, k);
+      if (count % 8 == 0) advectLatticeRuns(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, count, rowTo - rowFrom, out);
       else advectLatticeRuns(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, last - first + 1, 1, out);
-      copyRowsToDouble(out + L.at(0, rowFrom, k), L.sy, dst.data() + static_cast<std::ptrdiff_t>(sx) * (rowFrom + rows * k), sx,
+      copyRowsToDouble(out + first, L.sy, dst.data() + static_cast<std::ptrdiff_t>(sx) * (rowFrom + rows * k) + i0, sx, count,
                        rowTo - rowFrom);
     }
   };
-  component(0, nx + 1, ny, 0, ny, nz, m_next.u);
+  component(0, nx + 1, ny, 0, ny, nz, m_next.u, m_uColumns[0], m_uColumns[1]);
   // v's bottom and top rows are the ground and the lid (closed, zeroed by the boundary pass).
-  component(1, nx, ny + 1, 1, ny, nz, m_next.v);
+  component(1, nx, ny + 1, 1, ny, nz, m_next.v, 0, nx);
   for (int k = 0; k < nz; ++k) {
     std::fill_n(m_next.v.data() + m_vel.vIndex(0, 0, k), nx, 0.0);
     std::fill_n(m_next.v.data() + m_vel.vIndex(0, ny, k), nx, 0.0);
   }
-  component(2, nx, ny, 0, ny, nz + 1, m_next.w);
+  component(2, nx, ny, 0, ny, nz + 1, m_next.w, 0, nx);
   std::swap(m_vel.u, m_next.u);
   std::swap(m_vel.v, m_next.v);
   std::swap(m_vel.w, m_next.w);

@@ -164,6 +164,7 @@ class WindField {
   // PaddedCopies), so advection need not make them; `fresh` says they are current.
   std::unique_ptr<PaddedCopies> m_padCopies;
   std::array<std::vector<std::uint8_t>, 3> m_skipPlane;  // per component and z-plane: 1 = all overwritten by the boundary
+  std::array<int, 2> m_uColumns{};  // the first column of u advection computes, and how many (the rest are prescribed)
   std::array<bool, 6> m_outflow{};
   std::unique_ptr<PressureSolver> m_pressure;
   GustModel m_gusts;
