@@ -1,5 +1,6 @@
 #include "tako/fluid/WindField.h"
 
+#include "Advection.h"
 #include "PressureSolver.h"
 #include "Simd.h"
 #include "tako/core/Profile.h"
@@ -9,6 +10,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 namespace tako::fluid {
 
@@ -98,52 +100,148 @@ double padReplicate(const std::vector<double>& f, int sx, int sy, int sz, std::p
   return static_cast<double>(std::bit_cast<float>(biggest));
 }
 
-// Why: the Courant ≤ 1 semi-Lagrangian lookup (see sampleNear) for n consecutive
-// lattice positions from `first`, written so that the compiler vectorises it: every
-// candidate neighbour is loaded and the upwind one chosen by a bit mask instead of a
-// branch or an index. `c` is the component advected (0 = u, 1 = v, 2 = w); the
-// velocity at its face is its own value along its axis and the average of the four
-// nearest faces of each other component (the same stencil as advect()).
+// Eight floats as a value (register), and read in place at any float address (the type
+// may alias float and needs only float alignment). Vectors of 32 bytes never cross a
+// function boundary by value (lambdas take and give them by reference): without AVX
+// that would change the ABI between the two clones.
+using Float8 = float __attribute__((vector_size(32)));
+using Float8Ref = float __attribute__((vector_size(32), aligned(4), may_alias));
+using Int8 = std::int32_t __attribute__((vector_size(32)));
+using Int4 = std::int32_t __attribute__((vector_size(16)));
+inline const Float8Ref& at8(const float* p) { return *reinterpret_cast<const Float8Ref*>(p); }
+// Every lambda of a kernel is inlined into it (else it would be compiled for the
+// baseline target, outside the clone).
+#define TAKO_INLINE __attribute__((always_inline))
+#define TAKO_BROADCAST8(x) (Float8{(x), (x), (x), (x), (x), (x), (x), (x)})
+
+// Why: the Courant ≤ 1 semi-Lagrangian lookup (see sampleNear) for `runs` runs of n ≥ 8
+// consecutive lattice positions, the first from `first`, each one lattice row (sy) after
+// the one before, eight at a time (the last eight overlap the previous
+// block when n is not a multiple of eight: they are recomputed to the same values). `c`
+// is the component advected (0 = u, 1 = v, 2 = w); the velocity at its face is its own
+// value along its axis and the average of the four nearest faces of each other component
+// (the same stencil as advect()). Each block first finds whether all its lanes have the
+// same upwind side along x and along z (one AND across the lanes of the sign bits and
+// their complements), then runs the lookup compiled for that case: along the wind and
+// across it horizontally they nearly always agree (2 loads instead of 3 per axis), and
+// vertically about half the time, so the y rows are always picked lane by lane.
 template <int c>
 TAKO_FLUID_SIMD void advectRunOf(const float* __restrict U, const float* __restrict V, const float* __restrict W, std::ptrdiff_t sy,
                         std::ptrdiff_t sz, float tx, float ty, float tz, std::ptrdiff_t first, std::ptrdiff_t n,
-                        float* __restrict out) {
+                        int runs, float* __restrict out) {
+  assert(n >= 8);
   const float* F = c == 0 ? U : c == 1 ? V : W;
   // Offsets of the four faces of the other components around a face of component c:
   // {−e_c, 0} × {0, +e_a}, e the lattice step along an axis.
   const std::ptrdiff_t back = c == 0 ? 1 : c == 1 ? sy : sz;
-  const auto pick = [](std::uint32_t negative, float lo, float hi) {
-    return std::bit_cast<float>((std::bit_cast<std::uint32_t>(lo) & negative) | (std::bit_cast<std::uint32_t>(hi) & ~negative));
+  const Float8 quarter = TAKO_BROADCAST8(0.25f), ntx = TAKO_BROADCAST8(-tx), nty = TAKO_BROADCAST8(-ty), ntz = TAKO_BROADCAST8(-tz);
+  const Float8 zero = TAKO_BROADCAST8(0.0f);
+  const Int8 magnitude = {0x7fffffff, 0x7fffffff, 0x7fffffff, 0x7fffffff, 0x7fffffff, 0x7fffffff, 0x7fffffff, 0x7fffffff};
+  const auto avg = [&](const float* A, std::ptrdiff_t t, std::ptrdiff_t across, Float8& r) TAKO_INLINE {
+    r = quarter * (((at8(A + t - back) + at8(A + t)) + at8(A + t - back + across)) + at8(A + t + across));
   };
-  const auto avg = [back](const float* A, std::ptrdiff_t t, std::ptrdiff_t across) {
-    return 0.25f * (A[t - back] + A[t] + A[t - back + across] + A[t + across]);
-  };
-  for (std::ptrdiff_t t = first; t < first + n; ++t) {
-    const float vx = c == 0 ? U[t] : avg(U, t, 1);
-    const float vy = c == 1 ? V[t] : avg(V, t, sy);
-    const float vz = c == 2 ? W[t] : avg(W, t, sz);
-    const float dx = -tx * vx, dy = -ty * vy, dz = -tz * vz;
-    const float wx = std::abs(dx), wy = std::abs(dy), wz = std::abs(dz);
-    const std::uint32_t xm = std::uint32_t{0} - static_cast<std::uint32_t>(dx < 0.0f);
-    const std::uint32_t ym = std::uint32_t{0} - static_cast<std::uint32_t>(dy < 0.0f);
-    const std::uint32_t zm = std::uint32_t{0} - static_cast<std::uint32_t>(dz < 0.0f);
-    // Along x within the upwind rows: the value and its upwind neighbour's. The rows
-    // are chosen first, value by value (a choice commutes with the arithmetic, so this
-    // is the same result as interpolating every candidate row and choosing after, with
-    // four interpolations instead of nine).
-    const auto along = [&](float lo, float mid, float hi) { return mid + wx * (pick(xm, lo, hi) - mid); };
-    const auto rowY = [&](std::ptrdiff_t r, std::ptrdiff_t at) { return pick(ym, F[r - sy + at], F[r + sy + at]); };
-    const auto rowZ = [&](std::ptrdiff_t r, std::ptrdiff_t at) { return pick(zm, F[r - sz + at], F[r + sz + at]); };
-    const auto rowYZ = [&](std::ptrdiff_t r, std::ptrdiff_t at) {
-      return pick(zm, pick(ym, F[r - sy - sz + at], F[r + sy - sz + at]), pick(ym, F[r - sy + sz + at], F[r + sy + sz + at]));
+  // The lookup for the eight lanes at p (a pointer into F), into r. The upwind neighbour
+  // along an axis is, per lane, −step or +step; when all eight lanes agree (sideX or sideZ
+  // −1 or +1, known at compile time) it is one load, otherwise (0) both candidates are
+  // loaded and each lane's picked. A pick commutes with the arithmetic, so either way
+  // the eight corners and the seven interpolations are the same values in the same
+  // order as sampleNear's.
+  const float* p = F;
+  Int8 xm{}, ym{}, zm{};
+  Float8 wx{}, wy{}, wz{};
+  const auto upwindTrilinear = [&](auto sideX, auto sideZ, Float8& r) TAKO_INLINE {
+    const auto at = [&](std::ptrdiff_t o, Float8& v) TAKO_INLINE { v = at8(p + o); };
+    const auto X = [&](auto f, std::ptrdiff_t o, Float8& v) TAKO_INLINE {
+      if constexpr (decltype(sideX)::value == 0) {
+        Float8 lo, hi;
+        f(o - 1, lo);
+        f(o + 1, hi);
+        v = xm ? lo : hi;
+      } else {
+        f(o + decltype(sideX)::value, v);
+      }
     };
-    const float e00 = along(F[t - 1], F[t], F[t + 1]);
-    const float c10 = along(rowY(t, -1), rowY(t, 0), rowY(t, 1));
-    const float c01 = along(rowZ(t, -1), rowZ(t, 0), rowZ(t, 1));
-    const float c11 = along(rowYZ(t, -1), rowYZ(t, 0), rowYZ(t, 1));
-    const float c0 = e00 + wy * (c10 - e00);
-    const float c1 = c01 + wy * (c11 - c01);
-    out[t] = c0 + wz * (c1 - c0);
+    const auto Y = [&](auto f, std::ptrdiff_t o, Float8& v) TAKO_INLINE {
+      Float8 lo, hi;
+      f(o - sy, lo);
+      f(o + sy, hi);
+      v = ym ? lo : hi;
+    };
+    const auto Z = [&](auto f, std::ptrdiff_t o, Float8& v) TAKO_INLINE {
+      if constexpr (decltype(sideZ)::value == 0) {
+        Float8 lo, hi;
+        f(o - sz, lo);
+        f(o + sz, hi);
+        v = zm ? lo : hi;
+      } else {
+        f(o + decltype(sideZ)::value * sz, v);
+      }
+    };
+    const auto xAt = [&](std::ptrdiff_t o, Float8& v) TAKO_INLINE { X(at, o, v); };
+    const auto yAt = [&](std::ptrdiff_t o, Float8& v) TAKO_INLINE { Y(at, o, v); };
+    const auto yxAt = [&](std::ptrdiff_t o, Float8& v) TAKO_INLINE { Y(xAt, o, v); };
+    // Corners c<x><y><z>: 1 = the upwind neighbour along that axis.
+    Float8 c000, c100, c010, c110, c001, c101, c011, c111;
+    at(0, c000);
+    xAt(0, c100);
+    yAt(0, c010);
+    yxAt(0, c110);
+    Z(at, 0, c001);
+    Z(xAt, 0, c101);
+    Z(yAt, 0, c011);
+    Z(yxAt, 0, c111);
+    const Float8 e00 = c000 + wx * (c100 - c000);
+    const Float8 c10 = c010 + wx * (c110 - c010);
+    const Float8 c01 = c001 + wx * (c101 - c001);
+    const Float8 c11 = c011 + wx * (c111 - c011);
+    const Float8 c0 = e00 + wy * (c10 - e00);
+    const Float8 c1 = c01 + wy * (c11 - c01);
+    r = c0 + wz * (c1 - c0);
+  };
+  for (int run = 0; run < runs; ++run, first += sy)
+  for (std::ptrdiff_t b = 0; b < n; b += 8) {
+    const std::ptrdiff_t t = first + std::min(b, n - 8);
+    Float8 vx, vy, vz;
+    if constexpr (c == 0) vx = at8(U + t);
+    else avg(U, t, 1, vx);
+    if constexpr (c == 1) vy = at8(V + t);
+    else avg(V, t, sy, vy);
+    if constexpr (c == 2) vz = at8(W + t);
+    else avg(W, t, sz, vz);
+    const Float8 dx = ntx * vx, dy = nty * vy, dz = ntz * vz;
+    wx = __builtin_bit_cast(Float8, __builtin_bit_cast(Int8, dx) & magnitude);
+    wy = __builtin_bit_cast(Float8, __builtin_bit_cast(Int8, dy) & magnitude);
+    wz = __builtin_bit_cast(Float8, __builtin_bit_cast(Int8, dz) & magnitude);
+    xm = dx < zero;
+    ym = dy < zero;
+    zm = dz < zero;
+    // Bits 0–1: the lane's upwind side is −1 along x, z; bits 2–3: it is +1.
+    const Int8 sides = (xm & 1) | (zm & 2);
+    const Int8 both = sides | ((sides ^ 3) << 2);
+    Int4 low, high;
+    std::memcpy(&low, &both, sizeof low);
+    std::memcpy(&high, reinterpret_cast<const char*>(&both) + sizeof low, sizeof high);
+    Int4 all = low & high;
+    all &= __builtin_shufflevector(all, all, 2, 3, 0, 1);
+    all &= __builtin_shufflevector(all, all, 1, 0, 3, 2);
+    const int allNegative = all[0] & 3, allPositive = (all[0] >> 2) & 3;
+    p = F + t;
+    // Branches, not a computed offset: the lookup's loads need not wait for the AND
+    // across lanes (the branch is predicted: the upwind side along x and z is that of
+    // the mean wind and the blocks before it).
+    using Neg = std::integral_constant<int, -1>;
+    using Both = std::integral_constant<int, 0>;
+    using Pos = std::integral_constant<int, 1>;
+    const auto alongZ = [&](auto sideX, Float8& v) TAKO_INLINE {
+      if ((allNegative & 2) != 0) upwindTrilinear(sideX, Neg{}, v);
+      else if ((allPositive & 2) != 0) upwindTrilinear(sideX, Pos{}, v);
+      else upwindTrilinear(sideX, Both{}, v);
+    };
+    Float8 r;
+    if ((allNegative & 1) != 0) alongZ(Neg{}, r);
+    else if ((allPositive & 1) != 0) alongZ(Pos{}, r);
+    else upwindTrilinear(Both{}, Both{}, r);
+    std::memcpy(out + t, &r, sizeof r);
   }
 }
 
@@ -152,10 +250,11 @@ TAKO_FLUID_SIMD void advectRunOf(const float* __restrict U, const float* __restr
 // four-lane vectors and one set-up for all the rows: at 16³ a row is 16 or 17 values,
 // and the compiler's per-row set-up of a vectorised loop cost more than the copy.
 TAKO_FLUID_SIMD
-void copyRowsToDouble(const float* __restrict src, std::ptrdiff_t srcStride, double* __restrict dst, int n, int rows) {
+void copyRowsToDouble(const float* __restrict src, std::ptrdiff_t srcStride, double* __restrict dst, std::ptrdiff_t dstStride, int n,
+                      int rows) {
   using Float4 = float __attribute__((vector_size(16)));
   using Double4 = double __attribute__((vector_size(32)));
-  for (int j = 0; j < rows; ++j, src += srcStride, dst += n) {
+  for (int j = 0; j < rows; ++j, src += srcStride, dst += dstStride) {
     int i = 0;
     for (; i + 4 <= n; i += 4) {
       Float4 f;
@@ -167,15 +266,33 @@ void copyRowsToDouble(const float* __restrict src, std::ptrdiff_t srcStride, dou
   }
 }
 
-// Why: one loop per component, so each is straight-line code the compiler vectorises.
-void advectRun(int c, const float* U, const float* V, const float* W, std::ptrdiff_t sy, std::ptrdiff_t sz, float tx, float ty,
-               float tz, std::ptrdiff_t first, std::ptrdiff_t n, float* out) {
-  if (c == 0) advectRunOf<0>(U, V, W, sy, sz, tx, ty, tz, first, n, out);
-  else if (c == 1) advectRunOf<1>(U, V, W, sy, sz, tx, ty, tz, first, n, out);
-  else advectRunOf<2>(U, V, W, sy, sz, tx, ty, tz, first, n, out);
+
+// Why: the boundary pass's faces as runs (WindField::FaceRun): a run of faces one apart
+// is a vectorised loop instead of one indexed store per face. Each face gets
+// factor × value (0 when there are no factors), as before.
+TAKO_FLUID_SIMD
+void setRunFaces(double* __restrict f, std::uint32_t start, std::uint32_t count, std::uint32_t stride,
+                 const double* __restrict factors, double value) {
+  double* dst = f + start;
+  if (factors == nullptr) {
+    if (stride == 1) std::fill_n(dst, count, 0.0);
+    else for (std::uint32_t q = 0; q < count; ++q) dst[static_cast<std::size_t>(q) * stride] = 0.0;
+  } else if (stride == 1) {
+    for (std::uint32_t q = 0; q < count; ++q) dst[q] = factors[q] * value;
+  } else {
+    for (std::uint32_t q = 0; q < count; ++q) dst[static_cast<std::size_t>(q) * stride] = factors[q] * value;
+  }
 }
 
 }  // namespace
+
+// Why: one kernel per component, so each is straight-line code (see Advection.h).
+void advectLatticeRuns(int c, const float* U, const float* V, const float* W, std::ptrdiff_t sy, std::ptrdiff_t sz, float tx,
+                       float ty, float tz, std::ptrdiff_t first, std::ptrdiff_t n, int runs, float* out) {
+  if (c == 0) advectRunOf<0>(U, V, W, sy, sz, tx, ty, tz, first, n, runs, out);
+  else if (c == 1) advectRunOf<1>(U, V, W, sy, sz, tx, ty, tz, first, n, runs, out);
+  else advectRunOf<2>(U, V, W, sy, sz, tx, ty, tz, first, n, runs, out);
+}
 
 // Why: the inner faces of one run, four at a time: the divisions (two per face) were most
 // of the boundary pass, and four-lane divisions cost little more than one. Each face is
@@ -300,6 +417,7 @@ void WindField::buildGeometry() {
     m_closedFaces[c].clear();
     for (std::size_t q = 0; q < keeps[c]->size(); ++q)
       if ((*keeps[c])[q] == 0.0) m_closedFaces[c].push_back(static_cast<std::uint32_t>(q));
+    m_closedRuns[c] = faceRuns(m_closedFaces[c]);
   }
 
   // The inflow "plane" of each side (the paper forces the wind on a plane of grid
@@ -336,6 +454,35 @@ void WindField::buildGeometry() {
         if (j > 0) add(s, 1, i, j, layer);
       }
   }
+  for (std::size_t s = 0; s < 6; ++s)
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      std::vector<std::uint32_t> indices;
+      m_inflowFactors[s][axis].clear();
+      for (const InflowFace& face : m_inflow[s][axis]) {
+        indices.push_back(face.index);
+        m_inflowFactors[s][axis].push_back(face.factor);
+      }
+      m_inflowRuns[s][axis] = faceRuns(indices);
+    }
+}
+
+std::vector<WindField::FaceRun> WindField::faceRuns(const std::vector<std::uint32_t>& indices) {
+  // Greedy: each run extends while the next index is one stride on (the stride set by
+  // the run's first two faces), so the runs hold the faces in list order.
+  std::vector<FaceRun> runs;
+  for (std::size_t q = 0; q < indices.size();) {
+    FaceRun run;
+    run.start = indices[q];
+    run.from = static_cast<std::uint32_t>(q);
+    run.count = 1;
+    if (q + 1 < indices.size() && indices[q + 1] > indices[q]) {
+      run.stride = indices[q + 1] - indices[q];
+      while (q + run.count < indices.size() && indices[q + run.count] == indices[q + run.count - 1] + run.stride) ++run.count;
+    }
+    runs.push_back(run);
+    q += run.count;
+  }
+  return runs;
 }
 
 void WindField::classifySides() {
@@ -368,6 +515,12 @@ void WindField::classifySides() {
   // Why: a z-plane of a component whose every face the boundary pass overwrites (the
   // inflow planes and far-field walls on ±Z) need not be advected. Only without
   // diffusion, which reads the advected values before the boundary pass.
+  // Likewise u's columns on the ±X sides that are prescribed (at least one always is: a
+  // side is outflow only when the wind leaves through it): with them left out a row of u
+  // is nx faces, whole blocks at 16, 24, 32, 64 cells.
+  const bool diffusing = m_def.solver.viscosityM2ps > 0.0;
+  m_uColumns[0] = !diffusing && !m_outflow[static_cast<std::size_t>(Side::MinX)] ? 1 : 0;
+  m_uColumns[1] = m_vel.nx + 1 - m_uColumns[0] - (!diffusing && !m_outflow[static_cast<std::size_t>(Side::MaxX)] ? 1 : 0);
   const std::array<const std::vector<double>*, 3> keeps{&m_uKeep, &m_vKeep, &m_wKeep};
   for (std::size_t c = 0; c < 3; ++c) {
     const std::size_t planes = c == 2 ? static_cast<std::size_t>(m_vel.nz) + 1 : static_cast<std::size_t>(m_vel.nz);
@@ -547,24 +700,31 @@ void WindField::advectNear(double dtS) {
   const float* V = m_padV.data();
   const float* W = m_padW.data();
   float* out = m_padOut.data();
-  // One run per plane: from the plane's first face to its last, ghost columns between rows included.
-  const auto component = [&](int c, int sx, int rows, int rowFrom, int rowTo, int planes, std::vector<double>& dst) {
+  // Rows that are whole blocks (v and w at 16, 24, 32, 64 cells) are a run each; other
+  // rows (u's 17, 65, …) go as one run per plane, from the plane's first face to its last,
+  // ghost columns between rows included (fewer blocks than a run per row whose last
+  // block overlaps the one before).
+  // Columns i0 … i0 + count − 1 of each row (u: without the prescribed ±X columns, see
+  // m_uColumns).
+  const auto component = [&](int c, int sx, int rows, int rowFrom, int rowTo, int planes, std::vector<double>& dst, int i0,
+                             int count) {
     for (int k = 0; k < planes; ++k) {
       if (m_skipPlane[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)] != 0) continue;
-      const std::ptrdiff_t first = L.at(0, rowFrom, k), last = L.at(sx - 1, rowTo - 1, k);
-      advectRun(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, last - first + 1, out);
-      copyRowsToDouble(out + L.at(0, rowFrom, k), L.sy, dst.data() + static_cast<std::ptrdiff_t>(sx) * (rowFrom + rows * k), sx,
+      const std::ptrdiff_t first = L.at(i0, rowFrom, k), last = L.at(i0 + count - 1, rowTo - 1, k);
+      if (count % 8 == 0) advectLatticeRuns(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, count, rowTo - rowFrom, out);
+      else advectLatticeRuns(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, last - first + 1, 1, out);
+      copyRowsToDouble(out + first, L.sy, dst.data() + static_cast<std::ptrdiff_t>(sx) * (rowFrom + rows * k) + i0, sx, count,
                        rowTo - rowFrom);
     }
   };
-  component(0, nx + 1, ny, 0, ny, nz, m_next.u);
+  component(0, nx + 1, ny, 0, ny, nz, m_next.u, m_uColumns[0], m_uColumns[1]);
   // v's bottom and top rows are the ground and the lid (closed, zeroed by the boundary pass).
-  component(1, nx, ny + 1, 1, ny, nz, m_next.v);
+  component(1, nx, ny + 1, 1, ny, nz, m_next.v, 0, nx);
   for (int k = 0; k < nz; ++k) {
     std::fill_n(m_next.v.data() + m_vel.vIndex(0, 0, k), nx, 0.0);
     std::fill_n(m_next.v.data() + m_vel.vIndex(0, ny, k), nx, 0.0);
   }
-  component(2, nx, ny, 0, ny, nz + 1, m_next.w);
+  component(2, nx, ny, 0, ny, nz + 1, m_next.w, 0, nx);
   std::swap(m_vel.u, m_next.u);
   std::swap(m_vel.v, m_next.v);
   std::swap(m_vel.w, m_next.w);
@@ -620,13 +780,14 @@ void WindField::imposeInflow(MacVelocity& field, const Vec3& inflowMps) const {
     for (std::size_t axis = 0; axis < 3; ++axis) {
       double* f = comps[axis]->data();
       const double value = inflowMps[static_cast<Eigen::Index>(axis)];
-      for (const InflowFace& face : m_inflow[s][axis]) f[face.index] = face.factor * value;
+      const double* factors = m_inflowFactors[s][axis].data();
+      for (const FaceRun& run : m_inflowRuns[s][axis]) setRunFaces(f, run.start, run.count, run.stride, factors + run.from, value);
     }
   }
   // Terrain faces and the ground/lid carry no normal flow.
   for (std::size_t c = 0; c < 3; ++c) {
     double* f = comps[c]->data();
-    for (std::uint32_t n : m_closedFaces[c]) f[n] = 0.0;
+    for (const FaceRun& run : m_closedRuns[c]) setRunFaces(f, run.start, run.count, run.stride, nullptr, 0.0);
   }
   // Why: each cell of the inflow plane gets the inner normal face that makes it
   // divergence-free, so the plane is a complete, consistent boundary: the pressure
