@@ -60,12 +60,16 @@ inline const Float4Ref& at4(const float* p) { return *reinterpret_cast<const Flo
 #define TAKO_AHEAD1(block, after) __builtin_shufflevector((block), (after), 1, 2, 3, 4)
 #define TAKO_AHEAD2(block, after) __builtin_shufflevector((block), (after), 2, 3, 4, 5)
 #define TAKO_AHEAD3(block, after) __builtin_shufflevector((block), (after), 3, 4, 5, 6)
+// x where m > 0, else 0 (fluid6c: a mask from a coefficient already loaded, instead of
+// loading the fluid mask): eight lanes, bitwise.
+using Int8v = int __attribute__((vector_size(32)));
+#define TAKO_KEEP_WHERE(x, m) __builtin_bit_cast(Vec8, __builtin_bit_cast(Int8v, Vec8(x)) & (Vec8(m) > Vec8{}))
 #define TAKO_SUM_LANES8(v) ((((v)[0] + (v)[1]) + ((v)[2] + (v)[3])) + (((v)[4] + (v)[5]) + ((v)[6] + (v)[7])))
 #define TAKO_WIDEN(v) __builtin_convertvector((v), Double4)
 #define TAKO_SUM_LANES(v) (((v)[0] + (v)[1]) + ((v)[2] + (v)[3]))
 
 // fluid6a: one row of MIC(0)'s sweeps on whole four-cell blocks (see
-// applyPreconditioner): the factor's diagonal prec, and the couplings either loaded
+// preconditionForward): the factor's diagonal prec, and the couplings either loaded
 // (general rows) or the axes' constants.
 struct MicRow {
   const float* prec;
@@ -80,8 +84,9 @@ struct MicRow {
 // fx = (c_x₋₁·prec₋₁)·prec, stored as y = prec·q; r added to the row's coarse accumulator.
 // (General is a constant at every call; inlined, each call gets its own loop. A plain
 // parameter, not a template one: GCC 12 warns wrongly about the shuffled vectors in a template.)
+// (fluid6c: and |q|² into qq, see preconditionForward.)
 inline __attribute__((always_inline)) void micForwardRow(const MicRow& m, bool general, const float* r, float* q,
-                                                         std::ptrdiff_t c0, float* acc) {
+                                                         std::ptrdiff_t c0, float* acc, Vec4& qq) {
   Vec4 prev{}, pPrev{}, fPrev{}, oxPrev{};
   for (std::ptrdiff_t b = 0, c = c0; b < m.blocks; ++b, c += 4) {
     const Vec4 rb = at4(r + c);
@@ -104,18 +109,24 @@ inline __attribute__((always_inline)) void micForwardRow(const MicRow& m, bool g
     const Vec4 f0 = (cx * TAKO_BACK1(pPrev, p0)) * p0;
     const Vec4 f1 = TAKO_BACK1(fPrev, f0);
     const Vec4 f2 = TAKO_BACK2(fPrev, f0);
-    at4(q + c) = p0 * (vb + f0 * (v1 + f1 * (v2 + f2 * v3)));
+    const Vec4 qb = vb + f0 * (v1 + f1 * (v2 + f2 * v3));
+    at4(q + c) = p0 * qb;
+    qq += qb * qb;
     prev = vb;
     pPrev = p0;
     fPrev = f0;
   }
 }
 
-// Backward, in place: v = y + prec²·(c_y·z₊y + c_z·z₊z), z = v + bx·(v₊₁ + bx₊₁·(v₊₂ +
-// bx₊₂·v₊₃)) with bx = (c_x·prec)·prec.
-inline __attribute__((always_inline)) void micBackwardRow(const MicRow& m, bool general, float* z, std::ptrdiff_t c0) {
+// Backward: v = y + prec²·(c_y·z₊y + c_z·z₊z), z = v + bx·(v₊₁ + bx₊₁·(v₊₂ +
+// bx₊₂·v₊₃)) with bx = (c_x·prec)·prec. y is read from the forward sweep's row (yRow),
+// z written to zRow, whose next row is zRow + sy, and z₊z read from zUp (fluid6c: z
+// goes to a ring of planes, see preconditionedDirection).
+inline __attribute__((always_inline)) void micBackwardRow(const MicRow& m, bool general, std::ptrdiff_t c0,
+                                                          const float* yRow, float* zRow, const float* zUp) {
   Vec4 next{}, gNext{};
-  for (std::ptrdiff_t b = m.blocks - 1, c = c0 + 4 * (m.blocks - 1); b >= 0; --b, c -= 4) {
+  for (std::ptrdiff_t b = m.blocks - 1, o = 4 * (m.blocks - 1); b >= 0; --b, o -= 4) {
+    const std::ptrdiff_t c = c0 + o;
     const Vec4 p0 = at4(m.prec + c);
     Vec4 cx = m.kx, cy = m.ky, cz = m.kz;
     if (general) {
@@ -123,14 +134,14 @@ inline __attribute__((always_inline)) void micBackwardRow(const MicRow& m, bool 
       cy = at4(m.oy + c);
       cz = at4(m.oz + c);
     }
-    const Vec4 vb = Vec4(at4(z + c)) + (p0 * p0) * (cy * Vec4(at4(z + c + m.sy)) + cz * Vec4(at4(z + c + m.sz)));
+    const Vec4 vb = Vec4(at4(yRow + o)) + (p0 * p0) * (cy * Vec4(at4(zRow + o + m.sy)) + cz * Vec4(at4(zUp + o)));
     const Vec4 v1 = TAKO_AHEAD1(vb, next);
     const Vec4 v2 = TAKO_AHEAD2(vb, next);
     const Vec4 v3 = TAKO_AHEAD3(vb, next);
     const Vec4 g0 = (cx * p0) * p0;
     const Vec4 g1 = TAKO_AHEAD1(g0, gNext);
     const Vec4 g2 = TAKO_AHEAD2(g0, gNext);
-    at4(z + c) = vb + g0 * (v1 + g1 * (v2 + g2 * v3));
+    at4(zRow + o) = vb + g0 * (v1 + g1 * (v2 + g2 * v3));
     next = vb;
     gNext = g0;
   }
@@ -272,7 +283,7 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   toFloat([&](std::size_t c) { return m_fluid[c]; }, m_fFluid);
   toFloat([&](std::size_t c) { return prec[c]; }, m_prec);
   // (The factor's off-diagonal terms follow from prec and the couplings, see
-  // applyPreconditioner: forward fx[c] = offX[c−1]·prec[c−1]·prec[c], backward bx[c] =
+  // preconditionForward: forward fx[c] = offX[c−1]·prec[c−1]·prec[c], backward bx[c] =
   // offX[c]·prec[c]², the transposed system scaled by prec; my = offY·prec, mz = offZ·prec.)
   m_rowScratch.assign(static_cast<std::size_t>(m_nx + 6), 0.0f);
   m_chainScratch.assign(static_cast<std::size_t>(m_nx + 6), 0.0f);
@@ -304,6 +315,7 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   m_fCouplings = {static_cast<float>(ix2), static_cast<float>(iy2), static_cast<float>(iz2)};
   for (auto* v : {&m_rhs, &m_rhsNext, &m_r, &m_t}) v->assign(n, 0.0);
   for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe}) v->assign(n, 0.0f);
+  m_zRing.assign(3 * m_sz, 0.0f);
   clearHistory();
   buildCoarse();
   // Why: keep the warm start across re-configuration only when the grid is unchanged.
@@ -458,51 +470,7 @@ void PressureSolver::applyA(const std::vector<double>& s, std::vector<double>& o
 }
 
 TAKO_FLUID_SIMD
-double PressureSolver::applyAf(const float* s, float* out) const {
-  // The 7-point product in single precision over the same linear run as stencil7Run,
-  // and s·(A s) in the same pass (summed as in updateCorrection; ghosts add 0).
-  const std::ptrdiff_t first = static_cast<std::ptrdiff_t>(padded(0, 0, 0));
-  const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(padded(m_nx - 1, m_ny - 1, m_nz - 1));
-  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
-  const float* d = m_fDiag.data();
-  const float* ox = m_fOffX.data();
-  const float* oy = m_fOffY.data();
-  const float* oz = m_fOffZ.data();
-  Float8 acc{};
-  std::ptrdiff_t c = first;
-  // Why: s is 0 wherever there is no unknown (MIC(0)'s factor and the coarse correction
-  // are 0 there, and so is z), so the coupling to such a neighbour does not matter and,
-  // in blocks whose cells couple to their unknown neighbours by 1/h² only, every
-  // coupling can be its axis's constant; the product is then masked to the unknowns.
-  // Nine loads per block instead of fourteen, the same sums (a product with s = 0 is 0
-  // either way); the other blocks load the couplings.
-  const float* fl = m_fFluid.data();
-  const float kx = m_fCouplings[0], ky = m_fCouplings[1], kz = m_fCouplings[2];
-  const std::uint8_t* general = m_generalBlock.data();
-  for (std::size_t b = 0; c + 8 <= last + 1; c += 8, ++b) {
-    Float8 o;
-    if (general[b] == 0)
-      o = (at8(d + c) * at8(s + c) - kx * at8(s + c + 1) - kx * at8(s + c - 1) - ky * at8(s + c + sy) -
-           ky * at8(s + c - sy) - kz * at8(s + c + sz) - kz * at8(s + c - sz)) *
-          at8(fl + c);
-    else
-      o = at8(d + c) * at8(s + c) - at8(ox + c) * at8(s + c + 1) - at8(ox + c - 1) * at8(s + c - 1) -
-          at8(oy + c) * at8(s + c + sy) - at8(oy + c - sy) * at8(s + c - sy) - at8(oz + c) * at8(s + c + sz) -
-          at8(oz + c - sz) * at8(s + c - sz);
-    at8(out + c) = o;
-    acc += at8(s + c) * o;
-  }
-  float sum = TAKO_SUM_LANES8(acc);
-  for (; c <= last; ++c) {
-    out[c] = d[c] * s[c] - ox[c] * s[c + 1] - ox[c - 1] * s[c - 1] - oy[c] * s[c + sy] - oy[c - sy] * s[c - sy] -
-             oz[c] * s[c + sz] - oz[c - sz] * s[c - sz];
-    sum += s[c] * out[c];
-  }
-  return static_cast<double>(sum);
-}
-
-TAKO_FLUID_SIMD
-double PressureSolver::applyPreconditioner(const float* r, float* z) {
+double PressureSolver::preconditionForward(const float* r) {
   // Why: MIC(0) is T Tᵀ with T lower triangular (Bridson 2015, Fig. 5.8: solve T q = r
   // forward, then Tᵀ z = q backward). Row by row, each solve splits in two: the terms
   // from the rows below/behind (independent along the row, so they vectorise), then
@@ -517,9 +485,9 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   // per step at 16³ flat-field, tako-bench-fluid) and the step was slower.
   // The backward solve uses the transposed series, so the preconditioner stays
   // symmetric positive definite, as CG requires (forward G = (B⁻¹ + L_yz)⁻¹ with B the
-  // truncated row inverses; backward Gᵀ). The forward result q is stored in z and the
-  // backward solve overwrites it in place (each row reads its own q first, and z only of
-  // rows already final).
+  // truncated row inverses; backward Gᵀ). The forward result q is stored in z (m_fz); the
+  // backward solve (preconditionedDirection, fluid6c) reads it row by row and writes z
+  // to a ring of planes.
   // Why (fluid6a): the sweeps read only the factor's diagonal prec and r (and z), not
   // four coefficient arrays each. Every coupling between two unknowns is its axis's
   // 1/h² except in the rows marked general (see configure()), and q and z are 0 where
@@ -532,8 +500,7 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   // The general rows load the couplings (m_fOff*, which hold the same constants where
   // the coupling is 1/h²): the same expressions either way, so both row paths and both
   // kinds of row give the same result bit for bit.
-  float* const q = z;
-  float* const zp = z;
+  float* const q = m_fz.data();
   const float* const prec = m_prec.data();
   const float* const oxA = m_fOffX.data();
   const float* const oyA = m_fOffY.data();
@@ -557,11 +524,20 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   float* const rowsBase = m_coarseRows.data();
   const int* const rowOfJ = m_blockRowOfJ.data();
   const int* const rowOfK = m_blockRowOfK.data();
-  const float* const fluidMask = m_fFluid.data();
   const auto rowStart = [firstCell, sy, sz](int j, int k) { return firstCell + j * sy + k * sz; };
   const auto blockRow = [rowsBase, rowOfJ, rowOfK, nx](int j, int k) {
     return rowsBase + static_cast<std::size_t>(nx) * static_cast<std::size_t>(rowOfJ[j] + rowOfK[k]);
   };
+  // Why (fluid6c): z·r without reading r again. The forward sweep is q = G r and the
+  // backward z = Gᵀ q (with D = diag(prec), N the row series and K the y/z couplings:
+  // G = (N⁻¹ − D K D)⁻¹ D, and the backward series is D Nᵀ D⁻¹), so r·z = |q|² + r_c·x_c,
+  // the second term the coarse level's (r vanishes where the prolongation's mask does).
+  // Both sums are over values the sweeps hold in registers.
+  Vec4 qq4{};
+  float qqTail = 0.0f;
+  const std::ptrdiff_t blocks = nx / 4;
+  const MicRow row{prec, oxA, oyA, ozA, Vec4{kxs, kxs, kxs, kxs}, Vec4{kys, kys, kys, kys}, Vec4{kzs, kzs, kzs, kzs},
+                   sy, sz, blocks};
   if (nx % 4 == 0) {
     // Why: rows that are whole multiples of four cells are solved in registers. The
     // row's v never goes through memory: the series needs v shifted by one to three
@@ -573,18 +549,10 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
     // which this machine's AMD EPYC (Zen 1, 256-bit operations split in two) executes as
     // eight micro-operations; within four lanes it is one. Same operations in the same
     // order as the general loops below, so the same result bit for bit.
-    const std::ptrdiff_t blocks = nx / 4;
-    const MicRow row{prec, oxA, oyA, ozA, Vec4{kxs, kxs, kxs, kxs}, Vec4{kys, kys, kys, kys}, Vec4{kzs, kzs, kzs, kzs},
-                     sy, sz, blocks};
     for (int k = 0; k < nzL; ++k)
       for (int j = 0; j < nyL; ++j) {
-        if (generalRow[j + nyL * k] != 0) micForwardRow(row, true, r, q, rowStart(j, k), blockRow(j, k));
-        else micForwardRow(row, false, r, q, rowStart(j, k), blockRow(j, k));
-      }
-    for (int k = nzL - 1; k >= 0; --k)
-      for (int j = nyL - 1; j >= 0; --j) {
-        if (generalRow[j + nyL * k] != 0) micBackwardRow(row, true, zp, rowStart(j, k));
-        else micBackwardRow(row, false, zp, rowStart(j, k));
+        if (generalRow[j + nyL * k] != 0) micForwardRow(row, true, r, q, rowStart(j, k), blockRow(j, k), qq4);
+        else micForwardRow(row, false, r, q, rowStart(j, k), blockRow(j, k), qq4);
       }
   } else {
     for (int k = 0; k < nzL; ++k)
@@ -604,21 +572,11 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
         for (int i = 0; i < nx; ++i) ch[i] = (oxb[i] * pr[i - 1]) * pr[i];
         float* qr = q + c0;
         // In Horner form: v[c] + fx[c]·(v[c−1] + fx[c−1]·(v[c−2] + fx[c−2]·v[c−3])), stored as prec·q.
-        for (int i = 0; i < nx; ++i) qr[i] = pr[i] * (v[i] + ch[i] * (v[i - 1] + ch[i - 1] * (v[i - 2] + ch[i - 2] * v[i - 3])));
-      }
-    // (the forward chains leave ch[] with a row's values; the backward ones need zeros
-    // after the row, which the scratch keeps, and write only ch[0..nx))
-    for (int k = nzL - 1; k >= 0; --k)
-      for (int j = nyL - 1; j >= 0; --j) {
-        const std::ptrdiff_t c0 = rowStart(j, k);
-        float* zr = zp + c0;
-        const float* pr = prec + c0;
-        const float* oxr = oxA + c0;
-        const float* oyr = oyA + c0;
-        const float* ozr = ozA + c0;
-        for (int i = 0; i < nx; ++i) v[i] = zr[i] + (pr[i] * pr[i]) * (oyr[i] * zr[i + sy] + ozr[i] * zr[i + sz]);
-        for (int i = 0; i < nx; ++i) ch[i] = (oxr[i] * pr[i]) * pr[i];
-        for (int i = 0; i < nx; ++i) zr[i] = v[i] + ch[i] * (v[i + 1] + ch[i + 1] * (v[i + 2] + ch[i + 2] * v[i + 3]));
+        for (int i = 0; i < nx; ++i) {
+          const float qi = v[i] + ch[i] * (v[i - 1] + ch[i - 1] * (v[i - 2] + ch[i - 2] * v[i - 3]));
+          qr[i] = pr[i] * qi;
+          qqTail += qi * qi;
+        }
       }
   }
   // Coarse correction: z += P Ac⁻¹ Pᵀ r. Aggregates are blocks of m_bx × m_by × m_bz
@@ -626,6 +584,8 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
   // block row (j / m_by, k / m_bz), vectorised along x (in the forward sweep above),
   // then sums each accumulator's runs of m_bx; the prolongation likewise expands each block row's coarse values
   // into one row and adds it, masked to fluid cells, to every row of the block row.
+  // (fluid6c: solved between the sweeps, so that the backward sweep can add it to each
+  // plane as soon as that plane is final.)
   const int nc = m_cx * m_cy * m_cz;
   const std::size_t rowLen = static_cast<std::size_t>(nx);
   float* cr = m_coarseR.data();
@@ -670,33 +630,150 @@ double PressureSolver::applyPreconditioner(const float* r, float* z) {
     for (std::size_t b = 0; b < ncs; ++b) x += inv[b * ncs + static_cast<std::size_t>(a)] * cr[b];
     cx[a] = x;
   }
+  float rcx = 0.0f;
+  for (int a = 0; a < nc; ++a) rcx += cr[a] * cx[a];
   // Each block row's coarse values expanded along x: runs of m_bx equal values.
   for (int block = 0; block < m_cy * m_cz; ++block) {
-    float* row = m_coarseRows.data() + rowLen * static_cast<std::size_t>(block);
-    for (int i0 = 0, a = m_cx * block; i0 < nx; i0 += m_bx, ++a) std::fill(row + i0, row + std::min(i0 + m_bx, nx), cx[a]);
+    float* cRow = m_coarseRows.data() + rowLen * static_cast<std::size_t>(block);
+    for (int i0 = 0, a = m_cx * block; i0 < nx; i0 += m_bx, ++a) std::fill(cRow + i0, cRow + std::min(i0 + m_bx, nx), cx[a]);
   }
-  // ... and z·r, CG's next σ, in the same pass (summed as in updateCorrection; z is final here).
-  Float8 acc{};
-  float tail = 0.0f;
-  for (int k = 0; k < nzL; ++k)
-    for (int j = 0; j < nyL; ++j) {
-      const std::ptrdiff_t c0 = rowStart(j, k);
-      float* zr = zp + c0;
-      const float* rr = r + c0;
-      const float* fl = fluidMask + c0;
-      const float* row = blockRow(j, k);
-      int i = 0;
-      for (; i + 8 <= nx; i += 8) {
-        const Float8 zi = at8(zr + i) + at8(row + i) * at8(fl + i);
-        at8(zr + i) = zi;
-        acc += zi * at8(rr + i);
-      }
-      for (; i < nx; ++i) {
-        zr[i] += row[i] * fl[i];
-        tail += zr[i] * rr[i];
+  return static_cast<double>(TAKO_SUM_LANES(qq4) + qqTail) + static_cast<double>(rcx);
+}
+
+TAKO_FLUID_SIMD
+double PressureSolver::preconditionedDirection(float beta, bool first) {
+  // Why (fluid6c): the rest of the preconditioner and CG's new direction and its product
+  // in one pass. The backward sweep finishes the planes from the top down, and a
+  // plane's MIC(0) values are read only by the plane below it, so z never needs a vector
+  // of the grid: it goes to a ring of two planes (and a plane of zeros above the top),
+  // and as soon as plane k is swept, plane k + 1 gets its coarse correction and becomes
+  // the direction s = z + β s there (β is known: σ = z·r came out of the forward half),
+  // and plane k + 2, whose neighbours in s are then final, its product t = A s and s·t.
+  // Per CG iteration that is the forward sweep, this pass and the e/r update (fifteen
+  // vectors' worth of reads and writes at 64³) instead of the sweeps, the coarse pass, a
+  // product, the update and the new direction (twenty-three); the same operations as
+  // those passes, so the same CG. The product runs in 8-cell blocks of the padded
+  // grid's linear run from its first interior cell (as stencil7Run); a plane's blocks
+  // are those up to the one holding its last interior cell, which reach no further than
+  // its own ghost cells (two ghost rows lie between planes).
+  const float* const yq = m_fz.data();
+  float* const sv = m_fs.data();
+  float* const tv = m_ft.data();
+  const float* const prec = m_prec.data();
+  const float* const oxA = m_fOffX.data();
+  const float* const oyA = m_fOffY.data();
+  const float* const ozA = m_fOffZ.data();
+  const float* const d = m_fDiag.data();
+  const float kxs = m_fCouplings[0], kys = m_fCouplings[1], kzs = m_fCouplings[2];
+  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
+  const int nx = m_nx, nyL = m_ny, nzL = m_nz;
+  float* const v = m_rowScratch.data() + 3;    // one row, three zeros on either side
+  float* const ch = m_chainScratch.data() + 3;  // the row's chain coefficients, likewise
+  const std::uint8_t* const generalRow = m_generalRow.data();
+  const std::uint8_t* const generalBlock = m_generalBlock.data();
+  const std::ptrdiff_t firstCell = static_cast<std::ptrdiff_t>(padded(0, 0, 0));
+  float* const rowsBase = m_coarseRows.data();
+  const int* const rowOfJ = m_blockRowOfJ.data();
+  const int* const rowOfK = m_blockRowOfK.data();
+  float* const ring = m_zRing.data();
+  const auto rowStart = [firstCell, sy, sz](int j, int k) { return firstCell + j * sy + k * sz; };
+  const auto blockRow = [rowsBase, rowOfJ, rowOfK, nx](int j, int k) {
+    return rowsBase + static_cast<std::size_t>(nx) * static_cast<std::size_t>(rowOfJ[j] + rowOfK[k]);
+  };
+  // Plane k's row j in the ring (plane k's padded slice at ring slot k mod 2; slot 2 stays 0).
+  const auto ringRow = [ring, firstCell, sy, sz, nzL](int j, int k) {
+    return ring + (k < nzL ? (k & 1) : 2) * sz + (firstCell - sz) + j * sy;
+  };
+  const MicRow row{prec, oxA, oyA, ozA, Vec4{kxs, kxs, kxs, kxs}, Vec4{kys, kys, kys, kys}, Vec4{kzs, kzs, kzs, kzs},
+                   sy, sz, nx / 4};
+  const std::ptrdiff_t lastCell = static_cast<std::ptrdiff_t>(padded(nx - 1, nyL - 1, nzL - 1));
+  const std::ptrdiff_t fullBlocks = (lastCell + 1 - firstCell) / 8;
+  const auto planeBlockEnd = [nx, nyL, sy, sz, fullBlocks](int k) {
+    return std::min(fullBlocks, ((nx - 1) + (nyL - 1) * sy + k * sz) / 8 + 1);
+  };
+  Float8 st8{};
+  float stTail = 0.0f;
+  for (int k = nzL - 1; k >= -2; --k) {
+    if (k >= 0) {
+      if (nx % 4 == 0) {
+        for (int j = nyL - 1; j >= 0; --j) {
+          const std::ptrdiff_t c0 = rowStart(j, k);
+          if (generalRow[j + nyL * k] != 0) micBackwardRow(row, true, c0, yq + c0, ringRow(j, k), ringRow(j, k + 1));
+          else micBackwardRow(row, false, c0, yq + c0, ringRow(j, k), ringRow(j, k + 1));
+        }
+      } else {
+        // (the forward chains leave ch[] with a row's values; the backward ones need zeros
+        // after the row, which the scratch keeps, and write only ch[0..nx))
+        for (int j = nyL - 1; j >= 0; --j) {
+          const std::ptrdiff_t c0 = rowStart(j, k);
+          const float* yr = yq + c0;
+          float* zr = ringRow(j, k);
+          const float* zu = ringRow(j, k + 1);
+          const float* pr = prec + c0;
+          const float* oxr = oxA + c0;
+          const float* oyr = oyA + c0;
+          const float* ozr = ozA + c0;
+          for (int i = 0; i < nx; ++i) v[i] = yr[i] + (pr[i] * pr[i]) * (oyr[i] * zr[i + sy] + ozr[i] * zu[i]);
+          for (int i = 0; i < nx; ++i) ch[i] = (oxr[i] * pr[i]) * pr[i];
+          for (int i = 0; i < nx; ++i) zr[i] = v[i] + ch[i] * (v[i + 1] + ch[i + 1] * (v[i + 2] + ch[i + 2] * v[i + 3]));
+        }
       }
     }
-  return static_cast<double>(TAKO_SUM_LANES8(acc) + tail);
+    // z = MIC(0)'s part + the coarse correction (masked to the unknowns, where prec > 0),
+    // then s = z + β s (s = z on the first iteration: the old s is not read).
+    const int kf = k + 1;
+    if (kf >= 0 && kf < nzL)
+      for (int j = 0; j < nyL; ++j) {
+        const std::ptrdiff_t c0 = rowStart(j, kf);
+        const float* zr = ringRow(j, kf);
+        float* sr = sv + c0;
+        const float* pr = prec + c0;
+        const float* cRow = blockRow(j, kf);
+        int i = 0;
+        if (first)
+          for (; i + 8 <= nx; i += 8) at8(sr + i) = at8(zr + i) + TAKO_KEEP_WHERE(at8(cRow + i), at8(pr + i));
+        else
+          for (; i + 8 <= nx; i += 8)
+            at8(sr + i) = (at8(zr + i) + TAKO_KEEP_WHERE(at8(cRow + i), at8(pr + i))) + beta * at8(sr + i);
+        for (; i < nx; ++i) {
+          const float zi = zr[i] + (pr[i] > 0.0f ? cRow[i] : 0.0f);
+          sr[i] = first ? zi : zi + beta * sr[i];
+        }
+      }
+    const int ka = k + 2;
+    if (ka >= 0 && ka < nzL) {
+      // Why: s is 0 wherever there is no unknown (MIC(0)'s factor and the coarse
+      // correction are 0 there), so the coupling to such a neighbour does not matter and,
+      // in blocks whose cells couple to their unknown neighbours by 1/h² only, every
+      // coupling can be its axis's constant; the product is then masked to the unknowns
+      // (d > 0 exactly there). Nine loads per block instead of fourteen, the same sums (a
+      // product with s = 0 is 0 either way); the other blocks load the couplings.
+      std::ptrdiff_t b = ka > 0 ? planeBlockEnd(ka - 1) : 0;
+      const std::ptrdiff_t bEnd = planeBlockEnd(ka);
+      for (std::ptrdiff_t c = firstCell + 8 * b; b < bEnd; c += 8, ++b) {
+        Float8 o;
+        if (generalBlock[b] == 0)
+          o = TAKO_KEEP_WHERE(at8(d + c) * at8(sv + c) - kxs * at8(sv + c + 1) - kxs * at8(sv + c - 1) -
+                                  kys * at8(sv + c + sy) - kys * at8(sv + c - sy) - kzs * at8(sv + c + sz) -
+                                  kzs * at8(sv + c - sz),
+                              at8(d + c));
+        else
+          o = at8(d + c) * at8(sv + c) - at8(oxA + c) * at8(sv + c + 1) - at8(oxA + c - 1) * at8(sv + c - 1) -
+              at8(oyA + c) * at8(sv + c + sy) - at8(oyA + c - sy) * at8(sv + c - sy) - at8(ozA + c) * at8(sv + c + sz) -
+              at8(ozA + c - sz) * at8(sv + c - sz);
+        at8(tv + c) = o;
+        st8 += at8(sv + c) * o;
+      }
+      if (ka == nzL - 1)
+        for (std::ptrdiff_t c = firstCell + 8 * fullBlocks; c <= lastCell; ++c) {
+          tv[c] = d[c] * sv[c] - oxA[c] * sv[c + 1] - oxA[c - 1] * sv[c - 1] - oyA[c] * sv[c + sy] -
+                  oyA[c - sy] * sv[c - sy] - ozA[c] * sv[c + sz] - ozA[c - sz] * sv[c - sz];
+          stTail += sv[c] * tv[c];
+        }
+    }
+  }
+  // (summed as in updateCorrection: eight lanes, then the lanes; a fixed order)
+  return static_cast<double>(TAKO_SUM_LANES8(st8) + stTail);
 }
 
 TAKO_FLUID_SIMD
@@ -891,9 +968,6 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
   const std::size_t n = m_r.size();
   float* r = m_fr.data();
   float* e = m_fe.data();
-  float* z = m_fz.data();
-  float* s = m_fs.data();
-  float* t = m_ft.data();
   constexpr std::size_t H = static_cast<std::size_t>(kHistory);
   bool any = false;
   for (std::size_t i = 0; i < H; ++i) any = any || (fromHistory && m_histNorm[i] > 0.0);
@@ -958,18 +1032,21 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
     }
     if (static_cast<double>(rr) <= target2) return 0;
   }
-  double sigma = applyPreconditioner(r, z);
-  std::copy(z, z + n, s);
+  // Why (fluid6c): the preconditioner in two halves around CG's scalars: the forward
+  // half gives σ = z·r (so β), the backward half forms z plane by plane and with it the
+  // new direction s = z + β s and t = A s (see preconditionedDirection), then the e/r
+  // update; the same iteration as Bridson's, in three passes instead of six.
+  double sigma = preconditionForward(r);
+  double sigmaOld = 0.0;
   int iterations = 0;
   for (int it = 0; it < maxIterations; ++it) {
-    const double st = applyAf(s, t);
+    const double beta = it == 0 ? 0.0 : sigma / sigmaOld;
+    const double st = preconditionedDirection(static_cast<float>(beta), it == 0);
     if (st <= 0.0 || sigma <= 0.0) break;
     iterations = it + 1;
     if (updateCorrection(static_cast<float>(sigma / st)) <= target2) break;
-    const double sigmaNew = applyPreconditioner(r, z);
-    const float beta = static_cast<float>(sigmaNew / sigma);
-    sigma = sigmaNew;
-    for (std::size_t c = 0; c < n; ++c) s[c] = z[c] + beta * s[c];
+    sigmaOld = sigma;
+    sigma = preconditionForward(r);
   }
   return iterations;
 }

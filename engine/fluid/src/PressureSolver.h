@@ -72,9 +72,12 @@ class PressureSolver {
   double dot(const std::vector<double>& a, const std::vector<double>& b) const;
   void addInflowResponse(const Vec3& amount);
   // Single-precision CG on A e = r (the correction to m_phi), see solve().
-  double applyAf(const float* s, float* out) const;  // returns s·(A s)
-  double applyPreconditioner(const float* r, float* z);  // returns z·r
-  double updateCorrection(float alpha);
+  // fluid6c: the preconditioner z = M⁻¹ r in two halves: the forward sweep and the
+  // coarse solve (into m_fz and m_coarseRows; returns z·r), then the backward sweep with
+  // CG's new direction s = z + β s (s = z on the first) and t = A s (returns s·t).
+  double preconditionForward(const float* r);
+  double preconditionedDirection(float beta, bool first);
+  double updateCorrection(float alpha);  // e += α s, r −= α t; returns |r|²
   int solveCorrection(double target2, int maxIterations, bool fromHistory = false);
   // Projection of each step's residual onto the last steps' corrections (see project()).
   void addToHistory();
@@ -92,7 +95,7 @@ class PressureSolver {
   std::vector<double> m_diag, m_offX, m_offY, m_offZ, m_fluid;
   // The same operator and its MIC(0) factor in single precision, for the inner CG.
   std::vector<float> m_fDiag, m_fOffX, m_fOffY, m_fOffZ, m_fFluid;
-  std::vector<float> m_prec;  // MIC(0)'s diagonal; its other terms follow from it (applyPreconditioner)
+  std::vector<float> m_prec;  // MIC(0)'s diagonal; its other terms follow from it (preconditionForward)
   std::vector<float> m_rowScratch, m_chainScratch;  // one row with three zeros on either side
   void buildCoarse();
   // Two-level preconditioner: cells grouped into 4³ to 10³ aggregates; the
@@ -104,7 +107,7 @@ class PressureSolver {
   std::vector<float> m_coarseR, m_coarseX;   // coarse residual and correction
   std::vector<float> m_coarseRows;           // one row of nx per block row (j / m_by, k / m_bz), scratch
   // fluid5b: each axis's coupling 1/h², and the 8-cell blocks of the 7-point run where
-  // some coupling between unknowns is not (see configure() and applyAf()).
+  // some coupling between unknowns is not (see configure() and preconditionedDirection()).
   std::array<float, 3> m_fCouplings{};
   std::vector<std::uint8_t> m_generalBlock;
   // fluid6a: the cell rows (j + ny·k) holding such a cell, for the MIC(0) sweeps.
@@ -135,6 +138,7 @@ class PressureSolver {
   std::array<double, kHistory> m_histNorm{};
   int m_histNext = 0;
   std::vector<float> m_fr, m_fz, m_fs, m_ft, m_fe;  // the inner CG's residual, z, direction, A·direction, correction
+  std::vector<float> m_zRing;  // fluid6c: z, two planes and a plane of zeros (preconditionedDirection)
   std::size_t m_fluidCount = 0;
 
   // fluid5a: project()'s passes outside the CG iterations, fused (ProjectPasses.cpp).
