@@ -280,7 +280,6 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   toFloat([&](std::size_t c) { return m_offX[c]; }, m_fOffX);
   toFloat([&](std::size_t c) { return m_offY[c]; }, m_fOffY);
   toFloat([&](std::size_t c) { return m_offZ[c]; }, m_fOffZ);
-  toFloat([&](std::size_t c) { return m_fluid[c]; }, m_fFluid);
   toFloat([&](std::size_t c) { return prec[c]; }, m_prec);
   // (The factor's off-diagonal terms follow from prec and the couplings, see
   // preconditionForward: forward fx[c] = offX[c−1]·prec[c−1]·prec[c], backward bx[c] =

@@ -94,7 +94,7 @@ class PressureSolver {
   // The operator on the padded cell grid: diagonal and the +X/+Y/+Z couplings (≥ 0).
   std::vector<double> m_diag, m_offX, m_offY, m_offZ, m_fluid;
   // The same operator and its MIC(0) factor in single precision, for the inner CG.
-  std::vector<float> m_fDiag, m_fOffX, m_fOffY, m_fOffZ, m_fFluid;
+  std::vector<float> m_fDiag, m_fOffX, m_fOffY, m_fOffZ;
   std::vector<float> m_prec;  // MIC(0)'s diagonal; its other terms follow from it (preconditionForward)
   std::vector<float> m_rowScratch, m_chainScratch;  // one row with three zeros on either side
   void buildCoarse();
