@@ -42,23 +42,8 @@ inline double sampleLattice(const double* f, int sx, int sy, int sz, double gx, 
 // point lies between a face and its neighbours on each axis, so the trilinear
 // lookup needs no floor or coordinate clamp: only the side of each neighbour and
 // the displacement's size. Clamping the neighbour index at the lattice's edge is
-// the same as clamping the coordinate. (dx, dy, dz) is the displacement in lattice units, |d| ≤ 1.
-inline double sampleNear(const double* f, int sx, int sy, int sz, int i, int j, int k, double dx, double dy, double dz) {
-  const int i2 = std::min(std::max(i + (dx < 0.0 ? -1 : 1), 0), sx - 1);
-  const int j2 = std::min(std::max(j + (dy < 0.0 ? -1 : 1), 0), sy - 1);
-  const int k2 = std::min(std::max(k + (dz < 0.0 ? -1 : 1), 0), sz - 1);
-  const double wx = std::abs(dx), wy = std::abs(dy), wz = std::abs(dz);
-  const std::ptrdiff_t ox = i2 - i, oy = static_cast<std::ptrdiff_t>(j2 - j) * sx,
-                       oz = static_cast<std::ptrdiff_t>(k2 - k) * sx * sy;
-  const double* p = f + i + static_cast<std::ptrdiff_t>(sx) * (j + static_cast<std::ptrdiff_t>(sy) * k);
-  const double c00 = p[0] + wx * (p[ox] - p[0]);
-  const double c10 = p[oy] + wx * (p[oy + ox] - p[oy]);
-  const double c01 = p[oz] + wx * (p[oz + ox] - p[oz]);
-  const double c11 = p[oz + oy] + wx * (p[oz + oy + ox] - p[oz + oy]);
-  const double c0 = c00 + wy * (c10 - c00);
-  const double c1 = c01 + wy * (c11 - c01);
-  return c0 + wz * (c1 - c0);
-}
+// the same as clamping the coordinate. advectRunOf (below) is that lookup, and
+// tests/fluid/AdvectionKernelTest.cpp checks it against a face-by-face version.
 
 }  // namespace
 
@@ -114,7 +99,7 @@ inline const Float8Ref& at8(const float* p) { return *reinterpret_cast<const Flo
 #define TAKO_INLINE __attribute__((always_inline))
 #define TAKO_BROADCAST8(x) (Float8{(x), (x), (x), (x), (x), (x), (x), (x)})
 
-// Why: the Courant ≤ 1 semi-Lagrangian lookup (see sampleNear) for `runs` runs of n ≥ 8
+// Why: the Courant ≤ 1 semi-Lagrangian lookup (see the Why after sampleLattice) for `runs` runs of n ≥ 8
 // consecutive lattice positions, the first from `first`, each one lattice row (sy) after
 // the one before, eight at a time (the last eight overlap the previous
 // block when n is not a multiple of eight: they are recomputed to the same values). `c`
@@ -145,7 +130,7 @@ TAKO_FLUID_SIMD void advectRunOf(const float* __restrict U, const float* __restr
   // −1 or +1, known at compile time) it is one load, otherwise (0) both candidates are
   // loaded and each lane's picked. A pick commutes with the arithmetic, so either way
   // the eight corners and the seven interpolations are the same values in the same
-  // order as sampleNear's.
+  // order as the face-by-face lookup's.
   const float* p = F;
   Int8 xm{}, ym{}, zm{};
   Float8 wx{}, wy{}, wz{};
@@ -689,7 +674,7 @@ void WindField::advect(double dtS) {
 
 
 void WindField::advectNear(double dtS) {
-  // The same semi-Lagrangian step as advect(), for Courant numbers ≤ 1 (see sampleNear),
+  // The same semi-Lagrangian step as advect(), for Courant numbers ≤ 1 (see advectRunOf),
   // in single precision on the shared padded lattice (see WindField::Lattice).
   const int nx = m_vel.nx, ny = m_vel.ny, nz = m_vel.nz;
   const float tx = static_cast<float>(dtS / m_vel.cellM.x());
