@@ -46,7 +46,8 @@ inline __attribute__((always_inline)) void addSquares(const double* x, std::size
   }
 }
 
-// One row of r = −∇·u: ur (nx + 1 x-faces), vr/vr1 (the y-faces below/above), wr/wr1
+// One row of r = −∇·u (the right-hand side, and the fresh residual after the gradient
+// step): ur (nx + 1 x-faces), vr/vr1 (the y-faces below/above), wr/wr1
 // (behind/in front), f the fluid mask, the same expression as computeDivergence's.
 inline __attribute__((always_inline)) void negDivergenceRow(const double* __restrict ur, const double* __restrict vr,
                                                             const double* __restrict vr1, const double* __restrict wr,
@@ -90,21 +91,6 @@ inline __attribute__((always_inline)) void moveFaces(double* __restrict f, const
     at4(f + i) = Double4(at4(f + i)) - (Double4(at4(mask + i)) * d) * ih;
   }
   for (; i < n; ++i) f[i] -= mask[i] * (p[i] - p[i - back]) * ih;
-}
-
-// One row of the fresh residual: r = −∇·u (as negDivergenceRow).
-inline __attribute__((always_inline)) void residualRow(const double* __restrict ur, const double* __restrict vr,
-                                                       const double* __restrict vr1, const double* __restrict wr,
-                                                       const double* __restrict wr1, const double* __restrict f,
-                                                       double ihx, double ihy, double ihz, int nx, double* __restrict r) {
-  int i = 0;
-  for (; i + 4 <= nx; i += 4) {
-    const Double4 du = Double4(at4(ur + i + 1)) - Double4(at4(ur + i));
-    const Double4 dv = Double4(at4(vr1 + i)) - Double4(at4(vr + i));
-    const Double4 dw = Double4(at4(wr1 + i)) - Double4(at4(wr + i));
-    at4(r + i) = -(Double4(at4(f + i)) * ((du * ihx + dv * ihy) + dw * ihz));
-  }
-  for (; i < nx; ++i) r[i] = -(f[i] * ((ur[i + 1] - ur[i]) * ihx + (vr1[i] - vr[i]) * ihy + (wr1[i] - wr[i]) * ihz));
 }
 
 // Four floats read as four doubles (exact). A macro: a 32-byte vector is never returned by value.
@@ -305,7 +291,7 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, double* p, const fl
         publishRow(v + qv + vRow, nx, slot(copies->v, j + 1, k), bigV);
         publishRow(w + qw + wPlane, nx, slot(copies->w, j, k + 1), bigW);
       }
-      residualRow(u + qu, v + qv, v + qv + vRow, w + qw, w + qw + wPlane, fluid + c0, ihx, ihy, ihz, nx, r + c0);
+      negDivergenceRow(u + qu, v + qv, v + qv + vRow, w + qw, w + qw + wPlane, fluid + c0, ihx, ihy, ihz, nx, r + c0);
       addSquares(r, static_cast<std::size_t>(c0), static_cast<std::size_t>(nx), s);
     }
   if (copies != nullptr) {
