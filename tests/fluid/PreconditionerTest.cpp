@@ -9,6 +9,8 @@
 #include "tako/core/Rng.h"
 #include "tako/fluid/MacVelocity.h"
 
+#include "TestEnvironments.h"
+
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
@@ -48,7 +50,7 @@ Problem makeProblem(int nx, std::uint64_t seed) {
     for (int j = 3; j <= 5; ++j) p.prescribed[0][p.vel.uIndex(nx / 2, j, k)] = 1;
   Rng rng(seed);
   for (auto* c : {&p.vel.u, &p.vel.v, &p.vel.w})
-    for (double& x : *c) x = rng.uniform(-1.0, 1.0);
+    for (float& x : *c) x = static_cast<float>(rng.uniform(-1.0, 1.0));
   return p;
 }
 
@@ -118,9 +120,10 @@ MacVelocity directProjection(const Problem& p) {
       for (int i = 0; i < nx; ++i) {
         const int c = id(i, j, k);
         if (c < 0) continue;
-        const double div = (p.vel.u[p.vel.uIndex(i + 1, j, k)] - p.vel.u[p.vel.uIndex(i, j, k)]) / h.x() +
-                           (p.vel.v[p.vel.vIndex(i, j + 1, k)] - p.vel.v[p.vel.vIndex(i, j, k)]) / h.y() +
-                           (p.vel.w[p.vel.wIndex(i, j, k + 1)] - p.vel.w[p.vel.wIndex(i, j, k)]) / h.z();
+        const auto d = [](float x) { return static_cast<double>(x); };
+        const double div = (d(p.vel.u[p.vel.uIndex(i + 1, j, k)]) - d(p.vel.u[p.vel.uIndex(i, j, k)])) / h.x() +
+                           (d(p.vel.v[p.vel.vIndex(i, j + 1, k)]) - d(p.vel.v[p.vel.vIndex(i, j, k)])) / h.y() +
+                           (d(p.vel.w[p.vel.wIndex(i, j, k + 1)]) - d(p.vel.w[p.vel.wIndex(i, j, k)])) / h.z();
         b(c) = -div;
       }
   const Eigen::VectorXd phi = a.ldlt().solve(b);
@@ -132,25 +135,31 @@ MacVelocity directProjection(const Problem& p) {
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i <= nx; ++i)
-        if (def.open(0, i, j, k)) out.u[out.uIndex(i, j, k)] -= (phiAt(i, j, k) - phiAt(i - 1, j, k)) / h.x();
+        if (def.open(0, i, j, k)) out.u[out.uIndex(i, j, k)] -= static_cast<float>((phiAt(i, j, k) - phiAt(i - 1, j, k)) / h.x());
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j <= ny; ++j)
       for (int i = 0; i < nx; ++i)
-        if (def.open(1, i, j, k)) out.v[out.vIndex(i, j, k)] -= (phiAt(i, j, k) - phiAt(i, j - 1, k)) / h.y();
+        if (def.open(1, i, j, k)) out.v[out.vIndex(i, j, k)] -= static_cast<float>((phiAt(i, j, k) - phiAt(i, j - 1, k)) / h.y());
   for (int k = 0; k <= nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i)
-        if (def.open(2, i, j, k)) out.w[out.wIndex(i, j, k)] -= (phiAt(i, j, k) - phiAt(i, j, k - 1)) / h.z();
+        if (def.open(2, i, j, k)) out.w[out.wIndex(i, j, k)] -= static_cast<float>((phiAt(i, j, k) - phiAt(i, j, k - 1)) / h.z());
   return out;
 }
 
 double maxDifference(const MacVelocity& a, const MacVelocity& b) {
+  // (Faces only: the ghost slots around them are advection's, filled by the solver.)
   double worst = 0.0;
-  for (std::size_t c = 0; c < 3; ++c) {
-    const auto& x = c == 0 ? a.u : c == 1 ? a.v : a.w;
-    const auto& y = c == 0 ? b.u : c == 1 ? b.v : b.w;
-    for (std::size_t q = 0; q < x.size(); ++q) worst = std::max(worst, std::abs(x[q] - y[q]));
-  }
+  const auto d = [&](float x, float y) { worst = std::max(worst, std::abs(static_cast<double>(x) - static_cast<double>(y))); };
+  for (int k = 0; k < a.nz; ++k)
+    for (int j = 0; j < a.ny; ++j)
+      for (int i = 0; i <= a.nx; ++i) d(a.u[a.uIndex(i, j, k)], b.u[b.uIndex(i, j, k)]);
+  for (int k = 0; k < a.nz; ++k)
+    for (int j = 0; j <= a.ny; ++j)
+      for (int i = 0; i < a.nx; ++i) d(a.v[a.vIndex(i, j, k)], b.v[b.vIndex(i, j, k)]);
+  for (int k = 0; k <= a.nz; ++k)
+    for (int j = 0; j < a.ny; ++j)
+      for (int i = 0; i < a.nx; ++i) d(a.w[a.wIndex(i, j, k)], b.w[b.wIndex(i, j, k)]);
   return worst;
 }
 
@@ -167,11 +176,18 @@ TEST(PressureSolver, MatchesADirectSolveOnBothRowPaths) {
     // ~1e-10 × the condition number (≈ 1e3 on this grid) × O(1) m/s, far below 1e-6.
     const SolverStats stats = solver.project(p.vel, 1e-10, 10000);
     EXPECT_GT(stats.iterations, 0) << nx;
-    EXPECT_LE(stats.residualAfterRms, 1e-10 * stats.residualBeforeRms) << nx;
+    // The single-precision field cannot carry less divergence than its own rounding makes
+    // (residualFloorRms: 2⁻²³/√12 of each component's largest speed over h, per face),
+    // so the solve ends at that floor; for these O(1) m/s fields it is ~1e-7 of the
+    // divergence before, and the velocities still match the exact projection below.
+    EXPECT_LE(stats.residualAfterRms, std::max(1e-10 * stats.residualBeforeRms, stats.residualFloorRms)) << nx;
+    EXPECT_LT(stats.residualFloorRms, 1e-6 * stats.residualBeforeRms) << nx;
     EXPECT_LT(maxDifference(p.vel, expected), 1e-6) << nx;
-    // The residual it reports is the divergence left, measured afresh (relative 1e-6:
-    // both are the same sum of squares up to rounding).
-    EXPECT_NEAR(solver.divergenceRms(p.vel), stats.residualAfterRms, 1e-6 * stats.residualAfterRms + 1e-15) << nx;
+    // The residual it reports is the divergence left, measured afresh in double, to the
+    // rounding of its own single-precision measurement (test::divergenceRoundingRms).
+    EXPECT_NEAR(solver.divergenceRms(p.vel), stats.residualAfterRms,
+                test::divergenceRoundingRms(p.vel, [&](int i, int j, int k) { return solver.solidCells()[static_cast<std::size_t>(i + nx * (j + p.vel.ny * k))] != 0; }) + 1e-15)
+        << nx;
   }
 }
 
@@ -185,7 +201,7 @@ TEST(PressureSolver, RepeatedSolvesAtTheStepToleranceStayWithinIt) {
   for (int step = 0; step < 8; ++step) {
     // A small change of the field, as advection makes between steps.
     for (auto* c : {&p.vel.u, &p.vel.v, &p.vel.w})
-      for (double& x : *c) x += 0.05 * rng.uniform(-1.0, 1.0);
+      for (float& x : *c) x += static_cast<float>(0.05 * rng.uniform(-1.0, 1.0));
     const MacVelocity expected = directProjection(p);
     const SolverStats stats = solver.project(p.vel, 1e-3, 1000);
     EXPECT_LE(stats.residualAfterRms, 1e-3 * stats.residualBeforeRms) << step;

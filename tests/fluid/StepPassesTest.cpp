@@ -18,6 +18,7 @@
 namespace tako::fluid {
 namespace {
 
+using test::roundingOf;
 using test::shippedDef;
 
 constexpr double kDtS = 0.01;
@@ -27,7 +28,8 @@ WindField makeField(const EnvironmentDef& def, std::uint64_t seed = 7) {
 }
 
 // The projection's report against a fresh measurement, as in
-// WindFieldTest.ProjectionReachesItsToleranceAndReportsIt (1e-9 relative: round-off of
+// WindFieldTest.ProjectionReachesItsToleranceAndReportsIt (to the rounding of the
+// single-precision measurement, test::roundingOf; formerly 1e-9 relative: round-off of
 // the double divergence, far above 1e-16 per operation).
 void expectProjected(const WindField& wind, double tolerance, const char* what, int step) {
   // The copies the projection left for the next advection are the field, exactly (each
@@ -35,7 +37,7 @@ void expectProjected(const WindField& wind, double tolerance, const char* what, 
   EXPECT_EQ(wind.advectionCopyMismatchMps(), 0.0) << what << " step " << step;
   const SolverStats& s = wind.stats();
   EXPECT_LE(s.relativeResidual(), tolerance) << what << " step " << step;
-  EXPECT_NEAR(wind.divergenceRms(), s.residualAfterRms, 1e-9 * s.residualBeforeRms + 1e-15) << what << " step " << step;
+  EXPECT_NEAR(wind.divergenceRms(), s.residualAfterRms, roundingOf(wind)) << what << " step " << step;
 }
 
 TEST(StepPasses, MovedFieldStepsExactlyLikeTheOriginal) {

@@ -10,6 +10,7 @@
 namespace tako::fluid {
 namespace {
 
+using test::roundingOf;
 using test::shippedDef;
 
 constexpr double kDtS = 0.01;
@@ -37,9 +38,15 @@ TEST(WindField, ProjectionReachesItsToleranceAndReportsIt) {
       const SolverStats& s = wind.stats();
       ASSERT_GT(s.residualBeforeRms, 0.0) << name << " step " << i;  // gusts always disturb the field
       EXPECT_LE(s.relativeResidual(), def.solver.tolerance) << name << " step " << i;
+      // In a gusty wind the single-precision floor (SolverStats::residualFloorRms, an upper
+      // estimate of the rounding divergence: 2⁻²³/√12 ≈ 3.4e-8 of the largest speeds over h,
+      // ≈ 1e-7 s⁻¹ here) is below the target (a step leaves ≥ 2e-4 s⁻¹ to remove: the
+      // inflow moves ~0.1 m/s a step), so the relative tolerance can be met.
+      EXPECT_LT(s.residualFloorRms, def.solver.tolerance * s.residualBeforeRms) << name << " step " << i;
       // The CG residual is by construction the divergence left (A φ = −∇·u*); measured
-      // afresh it agrees to round-off (1e-9 relative, far above double precision's 1e-16 × iterations).
-      EXPECT_NEAR(wind.divergenceRms(), s.residualAfterRms, 1e-9 * s.residualBeforeRms + 1e-15) << name;
+      // afresh (in double) it agrees to the single-precision arithmetic's rounding
+      // (test::roundingOf derives the bound from the field).
+      EXPECT_NEAR(wind.divergenceRms(), s.residualAfterRms, roundingOf(wind)) << name;
     }
     // The warm start alone sometimes suffices, but not on every step.
     EXPECT_GT(iterations, 50) << name;
@@ -52,7 +59,13 @@ TEST(WindField, TighterToleranceGivesSmallerResidual) {
   WindField wind = makeField(def);
   for (int i = 0; i < 20; ++i) {
     wind.step(kDtS);
-    EXPECT_LE(wind.stats().relativeResidual(), 1e-6);
+    // Down to 1e-6 of the divergence before, or to the single-precision field's own
+    // rounding floor if that is larger (SolverStats::residualFloorRms): on the hill at
+    // 16³ that floor is 5e-6 to 3e-5 of the divergence a step leaves (measured), so the
+    // residual must reach at least 1e-4, ten times below the default tolerance.
+    const SolverStats& s = wind.stats();
+    EXPECT_LE(s.residualAfterRms, std::max(1e-6 * s.residualBeforeRms, s.residualFloorRms)) << i;
+    EXPECT_LE(s.relativeResidual(), 1e-4) << i;
   }
 }
 
@@ -72,11 +85,16 @@ TEST(WindField, UniformInflowOverFlatGroundStaysUniform) {
       for (int i = 1; i < v.nx; ++i) {
         const Vec3 p = v.facePosition(0, i, j, k);
         const double expected = def.wind.speedMps * logLawFactor(p.y(), def.wind.referenceHeightM, def.wind.roughnessLengthM);
-        worst = std::max(worst, std::abs(v.u[v.uIndex(i, j, k)] - expected));
+        worst = std::max(worst, std::abs(static_cast<double>(v.u[v.uIndex(i, j, k)]) - expected));
       }
   EXPECT_LT(worst, 1e-6);
-  for (double x : v.v) EXPECT_LT(std::abs(x), 1e-6);
-  for (double x : v.w) EXPECT_LT(std::abs(x), 1e-6);
+  for (float x : v.v) EXPECT_LT(std::abs(x), 1e-6f);
+  for (float x : v.w) EXPECT_LT(std::abs(x), 1e-6f);
+  // With nothing to remove but rounding, the solve ends at the single-precision floor
+  // (or below the tolerance): it neither chases the rounding nor reports more than it.
+  const SolverStats& s = wind.stats();
+  EXPECT_LE(s.residualAfterRms, std::max(def.solver.tolerance * s.residualBeforeRms, s.residualFloorRms));
+  EXPECT_LT(s.iterations, 20);
 }
 
 // Flux balance over the whole boundary, in a gusty wind: the net outflow equals the
@@ -92,18 +110,18 @@ TEST(WindField, FluxInEqualsFluxOut) {
   const auto account = [&](double outwardFlux) { (outwardFlux > 0 ? out : in) += std::abs(outwardFlux); };
   for (int k = 0; k < v.nz; ++k)
     for (int j = 0; j < v.ny; ++j) {
-      account(-v.u[v.uIndex(0, j, k)] * ax);
-      account(v.u[v.uIndex(v.nx, j, k)] * ax);
+      account(-static_cast<double>(v.u[v.uIndex(0, j, k)]) * ax);
+      account(static_cast<double>(v.u[v.uIndex(v.nx, j, k)]) * ax);
     }
   for (int j = 0; j < v.ny; ++j)
     for (int i = 0; i < v.nx; ++i) {
-      account(-v.w[v.wIndex(i, j, 0)] * az);
-      account(v.w[v.wIndex(i, j, v.nz)] * az);
+      account(-static_cast<double>(v.w[v.wIndex(i, j, 0)]) * az);
+      account(static_cast<double>(v.w[v.wIndex(i, j, v.nz)]) * az);
     }
   for (int k = 0; k < v.nz; ++k)
     for (int i = 0; i < v.nx; ++i) {
-      account(-v.v[v.vIndex(i, 0, k)] * ay);
-      account(v.v[v.vIndex(i, v.ny, k)] * ay);
+      account(-static_cast<double>(v.v[v.vIndex(i, 0, k)]) * ay);
+      account(static_cast<double>(v.v[v.vIndex(i, v.ny, k)]) * ay);
     }
   const double cellVolume = v.cellM.x() * v.cellM.y() * v.cellM.z();
   const double cells = static_cast<double>(v.nx * v.ny * v.nz);
@@ -252,7 +270,7 @@ TEST(WindField, ProjectionKeepsItsToleranceWhenTheOperatorChanges) {
     const SolverStats& s = wind.stats();
     EXPECT_LE(s.relativeResidual(), def.solver.tolerance) << "step " << i;
     // The same agreement as in ProjectionReachesItsToleranceAndReportsIt.
-    EXPECT_NEAR(wind.divergenceRms(), s.residualAfterRms, 1e-9 * s.residualBeforeRms + 1e-15) << "step " << i;
+    EXPECT_NEAR(wind.divergenceRms(), s.residualAfterRms, roundingOf(wind)) << "step " << i;
   }
   EXPECT_TRUE(wind.isOutflow(Side::MaxZ));
 }

@@ -342,14 +342,21 @@ TEST_F(RenderPixels, DrawingToTheWindowGivesTheSameFrame) {
     m_renderer->render(m_snap, camera);
     const Image window = m_renderer->readPixels();
     m_renderer->drawToWindow(false);
-    int largest = 0;
+    int largest = 0, differing = 0;
     for (int y = 0; y < kH; ++y)
-      for (int x = 0; x < kW; ++x)
-        for (std::size_t ch = 0; ch < 3; ++ch) largest = std::max(largest, std::abs(own.at(x, y)[ch] - window.at(x, y)[ch]));
-    // 1/255: llvmpipe blends into (and the silhouette pass copies from) an RGBA and the
-    // window's BGRX storage in different code, which rounds a few blended edge pixels of
-    // the kite and line the other way (measured: at most 1, on under 100 of 57 600 px).
-    EXPECT_LE(largest, 1) << "camera " << static_cast<int>(mode);
+      for (int x = 0; x < kW; ++x) {
+        int pixel = 0;
+        for (std::size_t ch = 0; ch < 3; ++ch) pixel = std::max(pixel, std::abs(own.at(x, y)[ch] - window.at(x, y)[ch]));
+        largest = std::max(largest, pixel);
+        differing += pixel > 0 ? 1 : 0;
+      }
+    // llvmpipe blends into (and the silhouette pass copies from) an RGBA and the window's
+    // BGRX storage in different code, which rounds a few blended edge pixels of the kite
+    // and line the other way: once in the blend and once in the copy, so by at most 2/255
+    // (measured: 1 or 2 depending on the scene), and only on edge pixels (measured: under
+    // 100 of 57 600; 1 % would be a different picture, not rounding).
+    EXPECT_LE(largest, 2) << "camera " << static_cast<int>(mode);
+    EXPECT_LE(differing, kW * kH / 100) << "camera " << static_cast<int>(mode);
   }
 }
 

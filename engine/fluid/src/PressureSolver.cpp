@@ -312,7 +312,8 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
     }
   }
   m_fCouplings = {static_cast<float>(ix2), static_cast<float>(iy2), static_cast<float>(iz2)};
-  for (auto* v : {&m_rhs, &m_rhsNext, &m_r, &m_t}) v->assign(n, 0.0);
+  m_t.assign(n, 0.0);
+  for (auto* v : {&m_rhs, &m_rhsNext, &m_r}) v->assign(n, 0.0f);
   for (auto* v : {&m_fr, &m_fz, &m_fs, &m_ft, &m_fe}) v->assign(n, 0.0f);
   m_zRing.assign(3 * m_sz, 0.0f);
   clearHistory();
@@ -320,6 +321,14 @@ void PressureSolver::configure(const MacVelocity& g, const std::vector<std::uint
   // Why: keep the warm start across re-configuration only when the grid is unchanged.
   if (m_phi.size() != n) m_phi.assign(n, 0.0);
   for (std::size_t c = 0; c < n; ++c) m_phi[c] *= m_fluid[c];
+  const auto toF = [](const std::vector<double>& a, std::vector<float>& b) {
+    b.resize(a.size());
+    for (std::size_t q = 0; q < a.size(); ++q) b[q] = static_cast<float>(a[q]);
+  };
+  toF(m_uGrad, m_uGradF);
+  toF(m_vGrad, m_vGradF);
+  toF(m_wGrad, m_wGradF);
+  toF(m_fluid, m_fluidF);
 }
 
 void PressureSolver::buildCoarse() {
@@ -439,21 +448,22 @@ void PressureSolver::buildCoarse() {
 TAKO_FLUID_SIMD
 void PressureSolver::computeDivergence(const MacVelocity& g, std::vector<double>& out) const {
   const double ihx = 1.0 / m_cellM.x(), ihy = 1.0 / m_cellM.y(), ihz = 1.0 / m_cellM.z();
-  const double* u = g.u.data();
-  const double* v = g.v.data();
-  const double* w = g.w.data();
+  const float* u = g.u.data();
+  const float* v = g.v.data();
+  const float* w = g.w.data();
+  const auto d = [](float x) { return static_cast<double>(x); };
   for (int k = 0; k < m_nz; ++k)
     for (int j = 0; j < m_ny; ++j) {
-      const double* ur = u + g.uIndex(0, j, k);
-      const double* vr = v + g.vIndex(0, j, k);
-      const double* vr1 = v + g.vIndex(0, j + 1, k);
-      const double* wr = w + g.wIndex(0, j, k);
-      const double* wr1 = w + g.wIndex(0, j, k + 1);
+      const float* ur = u + g.uIndex(0, j, k);
+      const float* vr = v + g.vIndex(0, j, k);
+      const float* vr1 = v + g.vIndex(0, j + 1, k);
+      const float* wr = w + g.wIndex(0, j, k);
+      const float* wr1 = w + g.wIndex(0, j, k + 1);
       const std::size_t c0 = padded(0, j, k);
       double* o = out.data() + c0;
       const double* f = m_fluid.data() + c0;
       for (int i = 0; i < m_nx; ++i)
-        o[i] = f[i] * ((ur[i + 1] - ur[i]) * ihx + (vr1[i] - vr[i]) * ihy + (wr1[i] - wr[i]) * ihz);
+        o[i] = f[i] * ((d(ur[i + 1]) - d(ur[i])) * ihx + (d(vr1[i]) - d(vr[i])) * ihy + (d(wr1[i]) - d(wr[i])) * ihz);
     }
 }
 
@@ -831,11 +841,12 @@ void PressureSolver::addInflowResponse(const Vec3& amount) {
   for (std::size_t c = 0; c < 3; ++c)
     if (m_basisPhi[c].size() != m_phi.size() || m_basisA[c].size() != m_phi.size()) return;
   const double a0 = amount.x(), a1 = amount.y(), a2 = amount.z();
-  const double* b0 = m_basisPhi[0].data();
-  const double* b1 = m_basisPhi[1].data();
-  const double* b2 = m_basisPhi[2].data();
+  const float* b0 = m_basisPhi[0].data();
+  const float* b1 = m_basisPhi[1].data();
+  const float* b2 = m_basisPhi[2].data();
   double* phi = m_phi.data();
-  for (std::size_t q = 0; q < m_phi.size(); ++q) phi[q] += (a0 * b0[q] + a1 * b1[q]) + a2 * b2[q];
+  const auto d = [](float x) { return static_cast<double>(x); };
+  for (std::size_t q = 0; q < m_phi.size(); ++q) phi[q] += (a0 * d(b0[q]) + a1 * d(b1[q])) + a2 * d(b2[q]);
 }
 
 void PressureSolver::clearHistory() {
@@ -864,7 +875,7 @@ void PressureSolver::addToHistory() {
   // less per iteration and in the projection's start). The difference of the two
   // rounds like the accumulated sum (both are the same sums of α·A s, in float).
   const float* e = m_fe.data();
-  const double* r0 = m_r.data();
+  const float* r0 = m_r.data();
   const float* rf = m_fr.data();
   std::array<const float*, H> x{}, ax{};
   for (std::size_t i = 0; i < H; ++i) {
@@ -886,9 +897,7 @@ void PressureSolver::addToHistory() {
   float* as = m_histAX[slot].data();
   Vec8 norm8{};
   for (std::size_t c = 0; c < n8; c += 8) {
-    Vec8 r0c;
-    for (std::size_t l = 0; l < 8; ++l) r0c[l] = static_cast<float>(r0[c + l]);
-    Float8 xc = at8(e + c), ac = r0c - at8(rf + c);
+    Float8 xc = at8(e + c), ac = at8(r0 + c) - at8(rf + c);
     for (std::size_t i = 0; i < H; ++i) {
       xc -= h[i] * at8(x[i] + c);
       ac -= h[i] * at8(ax[i] + c);
@@ -899,7 +908,7 @@ void PressureSolver::addToHistory() {
   }
   float norm = TAKO_SUM_LANES8(norm8);
   for (std::size_t c = n8; c < n; ++c) {
-    float xc = e[c], ac = static_cast<float>(r0[c]) - rf[c];
+    float xc = e[c], ac = r0[c] - rf[c];
     for (std::size_t i = 0; i < H; ++i) {
       xc -= h[i] * x[i][c];
       ac -= h[i] * ax[i][c];
@@ -917,26 +926,35 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
 }
 
 void PressureSolver::setInflowBasis(const std::array<MacVelocity, 3>& basis) {
+  std::vector<double> rhs(m_phi.size(), 0.0), r, phi, aPhi(m_phi.size(), 0.0);
   for (std::size_t c = 0; c < 3; ++c) {
-    computeDivergence(basis[c], m_rhs);
-    for (auto& x : m_rhs) x = -x;
-    std::vector<double>& phi = m_basisPhi[c];
-    phi.assign(m_rhs.size(), 0.0);
+    computeDivergence(basis[c], rhs);
+    for (auto& x : rhs) x = -x;
+    phi.assign(rhs.size(), 0.0);
     std::swap(phi, m_phi);
-    const double bNorm2 = dot(m_rhs, m_rhs);
-    m_r = m_rhs;
+    const double bNorm2 = dot(rhs, rhs);
+    r = rhs;
     double rNorm2 = bNorm2;
     // Why: the basis is reused every step, so it is solved far tighter than a step.
-    if (bNorm2 > 0.0) solve(1e-20 * bNorm2, 100000, rNorm2);
+    if (bNorm2 > 0.0) solve(rhs, r, 1e-20 * bNorm2, 100000, rNorm2);
     std::swap(phi, m_phi);
-    m_basisA[c].assign(phi.size(), 0.0);
-    applyA(phi, m_basisA[c]);
+    // Stored in single precision, and A φ_c of the stored values (so that the warm start's
+    // A φ = Σ change_c · A φ_c holds for the φ it adds, to float rounding).
+    m_basisPhi[c].resize(phi.size());
+    for (std::size_t q = 0; q < phi.size(); ++q) {
+      m_basisPhi[c][q] = static_cast<float>(phi[q]);
+      phi[q] = static_cast<double>(m_basisPhi[c][q]);
+    }
+    applyA(phi, aPhi);
+    m_basisA[c].resize(phi.size());
+    for (std::size_t q = 0; q < phi.size(); ++q) m_basisA[c][q] = static_cast<float>(aPhi[q]);
   }
   m_tValid = false;
 }
 
 TAKO_FLUID_SIMD
-int PressureSolver::solve(double target2, int maxIterations, double& rNorm2) {
+int PressureSolver::solve(const std::vector<double>& rhs, std::vector<double>& r, double target2, int maxIterations,
+                          double& rNorm2) {
   // Mixed-precision iterative refinement: the residual m_r = b − A φ is kept in double
   // with the exact operator; single-precision CG finds a correction e with A e ≈ m_r,
   // φ += e, and the residual is measured afresh in double. Each round's float CG goes
@@ -946,6 +964,7 @@ int PressureSolver::solve(double target2, int maxIterations, double& rNorm2) {
   // gets as rNorm2 is always the double residual: the divergence left, exactly.
   int iterations = 0;
   for (int round = 0; round < 100 && rNorm2 > target2 && iterations < maxIterations; ++round) {
+    for (std::size_t c = 0; c < r.size(); ++c) m_r[c] = static_cast<float>(r[c]);
     const int done = solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations - iterations);
     if (done == 0) break;
     iterations += done;
@@ -953,8 +972,8 @@ int PressureSolver::solve(double target2, int maxIterations, double& rNorm2) {
     const float* e = m_fe.data();
     for (std::size_t c = 0; c < m_phi.size(); ++c) phi[c] += static_cast<double>(e[c]);
     applyA(m_phi, m_t);
-    for (std::size_t c = 0; c < m_r.size(); ++c) m_r[c] = m_rhs[c] - m_t[c];
-    rNorm2 = dot(m_r, m_r);
+    for (std::size_t c = 0; c < r.size(); ++c) r[c] = rhs[c] - m_t[c];
+    rNorm2 = dot(r, r);
   }
   return iterations;
 }
@@ -971,10 +990,8 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
   bool any = false;
   for (std::size_t i = 0; i < H; ++i) any = any || (fromHistory && m_histNorm[i] > 0.0);
   if (!any) {
-    for (std::size_t c = 0; c < n; ++c) {
-      r[c] = static_cast<float>(m_r[c]);
-      e[c] = 0.0f;
-    }
+    std::copy(m_r.begin(), m_r.end(), r);
+    std::fill_n(e, n, 0.0f);
   } else {
     // Why: successive steps' pressure problems are alike (the same operator, right-hand
     // sides that change a little), so the corrections CG found in the last steps span
@@ -990,20 +1007,17 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
       x[i] = m_histX[i].data();
       ax[i] = m_histAX[i].data();
     }
+    // (The first pass reads the residual in place; the second writes the CG's copy.)
+    const float* r0 = m_r.data();
     std::array<Vec8, H> acc{};
     for (std::size_t c = 0; c < n8; c += 8) {
-      Vec8 rc;
-      for (std::size_t l = 0; l < 8; ++l) rc[l] = static_cast<float>(m_r[c + l]);
-      at8(r + c) = rc;
+      const Vec8 rc = at8(r0 + c);
       for (std::size_t i = 0; i < H; ++i) acc[i] += at8(x[i] + c) * rc;
     }
     std::array<float, H> g{};
     for (std::size_t i = 0; i < H; ++i) {
       float sum = TAKO_SUM_LANES8(acc[i]);
-      for (std::size_t c = n8; c < n; ++c) {
-        r[c] = static_cast<float>(m_r[c]);
-        sum += x[i][c] * r[c];
-      }
+      for (std::size_t c = n8; c < n; ++c) sum += x[i][c] * r0[c];
       g[i] = m_histNorm[i] > 0.0 ? static_cast<float>(static_cast<double>(sum) / m_histNorm[i]) : 0.0f;
     }
     Vec8 rr8{};
@@ -1014,7 +1028,7 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
         ac += g[i] * at8(ax[i] + c);
       }
       at8(e + c) = ec;
-      const Vec8 rc = at8(r + c) - ac;
+      const Vec8 rc = at8(r0 + c) - ac;
       at8(r + c) = rc;
       rr8 += rc * rc;
     }
@@ -1026,7 +1040,7 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
         ac += g[i] * ax[i][c];
       }
       e[c] = ec;
-      r[c] -= ac;
+      r[c] = r0[c] - ac;
       rr += r[c] * r[c];
     }
     if (static_cast<double>(rr) <= target2) return 0;
@@ -1072,9 +1086,11 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
     // this step's inflow response if the fused pass added it)
     if (fused) m_pendingInflow = inflowChange;
     m_tValid = false;
-    m_copies = nullptr;  // (not written: the caller makes its own)
+    m_ghosts = nullptr;  // (not filled: the caller fills them)
     return stats;
   }
+  // The tolerance is relative to the divergence before. (What the single-precision field
+  // can carry at least, its rounding floor, is reported beside it: see the rounds below.)
   const double target2 = tolerance * tolerance * bNorm2;
   if (!fused) rNorm2 = warmStartResidual(inflowChange - m_pendingInflow);
   m_pendingInflow = inflowChange;
@@ -1104,17 +1120,25 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
     // (the correction widened to double first: the gradient pass is compiled for one type)
     m_correction.resize(m_phi.size());
     for (std::size_t c = 0; c < m_phi.size(); ++c) m_correction[c] = static_cast<double>(e[c]);
+    const double before2 = rNorm2;
     rNorm2 = gradientAndResidual(vel, m_correction.data());
+    // Why: a round that does not take at least a tenth off the divergence has met the
+    // single-precision field's own rounding (SolverStats::residualFloorRms estimates it):
+    // the correction it found is below what the face values can carry, and more rounds
+    // would chase that rounding. Only a flow with almost nothing to remove (steady, no
+    // gusts) gets there; in any gusty wind the tolerance ends the solve first.
+    if (rNorm2 > 0.81 * before2) break;
   }
   stats.iterations = iterations;
   stats.residualAfterRms = std::sqrt(rNorm2 / count);
-  if (m_copies != nullptr) m_copies->fresh = true;
-  m_copies = nullptr;
+  stats.residualFloorRms = std::sqrt(m_floor2 / count);
+  if (m_ghosts != nullptr) m_ghosts->fresh = true;
+  m_ghosts = nullptr;
   return stats;
 }
 
 double PressureSolver::divergenceRms(const MacVelocity& vel) const {
-  std::vector<double> div(m_rhs.size(), 0.0);
+  std::vector<double> div(m_phi.size(), 0.0);
   computeDivergence(vel, div);
   double sum = 0.0;
   for (double d : div) sum += d * d;

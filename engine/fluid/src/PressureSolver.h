@@ -6,8 +6,9 @@
 // Graphics", 2nd ed., §5.4; its row solves by a truncated Neumann series) plus a
 // coarse space, warm-started from the previous step's pressure and started from the
 // projection onto the last steps' corrections (Fischer 1998). Mixed precision: the
-// pressure and the residual that decides convergence are double, the CG iterations
-// on each correction single (iterative refinement); see docs/wind.md.
+// pressure is double, the velocities (MacVelocity, single precision), the right-hand
+// side, the residual and the CG iterations on each correction single; the solve stops
+// at the tolerance or at the single-precision field's rounding floor; see docs/wind.md.
 
 #include "tako/core/StateHash.h"
 #include "tako/fluid/MacVelocity.h"
@@ -20,18 +21,12 @@
 
 namespace tako::fluid {
 
-/// fluid5a: where the projection's last pass leaves single-precision copies of the
-/// velocities for the next step's advection: the three components on WindField's
-/// ghost-padded lattice (slot (i, j, k) at (i + 1) + sy·(j + 1) + sz·(k + 1), one ghost
-/// layer that repeats the nearest edge value), and each component's largest |value|
-/// (m/s) after rounding, for the Courant test.
-struct PaddedCopies {
-  float* u = nullptr;
-  float* v = nullptr;
-  float* w = nullptr;
-  std::ptrdiff_t sy = 0, sz = 0;
+/// What the projection's last pass leaves for the next step's advection: the field's
+/// ghost slots filled (MacVelocity::fillGhosts) and each component's largest |value|
+/// (m/s) over its faces, for the Courant test.
+struct GhostedField {
   std::array<double, 3> maxAbsMps{};
-  bool fresh = false;  ///< set by project() when it wrote them; the caller clears it
+  bool fresh = false;  ///< set by project() when it did both; the caller clears it
 };
 
 class PressureSolver {
@@ -82,7 +77,8 @@ class PressureSolver {
   // Projection of each step's residual onto the last steps' corrections (see project()).
   void addToHistory();
   void clearHistory();
-  int solve(double target2, int maxIterations, double& rNorm2);
+  // (rhs, r: b and b − A φ in double, for the tight solves of setInflowBasis)
+  int solve(const std::vector<double>& rhs, std::vector<double>& r, double target2, int maxIterations, double& rNorm2);
 
   int m_nx = 0, m_ny = 0, m_nz = 0, m_px = 0, m_py = 0, m_pz = 0;
   std::size_t m_sy = 0, m_sz = 0;
@@ -91,6 +87,7 @@ class PressureSolver {
   // Gradient masks on the MAC faces: 1 where the pressure gradient acts (fluid–fluid
   // faces and outflow faces of fluid cells), 0 at solid, wall and inflow faces.
   std::vector<double> m_uGrad, m_vGrad, m_wGrad;
+  std::vector<float> m_uGradF, m_vGradF, m_wGradF, m_fluidF;
   // The operator on the padded cell grid: diagonal and the +X/+Y/+Z couplings (≥ 0).
   std::vector<double> m_diag, m_offX, m_offY, m_offZ, m_fluid;
   // The same operator and its MIC(0) factor in single precision, for the inner CG.
@@ -119,14 +116,17 @@ class PressureSolver {
                                      static_cast<std::size_t>(m_blockRowOfJ[static_cast<std::size_t>(j)] +
                                                               m_blockRowOfK[static_cast<std::size_t>(k)]);
   }
-  std::array<std::vector<double>, 3> m_basisPhi;
+  std::array<std::vector<float>, 3> m_basisPhi;
   // The inflow change whose response Σ_c change_c·φ_c is in m_phi now: the next step adds
   // only the difference to its own change (one pass instead of adding and removing).
   Vec3 m_pendingInflow = Vec3::Zero();
-  std::array<std::vector<double>, 3> m_basisA;  // A φ_c
+  std::array<std::vector<float>, 3> m_basisA;  // A φ_c
   bool m_tValid = false;                        // A m_phi = m_rhs − m_r (from the last gradient pass)
-  std::vector<double> m_phi, m_rhs, m_r, m_t;  // (m_t: A φ where it is recomputed, and scratch)
-  std::vector<double> m_rhsNext;  // the new right-hand side while the warm start reads the old (rhsAndWarmStart)
+  // φ in double (its differences move the velocities); the right-hand side and the
+  // residual single, like the field they are the divergence of.
+  std::vector<double> m_phi, m_t;  // (m_t: A φ where it is recomputed, and scratch)
+  std::vector<float> m_rhs, m_r;
+  std::vector<float> m_rhsNext;  // the new right-hand side while the warm start reads the old (rhsAndWarmStart)
   // The last kHistory steps' corrections X_i, A-orthogonal to each other, with A X_i and
   // X_iᵀ A X_i (0 marks an empty slot); m_histNext is the slot the next one replaces.
   // Three: 2, 3, 4, 6 and 8 cost the same per step within the machine's noise at 16³
@@ -143,20 +143,24 @@ class PressureSolver {
 
   // fluid5a: project()'s passes outside the CG iterations, fused (ProjectPasses.cpp).
  public:
-  /// The next project() also writes the projected velocities into `copies` (then forgets
-  /// the pointer); nullptr: it does not.
-  void setPaddedCopies(PaddedCopies* copies) { m_copies = copies; }
+  /// The next project() also fills the field's ghosts and its maxima into `ghosts` (then
+  /// forgets the pointer); nullptr: it does not.
+  void setGhostedField(GhostedField* ghosts) { m_ghosts = ghosts; }
 
  private:
-  PaddedCopies* m_copies = nullptr;
-  // out = −∇·u on the fluid cells; returns |out|² (summed as dot() sums).
-  double negDivergenceNorm2(const MacVelocity& vel, std::vector<double>& out) const;
+  GhostedField* m_ghosts = nullptr;
+  // out = −∇·u on the fluid cells; returns |out|² (summed in double).
+  double negDivergenceNorm2(const MacVelocity& vel, std::vector<float>& out) const;
+  // What the single-precision field can carry at least: an upper estimate of |∇·u|² over
+  // the fluid cells from rounding each face value to float (set by the gradient pass).
+  double m_floor2 = 0.0;
   // addInflowResponse(amount), then m_r = m_rhs − A φ with A φ computed; returns |m_r|².
   double warmStartResidual(const Vec3& amount);
   // fluid6a: with A φ = m_rhs − m_r (m_tValid): m_rhs = −∇·u (returns its |·|²), then
   // φ += Σ_c amount_c·φ_c, A φ with it, m_r = m_rhs − A φ (|m_r|² into rNorm2).
   double rhsAndWarmStart(const MacVelocity& vel, const Vec3& amount, double& rNorm2);
-  // u ← u − ∇p on the faces where the gradient acts, then m_r = −∇·u (measured afresh); returns |m_r|².
+  // u ← u − ∇p on the faces where the gradient acts, then m_r = −∇·u (measured afresh),
+  // m_floor2 and the ghosts; returns |m_r|².
   // With `add`: first p += add (in the pass, row by row; fluid6a).
   double gradientAndResidual(MacVelocity& vel, double* p, const float* add = nullptr);
   std::vector<double> m_correction;  // a later round's correction, widened to double

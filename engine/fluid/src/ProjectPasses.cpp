@@ -31,6 +31,52 @@ using Long4 = std::int64_t __attribute__((vector_size(32)));
 using Float4 = float __attribute__((vector_size(16)));
 using Bits4 = std::uint32_t __attribute__((vector_size(16)));
 
+inline Float4 load4fx(const float* p) {
+  Float4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline __attribute__((always_inline)) void moveFacesF(float* __restrict f, const float* __restrict mask,
+                                                      const double* __restrict p, std::ptrdiff_t back, float ih, int n,
+                                                      Bits4& biggest) {
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const Double4 d = Double4(at4(p + i)) - Double4(at4(p + i - back));
+    const Float4 df = __builtin_convertvector(d, Float4);
+    const Float4 nf = load4fx(f + i) - (load4fx(mask + i) * df) * ih;
+    std::memcpy(f + i, &nf, sizeof nf);
+    const Bits4 b = __builtin_bit_cast(Bits4, nf) & 0x7fffffffu;
+    biggest = biggest > b ? biggest : b;
+  }
+  for (; i < n; ++i) {
+    f[i] -= mask[i] * static_cast<float>(p[i] - p[i - back]) * ih;
+    biggest[0] = std::max(biggest[0], std::bit_cast<std::uint32_t>(f[i]) & 0x7fffffffu);
+  }
+}
+inline __attribute__((always_inline)) void negDivergenceRowF(const float* __restrict ur, const float* __restrict vr,
+                                                             const float* __restrict vr1, const float* __restrict wr,
+                                                             const float* __restrict wr1, const float* __restrict f,
+                                                             float ihx, float ihy, float ihz, int nx, float* __restrict out) {
+  int i = 0;
+  for (; i + 4 <= nx; i += 4) {
+    const Float4 du = load4fx(ur + i + 1) - load4fx(ur + i);
+    const Float4 dv = load4fx(vr1 + i) - load4fx(vr + i);
+    const Float4 dw = load4fx(wr1 + i) - load4fx(wr + i);
+    const Float4 o = -(load4fx(f + i) * ((du * ihx + dv * ihy) + dw * ihz));
+    std::memcpy(out + i, &o, sizeof o);
+  }
+  for (; i < nx; ++i) out[i] = -(f[i] * ((ur[i + 1] - ur[i]) * ihx + (vr1[i] - vr[i]) * ihy + (wr1[i] - wr[i]) * ihz));
+}
+
+// Four floats read as four doubles (exact). A macro: a 32-byte vector is never returned by value.
+#define TAKO_WIDEN4(p) __builtin_convertvector(load4f(p), Double4)
+inline Float4 load4f(const float* p) {
+  Float4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store4f(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
+
 // Why: the squared norm is summed exactly as PressureSolver::dot sums it: four partial
 // sums, x[c] going to sum c mod 4, each in increasing c (then (s0 + s1) + (s2 + s3)).
 // Here lane l of `s` is sum l. Rows are added one at a time as they are computed, in
@@ -46,87 +92,90 @@ inline __attribute__((always_inline)) void addSquares(const double* x, std::size
   }
 }
 
+// The same for a single-precision vector, each value widened before it is squared, into
+// two sums (s[0] the even groups of four, s[1] the odd): one chain of additions waited
+// on its own latency (4 cycles a group).
+inline __attribute__((always_inline)) void addSquaresF(const float* x, std::size_t c0, std::size_t len, Double4& s0,
+                                                       Double4& s1) {
+  const std::int64_t begin = static_cast<std::int64_t>(c0), end = static_cast<std::int64_t>(c0 + len);
+  // (The lambda adds into its sum: a 32-byte vector never crosses a call by value.)
+  const auto group = [&](std::int64_t g, Double4& sum) __attribute__((always_inline)) {
+    const Long4 lane = Long4{0, 1, 2, 3} + g;
+    const Double4 v = TAKO_WIDEN4(x + g);
+    sum += ((lane >= begin) & (lane < end)) ? v * v : Double4{};
+  };
+  std::int64_t g = begin & ~std::int64_t{7};
+  for (; g + 4 < end; g += 8) {
+    group(g, s0);
+    group(g + 4, s1);
+  }
+  if (g < end) group(g, s0);
+}
+
 // One row of r = −∇·u (the right-hand side, and the fresh residual after the gradient
 // step): ur (nx + 1 x-faces), vr/vr1 (the y-faces below/above), wr/wr1
 // (behind/in front), f the fluid mask, the same expression as computeDivergence's.
-inline __attribute__((always_inline)) void negDivergenceRow(const double* __restrict ur, const double* __restrict vr,
-                                                            const double* __restrict vr1, const double* __restrict wr,
-                                                            const double* __restrict wr1, const double* __restrict f,
+inline __attribute__((always_inline)) void negDivergenceRow(const float* __restrict ur, const float* __restrict vr,
+                                                            const float* __restrict vr1, const float* __restrict wr,
+                                                            const float* __restrict wr1, const double* __restrict f,
                                                             double ihx, double ihy, double ihz, int nx, double* __restrict out) {
   int i = 0;
   for (; i + 4 <= nx; i += 4) {
-    const Double4 du = Double4(at4(ur + i + 1)) - Double4(at4(ur + i));
-    const Double4 dv = Double4(at4(vr1 + i)) - Double4(at4(vr + i));
-    const Double4 dw = Double4(at4(wr1 + i)) - Double4(at4(wr + i));
+    const Double4 du = TAKO_WIDEN4(ur + i + 1) - TAKO_WIDEN4(ur + i);
+    const Double4 dv = TAKO_WIDEN4(vr1 + i) - TAKO_WIDEN4(vr + i);
+    const Double4 dw = TAKO_WIDEN4(wr1 + i) - TAKO_WIDEN4(wr + i);
     at4(out + i) = -(Double4(at4(f + i)) * ((du * ihx + dv * ihy) + dw * ihz));
   }
+  const auto d = [](float x) { return static_cast<double>(x); };
   for (; i < nx; ++i)
-    out[i] = -(f[i] * ((ur[i + 1] - ur[i]) * ihx + (vr1[i] - vr[i]) * ihy + (wr1[i] - wr[i]) * ihz));
-}
-
-// Why: the ghost rows and planes of one component on the padded lattice repeat the
-// nearest edge row or plane (reading a ghost = clamping the index); the ghost columns
-// were written with their rows. sx × rows × planes samples.
-void fillGhostRowsAndPlanes(float* f, int sx, int rows, int planes, std::ptrdiff_t sy, std::ptrdiff_t sz) {
-  const auto row = [&](int j, int k) { return f + sy * (j + 1) + sz * (k + 1); };  // its slot i = −1
-  const std::size_t rowBytes = sizeof(float) * static_cast<std::size_t>(sx + 2);
-  for (int k = 0; k < planes; ++k) {
-    std::memcpy(row(-1, k), row(0, k), rowBytes);
-    std::memcpy(row(rows, k), row(rows - 1, k), rowBytes);
-  }
-  for (int j = -1; j <= rows; ++j) {
-    std::memcpy(row(j, -1), row(j, 0), rowBytes);
-    std::memcpy(row(j, planes), row(j, planes - 1), rowBytes);
-  }
+    out[i] = -(f[i] * ((d(ur[i + 1]) - d(ur[i])) * ihx + (d(vr1[i]) - d(vr[i])) * ihy + (d(wr1[i]) - d(wr[i])) * ihz));
 }
 
 // One row of n faces of a component moved by the pressure gradient: f −= mask·(p − p_back)/h
 // (p at the row's cells, p_back at the cells `back` slots before them), as before:
 // f[i] − ((mask[i]·(p[i] − p[i − back]))·(1/h)).
-inline __attribute__((always_inline)) void moveFaces(double* __restrict f, const double* __restrict mask,
+inline __attribute__((always_inline)) void moveFaces(float* __restrict f, const double* __restrict mask,
                                                      const double* __restrict p, std::ptrdiff_t back, double ih, int n) {
   int i = 0;
   for (; i + 4 <= n; i += 4) {
     const Double4 d = Double4(at4(p + i)) - Double4(at4(p + i - back));
-    at4(f + i) = Double4(at4(f + i)) - (Double4(at4(mask + i)) * d) * ih;
+    store4f(f + i, __builtin_convertvector(TAKO_WIDEN4(f + i) - (Double4(at4(mask + i)) * d) * ih, Float4));
   }
-  for (; i < n; ++i) f[i] -= mask[i] * (p[i] - p[i - back]) * ih;
+  for (; i < n; ++i) f[i] = static_cast<float>(static_cast<double>(f[i]) - mask[i] * (p[i] - p[i - back]) * ih);
 }
 
-// Four floats read as four doubles (exact). A macro: a 32-byte vector is never returned by value.
-#define TAKO_WIDEN4(p) __builtin_convertvector(load4f(p), Double4)
-inline Float4 load4f(const float* p) {
-  Float4 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
 
 inline double sumLanes(const Double4& s) { return (s[0] + s[1]) + (s[2] + s[3]); }
+
+// The largest of four lanes of |value| bits, as a float.
+inline float largest(const Bits4& b) {
+  return std::bit_cast<float>(std::max(std::max(b[0], b[1]), std::max(b[2], b[3])));
+}
 
 }  // namespace
 
 TAKO_FLUID_SIMD
-double PressureSolver::negDivergenceNorm2(const MacVelocity& g, std::vector<double>& out) const {
+double PressureSolver::negDivergenceNorm2(const MacVelocity& g, std::vector<float>& out) const {
   // out = −∇·u on the fluid cells (computeDivergence, negated) and |out|² in one pass.
   const double ihx = 1.0 / m_cellM.x(), ihy = 1.0 / m_cellM.y(), ihz = 1.0 / m_cellM.z();
   const int nx = m_nx, ny = m_ny, nz = m_nz;
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
-  const std::ptrdiff_t uRow = nx + 1, vRow = nx, wRow = nx;
-  const std::ptrdiff_t uPlane = uRow * ny, vPlane = vRow * (ny + 1), wPlane = wRow * ny;
-  const double* const u = g.u.data();
-  const double* const v = g.v.data();
-  const double* const w = g.w.data();
-  const double* const fluid = m_fluid.data();
-  double* const o = out.data();
-  Double4 s{};
+  const std::ptrdiff_t fy = g.sy, fz = g.sz;  // the field's lattice (shared by u, v, w)
+  const float* const u = g.u.data();
+  const float* const v = g.v.data();
+  const float* const w = g.w.data();
+  const float* const fluid = m_fluidF.data();
+  const float fhx = static_cast<float>(ihx), fhy = static_cast<float>(ihy), fhz = static_cast<float>(ihz);
+  float* const o = out.data();
+  Double4 s[2] = {};
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
       const std::ptrdiff_t c0 = 1 + sy * (j + 1) + sz * (k + 1);  // padded(0, j, k)
-      const std::ptrdiff_t qu = uRow * j + uPlane * k, qv = vRow * j + vPlane * k, qw = wRow * j + wPlane * k;
-      negDivergenceRow(u + qu, v + qv, v + qv + vRow, w + qw, w + qw + wPlane, fluid + c0, ihx, ihy, ihz, nx, o + c0);
-      addSquares(o, static_cast<std::size_t>(c0), static_cast<std::size_t>(nx), s);
+      const std::ptrdiff_t q = static_cast<std::ptrdiff_t>(g.slot(0, j, k));
+      negDivergenceRowF(u + q, v + q, v + q + fy, w + q, w + q + fz, fluid + c0, fhx, fhy, fhz, nx, o + c0);
+      addSquaresF(o, static_cast<std::size_t>(c0), static_cast<std::size_t>(nx), s[0], s[1]);
     }
-  return sumLanes(s);
+  return sumLanes(s[0] + s[1]);
 }
 
 double PressureSolver::warmStartResidual(const Vec3& amount) {
@@ -135,8 +184,12 @@ double PressureSolver::warmStartResidual(const Vec3& amount) {
   addInflowResponse(amount);
   applyA(m_phi, m_t);
   m_tValid = true;
-  for (std::size_t c = 0; c < m_r.size(); ++c) m_r[c] = m_rhs[c] - m_t[c];
-  return dot(m_r, m_r);
+  double s = 0.0;
+  for (std::size_t c = 0; c < m_r.size(); ++c) {
+    m_r[c] = static_cast<float>(static_cast<double>(m_rhs[c]) - m_t[c]);
+    s += static_cast<double>(m_r[c]) * static_cast<double>(m_r[c]);
+  }
+  return s;
 }
 
 TAKO_FLUID_SIMD
@@ -152,75 +205,65 @@ double PressureSolver::rhsAndWarmStart(const MacVelocity& g, const Vec3& amount,
   bool basis = true;
   for (std::size_t c = 0; c < 3; ++c)
     basis = basis && m_basisPhi[c].size() == m_phi.size() && m_basisA[c].size() == m_phi.size();
-  const double* rhsOld = m_rhs.data();
-  const double* rhs = m_rhsNext.data();
-  double* r = m_r.data();
-  const std::size_t n = m_phi.size(), n4 = n - n % 4;
-  Double4 s{};
+  const float* rhsOld = m_rhs.data();
+  const float* rhs = m_rhsNext.data();
+  float* r = m_r.data();
+  const std::size_t n = m_phi.size(), n8 = n - n % 8;
+  // (Two chains of additions for the norm, the even and the odd groups of four: one chain
+  // waited on its own latency.)
+  Double4 s0{}, s1{};
+  // (In single precision like the vectors: b, b_old and r are each rounded to 6e-8 of
+  // themselves, and r = b − (b_old − r_old) is a difference of close numbers, exact or
+  // nearly; φ stays double, its inflow response added in double.)
   if (!basis) {
-    for (std::size_t c = 0; c < n4; c += 4) {
-      const Double4 tc = Double4(at4(rhsOld + c)) - Double4(at4(r + c));
-      const Double4 rc = Double4(at4(rhs + c)) - tc;
-      at4(r + c) = rc;
-      s += rc * rc;
+    const auto group = [&](std::size_t c, Double4& sum) __attribute__((always_inline)) {
+      const Float4 tc = load4f(rhsOld + c) - load4f(r + c);
+      const Float4 rc = load4f(rhs + c) - tc;
+      store4f(r + c, rc);
+      const Double4 rd = __builtin_convertvector(rc, Double4);
+      sum += rd * rd;
+    };
+    for (std::size_t c = 0; c < n8; c += 8) {
+      group(c, s0);
+      group(c + 4, s1);
     }
-    for (std::size_t c = n4; c < n; ++c) {
+    for (std::size_t c = n8; c < n; ++c) {
       r[c] = rhs[c] - (rhsOld[c] - r[c]);
-      s[0] += r[c] * r[c];
+      s0[0] += static_cast<double>(r[c]) * static_cast<double>(r[c]);
     }
   } else {
     const double a0 = amount.x(), a1 = amount.y(), a2 = amount.z();
-    const double* b0 = m_basisPhi[0].data();
-    const double* b1 = m_basisPhi[1].data();
-    const double* b2 = m_basisPhi[2].data();
-    const double* t0 = m_basisA[0].data();
-    const double* t1 = m_basisA[1].data();
-    const double* t2 = m_basisA[2].data();
+    const float f0 = static_cast<float>(a0), f1 = static_cast<float>(a1), f2 = static_cast<float>(a2);
+    const float* b0 = m_basisPhi[0].data();
+    const float* b1 = m_basisPhi[1].data();
+    const float* b2 = m_basisPhi[2].data();
+    const float* t0 = m_basisA[0].data();
+    const float* t1 = m_basisA[1].data();
+    const float* t2 = m_basisA[2].data();
     double* phi = m_phi.data();
-    for (std::size_t c = 0; c < n4; c += 4) {
-      at4(phi + c) += (a0 * Double4(at4(b0 + c)) + a1 * Double4(at4(b1 + c))) + a2 * Double4(at4(b2 + c));
-      const Double4 tc = (Double4(at4(rhsOld + c)) - Double4(at4(r + c))) +
-                         ((a0 * Double4(at4(t0 + c)) + a1 * Double4(at4(t1 + c))) + a2 * Double4(at4(t2 + c)));
-      const Double4 rc = Double4(at4(rhs + c)) - tc;
-      at4(r + c) = rc;
-      s += rc * rc;
+    const auto group = [&](std::size_t c, Double4& sum) __attribute__((always_inline)) {
+      at4(phi + c) += (a0 * TAKO_WIDEN4(b0 + c) + a1 * TAKO_WIDEN4(b1 + c)) + a2 * TAKO_WIDEN4(b2 + c);
+      const Float4 tc = (load4f(rhsOld + c) - load4f(r + c)) + ((f0 * load4f(t0 + c) + f1 * load4f(t1 + c)) + f2 * load4f(t2 + c));
+      const Float4 rc = load4f(rhs + c) - tc;
+      store4f(r + c, rc);
+      const Double4 rd = __builtin_convertvector(rc, Double4);
+      sum += rd * rd;
+    };
+    for (std::size_t c = 0; c < n8; c += 8) {
+      group(c, s0);
+      group(c + 4, s1);
     }
-    for (std::size_t c = n4; c < n; ++c) {
-      phi[c] += (a0 * b0[c] + a1 * b1[c]) + a2 * b2[c];
-      const double tc = (rhsOld[c] - r[c]) + ((a0 * t0[c] + a1 * t1[c]) + a2 * t2[c]);
+    const auto d = [](float x) { return static_cast<double>(x); };
+    for (std::size_t c = n8; c < n; ++c) {
+      phi[c] += (a0 * d(b0[c]) + a1 * d(b1[c])) + a2 * d(b2[c]);
+      const float tc = (rhsOld[c] - r[c]) + ((f0 * t0[c] + f1 * t1[c]) + f2 * t2[c]);
       r[c] = rhs[c] - tc;
-      s[0] += r[c] * r[c];
+      s0[0] += d(r[c]) * d(r[c]);
     }
   }
   m_rhs.swap(m_rhsNext);
-  rNorm2 = sumLanes(s);
+  rNorm2 = sumLanes(s0 + s1);
   return bNorm2;
-}
-
-// One row of a component into the padded lattice, in single precision, with its two ghost
-// columns, and the largest |value| so far (on the floats' bit patterns with the sign
-// cleared: for finite floats their order is the integers' order, and an integer maximum
-// vectorises where a floating-point one does not). Explicit four-lane vectors; the
-// narrowing rounds to nearest like static_cast<float>.
-inline __attribute__((always_inline)) void publishRow(const double* __restrict src, int n, float* __restrict dst,
-                                                      Bits4& biggest) {
-  int i = 0;
-  for (; i + 4 <= n; i += 4) {
-    const Float4 f = __builtin_convertvector(Double4(at4(src + i)), Float4);
-    std::memcpy(dst + i, &f, sizeof f);
-    const Bits4 b = __builtin_bit_cast(Bits4, f) & 0x7fffffffu;
-    biggest = biggest > b ? biggest : b;
-  }
-  for (; i < n; ++i) {
-    dst[i] = static_cast<float>(src[i]);
-    biggest[0] = std::max(biggest[0], std::bit_cast<std::uint32_t>(dst[i]) & 0x7fffffffu);
-  }
-  dst[-1] = dst[0];
-  dst[n] = dst[n - 1];
-}
-
-inline float largest(const Bits4& b) {
-  return std::bit_cast<float>(std::max(std::max(b[0], b[1]), std::max(b[2], b[3])));
 }
 
 TAKO_FLUID_SIMD
@@ -238,21 +281,16 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, double* p, const fl
   // and their set-up, not their arithmetic, was most of the pass.)
   const int nx = m_nx, ny = m_ny, nz = m_nz;
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(m_sy), sz = static_cast<std::ptrdiff_t>(m_sz);
-  const std::ptrdiff_t uRow = nx + 1, vRow = nx, wRow = nx;
-  const std::ptrdiff_t uPlane = uRow * ny, vPlane = vRow * (ny + 1), wPlane = wRow * ny;
-  double* const u = vel.u.data();
-  double* const v = vel.v.data();
-  double* const w = vel.w.data();
-  const double* const gu = m_uGrad.data();
-  const double* const gv = m_vGrad.data();
-  const double* const gw = m_wGrad.data();
-  const double* const fluid = m_fluid.data();
-  double* const r = m_r.data();
-  // The single-precision copies for the next advection (see PaddedCopies), row by row as
-  // the rows become final.
-  PaddedCopies* const copies = m_copies;
-  const std::ptrdiff_t csy = copies != nullptr ? copies->sy : 0, csz = copies != nullptr ? copies->sz : 0;
-  const auto slot = [csy, csz](float* f, int j, int k) { return f + 1 + csy * (j + 1) + csz * (k + 1); };
+  const std::ptrdiff_t fy = vel.sy, fz = vel.sz;  // the field's lattice (shared by u, v, w)
+  float* const u = vel.u.data();
+  float* const v = vel.v.data();
+  float* const w = vel.w.data();
+  const float* const gu = m_uGradF.data();
+  const float* const gv = m_vGradF.data();
+  const float* const gw = m_wGradF.data();
+  const float* const fluid = m_fluidF.data();
+  const float fhx = static_cast<float>(ihx), fhy = static_cast<float>(ihy), fhz = static_cast<float>(ihz);
+  float* const r = m_r.data();
   // Why (fluid6a): with `add` (the inner CG's correction e), p += e is done here, a row
   // at a time just before a row first reads it (plane 0 first, then each row's plane-ahead
   // row as the row is reached; the other rows it reads are in its own plane, done
@@ -267,41 +305,43 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, double* p, const fl
   if (add != nullptr)
     for (int j = 0; j < ny; ++j) addRow(1 + sy * (j + 1) + sz);
   Bits4 bigU{}, bigV{}, bigW{};
-  Double4 s{};
+  Double4 s[2] = {};
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
       const std::ptrdiff_t c0 = 1 + sy * (j + 1) + sz * (k + 1);  // padded(0, j, k)
-      const std::ptrdiff_t qu = uRow * j + uPlane * k, qv = vRow * j + vPlane * k, qw = wRow * j + wPlane * k;
+      const std::ptrdiff_t q = static_cast<std::ptrdiff_t>(vel.slot(0, j, k));
       if (add != nullptr && k + 1 < nz) addRow(c0 + sz);
       // The row's lower y-faces (j = 0 only) and lower z-faces (k = 0 only), then its
       // x-faces, upper y-faces (row j + 1) and upper z-faces (plane k + 1).
-      if (j == 0) {
-        moveFaces(v + qv, gv + qv, p + c0, sy, ihy, nx);
-        if (copies != nullptr) publishRow(v + qv, nx, slot(copies->v, 0, k), bigV);
-      }
-      if (k == 0) {
-        moveFaces(w + qw, gw + qw, p + c0, sz, ihz, nx);
-        if (copies != nullptr) publishRow(w + qw, nx, slot(copies->w, j, 0), bigW);
-      }
-      moveFaces(u + qu, gu + qu, p + c0, 1, ihx, nx + 1);
-      moveFaces(v + qv + vRow, gv + qv + vRow, p + c0 + sy, sy, ihy, nx);
-      moveFaces(w + qw + wPlane, gw + qw + wPlane, p + c0 + sz, sz, ihz, nx);
-      if (copies != nullptr) {
-        publishRow(u + qu, nx + 1, slot(copies->u, j, k), bigU);
-        publishRow(v + qv + vRow, nx, slot(copies->v, j + 1, k), bigV);
-        publishRow(w + qw + wPlane, nx, slot(copies->w, j, k + 1), bigW);
-      }
-      negDivergenceRow(u + qu, v + qv, v + qv + vRow, w + qw, w + qw + wPlane, fluid + c0, ihx, ihy, ihz, nx, r + c0);
-      addSquares(r, static_cast<std::size_t>(c0), static_cast<std::size_t>(nx), s);
+      if (j == 0) moveFacesF(v + q, gv + q, p + c0, sy, fhy, nx, bigV);
+      if (k == 0) moveFacesF(w + q, gw + q, p + c0, sz, fhz, nx, bigW);
+      moveFacesF(u + q, gu + q, p + c0, 1, fhx, nx + 1, bigU);
+      moveFacesF(v + q + fy, gv + q + fy, p + c0 + sy, sy, fhy, nx, bigV);
+      moveFacesF(w + q + fz, gw + q + fz, p + c0 + sz, sz, fhz, nx, bigW);
+      negDivergenceRowF(u + q, v + q, v + q + fy, w + q, w + q + fz, fluid + c0, fhx, fhy, fhz, nx, r + c0);
+      addSquaresF(r, static_cast<std::size_t>(c0), static_cast<std::size_t>(nx), s[0], s[1]);
     }
-  if (copies != nullptr) {
-    fillGhostRowsAndPlanes(copies->u, nx + 1, ny, nz, csy, csz);
-    fillGhostRowsAndPlanes(copies->v, nx, ny + 1, nz, csy, csz);
-    fillGhostRowsAndPlanes(copies->w, nx, ny, nz + 1, csy, csz);
-    copies->maxAbsMps = {static_cast<double>(largest(bigU)), static_cast<double>(largest(bigV)),
-                         static_cast<double>(largest(bigW))};
+  // The ghost slots for the next advection, and the largest speeds for its Courant test.
+  // (The faces this pass does not move are the prescribed and closed ones, set by the
+  // boundary pass; the masks are 0 there, so they went through moveFacesF unchanged and
+  // are in the maxima too.)
+  const std::array<double, 3> biggest{static_cast<double>(largest(bigU)), static_cast<double>(largest(bigV)),
+                                      static_cast<double>(largest(bigW))};
+  if (m_ghosts != nullptr) {
+    vel.fillGhosts();
+    m_ghosts->maxAbsMps = biggest;
   }
-  return sumLanes(s);
+  // Why: the field is single precision, so each face value carries a rounding error of
+  // up to half a unit in its last place, 2⁻²⁴·|u|, spread evenly: RMS ≤ 2⁻²³·|u|/√12.
+  // A cell's divergence sums two faces per axis, each over h, so the rounding alone
+  // leaves an RMS divergence of about 2⁻²³/√12 · √(2 Σ_c (max|u_c| / h_c)²) (bounded with
+  // each component's largest value). No solve can measure less than that (project()
+  // stops when its rounds stall there; docs/wind.md, "The single-precision floor"); in
+  // any wind with gusts, advection leaves a divergence thousands of times larger.
+  const double ux = biggest[0] * ihx, vy = biggest[1] * ihy, wz = biggest[2] * ihz;
+  constexpr double kRoundingRms = 0x1p-23 / 3.4641016151377544;  // 2⁻²³/√12
+  m_floor2 = kRoundingRms * kRoundingRms * 2.0 * ((ux * ux + vy * vy) + wz * wz) * static_cast<double>(m_fluidCount);
+  return sumLanes(s[0] + s[1]);
 }
 
 }  // namespace tako::fluid

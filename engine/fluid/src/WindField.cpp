@@ -18,7 +18,8 @@ namespace {
 
 // Why: the same clamped trilinear lookup as MacVelocity's, inlined into the
 // advection loops in lattice coordinates (no world-space conversion per sample).
-inline double sampleLattice(const double* f, int sx, int sy, int sz, double gx, double gy, double gz) {
+inline double sampleLattice(const float* f, std::ptrdiff_t dj, std::ptrdiff_t dk, int sx, int sy, int sz, double gx, double gy,
+                            double gz) {
   gx = std::min(std::max(gx, 0.0), static_cast<double>(sx - 1));
   gy = std::min(std::max(gy, 0.0), static_cast<double>(sy - 1));
   gz = std::min(std::max(gz, 0.0), static_cast<double>(sz - 1));
@@ -26,12 +27,12 @@ inline double sampleLattice(const double* f, int sx, int sy, int sz, double gx, 
   const int j = std::min(static_cast<int>(gy), sy - 2);
   const int k = std::min(static_cast<int>(gz), sz - 2);
   const double fx = gx - i, fy = gy - j, fz = gz - k;
-  const std::ptrdiff_t dj = sx, dk = static_cast<std::ptrdiff_t>(sx) * sy;
-  const double* p = f + i + dj * j + dk * k;
-  const double c00 = p[0] + fx * (p[1] - p[0]);
-  const double c10 = p[dj] + fx * (p[dj + 1] - p[dj]);
-  const double c01 = p[dk] + fx * (p[dk + 1] - p[dk]);
-  const double c11 = p[dk + dj] + fx * (p[dk + dj + 1] - p[dk + dj]);
+  const float* q = f + i + dj * j + dk * k;
+  const auto p = [q](std::ptrdiff_t o) { return static_cast<double>(q[o]); };
+  const double c00 = p(0) + fx * (p(1) - p(0));
+  const double c10 = p(dj) + fx * (p(dj + 1) - p(dj));
+  const double c01 = p(dk) + fx * (p(dk + 1) - p(dk));
+  const double c11 = p(dk + dj) + fx * (p(dk + dj + 1) - p(dk + dj));
   const double c0 = c00 + fy * (c10 - c00);
   const double c1 = c01 + fy * (c11 - c01);
   return c0 + fz * (c1 - c0);
@@ -49,39 +50,26 @@ inline double sampleLattice(const double* f, int sx, int sy, int sz, double gx, 
 
 namespace {
 
-// Why: advection runs in single precision on a ghost-padded copy of the field. Its
-// rounding (6e-8 relative) is far below what the step itself changes and what the
-// projection leaves (1e-3 of the divergence), eight values fit one AVX2 register, and
-// the copies take half the cache. All three components share one padded lattice
-// (strides 1, sy, sz) so that a face's neighbours in every component sit at fixed
+// Why: advection runs in single precision on the field's own ghost-padded lattice
+// (MacVelocity): eight values fit one AVX2 register, and the ghosts, which repeat the
+// nearest face, make the clamped lookup a plain load. All three components share the
+// lattice (strides 1, sy, sz), so a face's neighbours in every component sit at fixed
 // offsets and one loop can run over a whole plane, ghost columns included (their
-// results are discarded), instead of many short rows (WindField::Lattice).
+// results land in the next field's ghost slots, which the projection fills again),
+// instead of many short rows (WindField::Lattice).
 
-// Copies one component (sx × sy × sz samples) into the padded lattice with one ghost
-// layer that repeats the nearest edge value (reading a ghost = clamping the index),
-// and returns the component's largest |value| after rounding (for the Courant test).
-// The largest is taken on the floats' bit patterns with the sign cleared: for finite
-// non-negative floats their order is the integers' order, and an integer maximum
-// vectorises where a floating-point one (NaN rules) does not.
+// The largest |value| of one component's faces (sx × sy × sz at f0 = slot (0, 0, 0), rows
+// dj and planes dk apart), for the Courant test: on the floats' bit patterns with the sign
+// cleared (for finite floats their order is the integers' order, and an integer maximum
+// vectorises where a floating-point one (NaN rules) does not).
 TAKO_FLUID_SIMD
-double padReplicate(const std::vector<double>& f, int sx, int sy, int sz, std::ptrdiff_t strideY, std::ptrdiff_t strideZ,
-                    std::vector<float>& out) {
+double largestFace(const float* f0, int sx, int sy, int sz, std::ptrdiff_t dj, std::ptrdiff_t dk) {
   std::uint32_t biggest = 0;
-  for (int k = -1; k <= sz; ++k) {
-    const int kk = std::clamp(k, 0, sz - 1);
-    for (int j = -1; j <= sy; ++j) {
-      const int jj = std::clamp(j, 0, sy - 1);
-      const double* src = f.data() + static_cast<std::size_t>(sx) * static_cast<std::size_t>(jj + sy * kk);
-      float* dst = out.data() + 1 + strideY * (j + 1) + strideZ * (k + 1);
-      // (Ghost rows repeat interior ones, so they do not change the largest value.)
-      for (int i = 0; i < sx; ++i) {
-        dst[i] = static_cast<float>(src[i]);
-        biggest = std::max(biggest, std::bit_cast<std::uint32_t>(dst[i]) & 0x7fffffffu);
-      }
-      dst[-1] = dst[0];
-      dst[sx] = dst[sx - 1];
+  for (int k = 0; k < sz; ++k)
+    for (int j = 0; j < sy; ++j) {
+      const float* row = f0 + dj * j + dk * k;
+      for (int i = 0; i < sx; ++i) biggest = std::max(biggest, std::bit_cast<std::uint32_t>(row[i]) & 0x7fffffffu);
     }
-  }
   return static_cast<double>(std::bit_cast<float>(biggest));
 }
 
@@ -230,42 +218,20 @@ TAKO_FLUID_SIMD void advectRunOf(const float* __restrict U, const float* __restr
   }
 }
 
-// Why: advection's results back into the double field, `rows` rows of n values (the
-// lattice rows `srcStride` apart, the field's contiguous), widened exactly. Explicit
-// four-lane vectors and one set-up for all the rows: at 16³ a row is 16 or 17 values,
-// and the compiler's per-row set-up of a vectorised loop cost more than the copy.
-TAKO_FLUID_SIMD
-void copyRowsToDouble(const float* __restrict src, std::ptrdiff_t srcStride, double* __restrict dst, std::ptrdiff_t dstStride, int n,
-                      int rows) {
-  using Float4 = float __attribute__((vector_size(16)));
-  using Double4 = double __attribute__((vector_size(32)));
-  for (int j = 0; j < rows; ++j, src += srcStride, dst += dstStride) {
-    int i = 0;
-    for (; i + 4 <= n; i += 4) {
-      Float4 f;
-      std::memcpy(&f, src + i, sizeof f);
-      const Double4 d = __builtin_convertvector(f, Double4);
-      std::memcpy(dst + i, &d, sizeof d);
-    }
-    for (; i < n; ++i) dst[i] = static_cast<double>(src[i]);
-  }
-}
-
-
 // Why: the boundary pass's faces as runs (WindField::FaceRun): a run of faces one apart
 // is a vectorised loop instead of one indexed store per face. Each face gets
 // factor × value (0 when there are no factors), as before.
 TAKO_FLUID_SIMD
-void setRunFaces(double* __restrict f, std::uint32_t start, std::uint32_t count, std::uint32_t stride,
+void setRunFaces(float* __restrict f, std::uint32_t start, std::uint32_t count, std::uint32_t stride,
                  const double* __restrict factors, double value) {
-  double* dst = f + start;
+  float* dst = f + start;
   if (factors == nullptr) {
-    if (stride == 1) std::fill_n(dst, count, 0.0);
-    else for (std::uint32_t q = 0; q < count; ++q) dst[static_cast<std::size_t>(q) * stride] = 0.0;
+    if (stride == 1) std::fill_n(dst, count, 0.0f);
+    else for (std::uint32_t q = 0; q < count; ++q) dst[static_cast<std::size_t>(q) * stride] = 0.0f;
   } else if (stride == 1) {
-    for (std::uint32_t q = 0; q < count; ++q) dst[q] = factors[q] * value;
+    for (std::uint32_t q = 0; q < count; ++q) dst[q] = static_cast<float>(factors[q] * value);
   } else {
-    for (std::uint32_t q = 0; q < count; ++q) dst[static_cast<std::size_t>(q) * stride] = factors[q] * value;
+    for (std::uint32_t q = 0; q < count; ++q) dst[static_cast<std::size_t>(q) * stride] = static_cast<float>(factors[q] * value);
   }
 }
 
@@ -285,7 +251,7 @@ void advectLatticeRuns(int c, const float* U, const float* V, const float* W, st
 // order as one at a time. No face of a run is read by another face of the same run (inner
 // faces are normal to the plane, the faces read are its outer and tangential faces).
 TAKO_FLUID_SIMD
-void WindField::innerFacesRun(double* n, const double* a, const double* b, double ha, double hb, const InnerRun& run) {
+void WindField::innerFacesRun(float* n, const float* a, const float* b, double ha, double hb, const InnerRun& run) {
   using Double4 = double __attribute__((vector_size(32)));
   const std::size_t count = run.inner.size();
   const std::uint32_t* in = run.inner.data();
@@ -298,24 +264,28 @@ void WindField::innerFacesRun(double* n, const double* a, const double* b, doubl
   const double* keep = run.keep.data();
   std::size_t q = 0;
   for (; q + 4 <= count; q += 4) {
-    const Double4 da{a[a1[q]] - a[a0[q]], a[a1[q + 1]] - a[a0[q + 1]], a[a1[q + 2]] - a[a0[q + 2]], a[a1[q + 3]] - a[a0[q + 3]]};
-    const Double4 db{b[b1[q]] - b[b0[q]], b[b1[q + 1]] - b[b0[q + 1]], b[b1[q + 2]] - b[b0[q + 2]], b[b1[q + 3]] - b[b0[q + 3]]};
-    const Double4 outer{n[out[q]], n[out[q + 1]], n[out[q + 2]], n[out[q + 3]]};
+    const auto A = [a](std::uint32_t x) { return static_cast<double>(a[x]); };
+    const auto B = [b](std::uint32_t x) { return static_cast<double>(b[x]); };
+    const auto N = [n](std::uint32_t x) { return static_cast<double>(n[x]); };
+    const Double4 da{A(a1[q]) - A(a0[q]), A(a1[q + 1]) - A(a0[q + 1]), A(a1[q + 2]) - A(a0[q + 2]), A(a1[q + 3]) - A(a0[q + 3])};
+    const Double4 db{B(b1[q]) - B(b0[q]), B(b1[q + 1]) - B(b0[q + 1]), B(b1[q + 2]) - B(b0[q + 2]), B(b1[q + 3]) - B(b0[q + 3])};
+    const Double4 outer{N(out[q]), N(out[q + 1]), N(out[q + 2]), N(out[q + 3])};
     Double4 sh, kp;
     std::memcpy(&sh, signH + q, sizeof sh);
     std::memcpy(&kp, keep + q, sizeof kp);
     const Double4 tangential = da / ha + db / hb;
     const Double4 value = (outer - sh * tangential) * kp;
-    for (std::size_t l = 0; l < 4; ++l) n[in[q + l]] = value[l];
+    for (std::size_t l = 0; l < 4; ++l) n[in[q + l]] = static_cast<float>(value[l]);
   }
+  const auto d = [](float x) { return static_cast<double>(x); };
   for (; q < count; ++q) {
-    const double tangential = (a[a1[q]] - a[a0[q]]) / ha + (b[b1[q]] - b[b0[q]]) / hb;
-    n[in[q]] = (n[out[q]] - signH[q] * tangential) * keep[q];
+    const double tangential = (d(a[a1[q]]) - d(a[a0[q]])) / ha + (d(b[b1[q]]) - d(b[b0[q]])) / hb;
+    n[in[q]] = static_cast<float>((d(n[out[q]]) - signH[q] * tangential) * keep[q]);
   }
 }
 
 WindField::WindField(const EnvironmentDef& def, Heightfield terrain, const Rng& rng, double lineLengthM)
-    : m_def(def), m_terrain(std::move(terrain)), m_padCopies(std::make_unique<PaddedCopies>()),
+    : m_def(def), m_terrain(std::move(terrain)), m_ghosts(std::make_unique<GhostedField>()),
       m_pressure(std::make_unique<PressureSolver>()),
       m_gusts(def.wind, rng), m_speedMps(def.wind.speedMps), m_directionDeg(def.wind.directionDeg) {
   assert(def.solver.cells >= 4 && def.solver.cells <= 128);
@@ -325,14 +295,14 @@ WindField::WindField(const EnvironmentDef& def, Heightfield terrain, const Rng& 
   // Start from the mean log-law profile over the local ground everywhere, then make it
   // divergence-free with a tight solve, so the first steps do not carry a start-up transient.
   const Vec3 d = windDirection(m_directionDeg);
-  const auto fill = [&](std::vector<double>& f, int axis, int sx, int sy, int sz) {
+  const auto fill = [&](std::vector<float>& f, int axis, int sx, int sy, int sz) {
     for (int k = 0; k < sz; ++k)
       for (int j = 0; j < sy; ++j)
         for (int i = 0; i < sx; ++i) {
           const Vec3 p = m_vel.facePosition(axis, i, j, k);
           const double h = p.y() - m_terrain.heightAt(p.x(), p.z());
-          f[static_cast<std::size_t>(i + sx * (j + sy * k))] =
-              m_speedMps * logLawFactor(h, m_def.wind.referenceHeightM, m_def.wind.roughnessLengthM) * d[axis];
+          f[m_vel.slot(i, j, k)] =
+              static_cast<float>(m_speedMps * logLawFactor(h, m_def.wind.referenceHeightM, m_def.wind.roughnessLengthM) * d[axis]);
         }
   };
   fill(m_vel.u, 0, m_vel.nx + 1, m_vel.ny, m_vel.nz);
@@ -357,12 +327,8 @@ void WindField::buildGeometry() {
   m_lattice.px = nx + 3;
   m_lattice.py = ny + 3;
   m_lattice.pz = nz + 3;
-  m_lattice.sy = m_lattice.px;
-  m_lattice.sz = m_lattice.sy * m_lattice.py;
-  // Zeroed once: the lattice slots no component uses stay 0 (finite) for the plane runs.
-  const std::size_t padded = static_cast<std::size_t>(m_lattice.sz) * static_cast<std::size_t>(m_lattice.pz);
-  for (auto* f : {&m_padU, &m_padV, &m_padW, &m_padOut}) f->assign(padded, 0.0f);
-
+  m_lattice.sy = m_vel.sy;
+  m_lattice.sz = m_vel.sz;
   // Why: a cell is terrain when its centre is below the ground there (the paper's
   // solid cells, §4.1); the heightfield is the same one physics collides with.
   m_solid.assign(static_cast<std::size_t>(nx * ny * nz), 0);
@@ -508,21 +474,24 @@ void WindField::classifySides() {
   m_uColumns[1] = m_vel.nx + 1 - m_uColumns[0] - (!diffusing && !m_outflow[static_cast<std::size_t>(Side::MaxX)] ? 1 : 0);
   const std::array<const std::vector<double>*, 3> keeps{&m_uKeep, &m_vKeep, &m_wKeep};
   for (std::size_t c = 0; c < 3; ++c) {
-    const std::size_t planes = c == 2 ? static_cast<std::size_t>(m_vel.nz) + 1 : static_cast<std::size_t>(m_vel.nz);
-    const std::size_t perPlane = prescribed[c].size() / planes;
-    m_skipPlane[c].assign(planes, 0);
+    const int sx = m_vel.nx + (c == 0 ? 1 : 0), sy = m_vel.ny + (c == 1 ? 1 : 0), planes = m_vel.nz + (c == 2 ? 1 : 0);
+    m_skipPlane[c].assign(static_cast<std::size_t>(planes), 0);
     if (m_def.solver.viscosityM2ps > 0.0) continue;
-    for (std::size_t k = 0; k < planes; ++k) {
+    for (int k = 0; k < planes; ++k) {
       bool all = true;
-      for (std::size_t q = k * perPlane; q < (k + 1) * perPlane && all; ++q) all = prescribed[c][q] != 0 || (*keeps[c])[q] == 0.0;
-      m_skipPlane[c][k] = all ? 1 : 0;
+      for (int j = 0; j < sy && all; ++j)
+        for (int i = 0; i < sx && all; ++i) {
+          const std::size_t q = m_vel.slot(i, j, k);
+          all = prescribed[c][q] != 0 || (*keeps[c])[q] == 0.0;
+        }
+      m_skipPlane[c][static_cast<std::size_t>(k)] = all ? 1 : 0;
     }
   }
   m_pressure->configure(m_vel, m_solid, m_outflow, prescribed);
   // The inflow basis: the face values a unit inflow component puts on the domain.
   std::array<MacVelocity, 3> basis{m_vel, m_vel, m_vel};
   for (std::size_t c = 0; c < 3; ++c) {
-    for (auto* f : {&basis[c].u, &basis[c].v, &basis[c].w}) std::fill(f->begin(), f->end(), 0.0);
+    for (auto* f : {&basis[c].u, &basis[c].v, &basis[c].w}) std::fill(f->begin(), f->end(), 0.0f);
     Vec3 unit = Vec3::Zero();
     unit[static_cast<Eigen::Index>(c)] = 1.0;
     imposeInflow(basis[c], unit);
@@ -614,28 +583,31 @@ void WindField::advect(double dtS) {
   // velocity at a face uses the face's own component and the average of the four
   // nearest faces of each other component (clamped at the domain's edge).
   const int nx = m_vel.nx, ny = m_vel.ny, nz = m_vel.nz;
-  const double* u = m_vel.u.data();
-  const double* v = m_vel.v.data();
-  const double* w = m_vel.w.data();
+  const float* u = m_vel.u.data();
+  const float* v = m_vel.v.data();
+  const float* w = m_vel.w.data();
   const double tx = dtS / m_vel.cellM.x(), ty = dtS / m_vel.cellM.y(), tz = dtS / m_vel.cellM.z();
-  // The padded copies advectNear reads, and the largest speeds for its Courant test.
-  PaddedCopies& copies = *m_padCopies;
-  if (!copies.fresh) {
-    copies.maxAbsMps = {padReplicate(m_vel.u, nx + 1, ny, nz, m_lattice.sy, m_lattice.sz, m_padU),
-                        padReplicate(m_vel.v, nx, ny + 1, nz, m_lattice.sy, m_lattice.sz, m_padV),
-                        padReplicate(m_vel.w, nx, ny, nz + 1, m_lattice.sy, m_lattice.sz, m_padW)};
+  // The ghost slots advectNear reads, and the largest speeds for its Courant test (both
+  // left by the projection's last pass, or made here when the step before did not end in it).
+  GhostedField& ghosts = *m_ghosts;
+  const std::size_t o = m_vel.slot(0, 0, 0);
+  const std::ptrdiff_t dj = m_vel.sy, dk = m_vel.sz;
+  if (!ghosts.fresh) {
+    m_vel.fillGhosts();
+    ghosts.maxAbsMps = {largestFace(u + o, nx + 1, ny, nz, dj, dk), largestFace(v + o, nx, ny + 1, nz, dj, dk),
+                        largestFace(w + o, nx, ny, nz + 1, dj, dk)};
   }
-  copies.fresh = false;  // advection and the boundary pass change the field
-  const double uMax = copies.maxAbsMps[0], vMax = copies.maxAbsMps[1], wMax = copies.maxAbsMps[2];
+  ghosts.fresh = false;  // advection and the boundary pass change the field
+  const double uMax = ghosts.maxAbsMps[0], vMax = ghosts.maxAbsMps[1], wMax = ghosts.maxAbsMps[2];
   if (uMax * tx <= 1.0 && vMax * ty <= 1.0 && wMax * tz <= 1.0) {
     advectNear(dtS);
     return;
   }
-  const auto U = [&](int i, int j, int k) { return u[i + (nx + 1) * (j + ny * k)]; };
-  const auto V = [&](int i, int j, int k) { return v[i + nx * (j + (ny + 1) * k)]; };
-  const auto W = [&](int i, int j, int k) { return w[i + nx * (j + ny * k)]; };
+  const auto U = [&](int i, int j, int k) { return static_cast<double>(u[m_vel.slot(i, j, k)]); };
+  const auto V = [&](int i, int j, int k) { return static_cast<double>(v[m_vel.slot(i, j, k)]); };
+  const auto W = [&](int i, int j, int k) { return static_cast<double>(w[m_vel.slot(i, j, k)]); };
 
-  double* un = m_next.u.data();
+  float* un = m_next.u.data();
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i <= nx; ++i) {
@@ -643,9 +615,9 @@ void WindField::advect(double dtS) {
         const double uu = U(i, j, k);
         const double vv = 0.25 * (V(a, j, k) + V(b, j, k) + V(a, j + 1, k) + V(b, j + 1, k));
         const double ww = 0.25 * (W(a, j, k) + W(b, j, k) + W(a, j, k + 1) + W(b, j, k + 1));
-        un[i + (nx + 1) * (j + ny * k)] = sampleLattice(u, nx + 1, ny, nz, i - tx * uu, j - ty * vv, k - tz * ww);
+        un[m_vel.slot(i, j, k)] = static_cast<float>(sampleLattice(u + o, dj, dk, nx + 1, ny, nz, i - tx * uu, j - ty * vv, k - tz * ww));
       }
-  double* vn = m_next.v.data();
+  float* vn = m_next.v.data();
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j <= ny; ++j) {
       const int a = std::max(j - 1, 0), b = std::min(j, ny - 1);
@@ -653,10 +625,10 @@ void WindField::advect(double dtS) {
         const double uu = 0.25 * (U(i, a, k) + U(i + 1, a, k) + U(i, b, k) + U(i + 1, b, k));
         const double vv = V(i, j, k);
         const double ww = 0.25 * (W(i, a, k) + W(i, b, k) + W(i, a, k + 1) + W(i, b, k + 1));
-        vn[i + nx * (j + (ny + 1) * k)] = sampleLattice(v, nx, ny + 1, nz, i - tx * uu, j - ty * vv, k - tz * ww);
+        vn[m_vel.slot(i, j, k)] = static_cast<float>(sampleLattice(v + o, dj, dk, nx, ny + 1, nz, i - tx * uu, j - ty * vv, k - tz * ww));
       }
     }
-  double* wn = m_next.w.data();
+  float* wn = m_next.w.data();
   for (int k = 0; k <= nz; ++k) {
     const int a = std::max(k - 1, 0), b = std::min(k, nz - 1);
     for (int j = 0; j < ny; ++j)
@@ -664,7 +636,7 @@ void WindField::advect(double dtS) {
         const double uu = 0.25 * (U(i, j, a) + U(i + 1, j, a) + U(i, j, b) + U(i + 1, j, b));
         const double vv = 0.25 * (V(i, j, a) + V(i, j + 1, a) + V(i, j, b) + V(i, j + 1, b));
         const double ww = W(i, j, k);
-        wn[i + nx * (j + ny * k)] = sampleLattice(w, nx, ny, nz + 1, i - tx * uu, j - ty * vv, k - tz * ww);
+        wn[m_vel.slot(i, j, k)] = static_cast<float>(sampleLattice(w + o, dj, dk, nx, ny, nz + 1, i - tx * uu, j - ty * vv, k - tz * ww));
       }
   }
   std::swap(m_vel.u, m_next.u);
@@ -681,35 +653,33 @@ void WindField::advectNear(double dtS) {
   const float ty = static_cast<float>(dtS / m_vel.cellM.y());
   const float tz = static_cast<float>(dtS / m_vel.cellM.z());
   const Lattice& L = m_lattice;
-  const float* U = m_padU.data();
-  const float* V = m_padV.data();
-  const float* W = m_padW.data();
-  float* out = m_padOut.data();
+  const float* U = m_vel.u.data();
+  const float* V = m_vel.v.data();
+  const float* W = m_vel.w.data();
   // Rows that are whole blocks (v and w at 16, 24, 32, 64 cells) are a run each; other
   // rows (u's 17, 65, …) go as one run per plane, from the plane's first face to its last,
   // ghost columns between rows included (fewer blocks than a run per row whose last
   // block overlaps the one before).
   // Columns i0 … i0 + count − 1 of each row (u: without the prescribed ±X columns, see
   // m_uColumns).
-  const auto component = [&](int c, int sx, int rows, int rowFrom, int rowTo, int planes, std::vector<double>& dst, int i0,
-                             int count) {
+  // The results go straight into the next field, which shares the lattice (a plane run's
+  // ghost columns get values too; the projection's last pass fills every ghost again).
+  const auto component = [&](int c, int rowFrom, int rowTo, int planes, std::vector<float>& dst, int i0, int count) {
     for (int k = 0; k < planes; ++k) {
       if (m_skipPlane[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)] != 0) continue;
       const std::ptrdiff_t first = L.at(i0, rowFrom, k), last = L.at(i0 + count - 1, rowTo - 1, k);
-      if (count % 8 == 0) advectLatticeRuns(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, count, rowTo - rowFrom, out);
-      else advectLatticeRuns(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, last - first + 1, 1, out);
-      copyRowsToDouble(out + first, L.sy, dst.data() + static_cast<std::ptrdiff_t>(sx) * (rowFrom + rows * k) + i0, sx, count,
-                       rowTo - rowFrom);
+      if (count % 8 == 0) advectLatticeRuns(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, count, rowTo - rowFrom, dst.data());
+      else advectLatticeRuns(c, U, V, W, L.sy, L.sz, tx, ty, tz, first, last - first + 1, 1, dst.data());
     }
   };
-  component(0, nx + 1, ny, 0, ny, nz, m_next.u, m_uColumns[0], m_uColumns[1]);
+  component(0, 0, ny, nz, m_next.u, m_uColumns[0], m_uColumns[1]);
   // v's bottom and top rows are the ground and the lid (closed, zeroed by the boundary pass).
-  component(1, nx, ny + 1, 1, ny, nz, m_next.v, 0, nx);
+  component(1, 1, ny, nz, m_next.v, 0, nx);
   for (int k = 0; k < nz; ++k) {
-    std::fill_n(m_next.v.data() + m_vel.vIndex(0, 0, k), nx, 0.0);
-    std::fill_n(m_next.v.data() + m_vel.vIndex(0, ny, k), nx, 0.0);
+    std::fill_n(m_next.v.data() + m_vel.vIndex(0, 0, k), nx, 0.0f);
+    std::fill_n(m_next.v.data() + m_vel.vIndex(0, ny, k), nx, 0.0f);
   }
-  component(2, nx, ny, 0, ny, nz + 1, m_next.w, 0, nx);
+  component(2, 0, ny, nz + 1, m_next.w, 0, nx);
   std::swap(m_vel.u, m_next.u);
   std::swap(m_vel.v, m_next.v);
   std::swap(m_vel.w, m_next.w);
@@ -717,32 +687,35 @@ void WindField::advectNear(double dtS) {
 
 void WindField::diffuse(double dtS) {
   // Implicit diffusion (Stam 1999, §2.2): (1 − ν dt ∇²) u_new = u, solved by Jacobi
-  // sweeps until the update is below 1e-10 of the field (the system is strongly
+  // sweeps until the update is below 1e-6 of the field, a few roundings of the
+  // single-precision field (it cannot settle closer than that; the system is strongly
   // diagonally dominant for air, so a few sweeps converge); edges are zero-gradient.
   const double nu = m_def.solver.viscosityM2ps;
   const double ax = nu * dtS / (m_vel.cellM.x() * m_vel.cellM.x());
   const double ay = nu * dtS / (m_vel.cellM.y() * m_vel.cellM.y());
   const double az = nu * dtS / (m_vel.cellM.z() * m_vel.cellM.z());
   const double denom = 1.0 + 2.0 * (ax + ay + az);
-  const auto solve = [&](std::vector<double>& f, std::vector<double>& scratch, int sx, int sy, int sz) {
-    const std::vector<double> source = f;
+  const auto solve = [&](std::vector<float>& f, std::vector<float>& scratch, int sx, int sy, int sz) {
+    const auto slot = [this](int a, int b, int c) { return m_vel.slot(a, b, c); };
+    const std::vector<float> source = f;
     for (int sweep = 0; sweep < 100; ++sweep) {
       double change = 0.0, size = 0.0;
       for (int k = 0; k < sz; ++k)
         for (int j = 0; j < sy; ++j)
           for (int i = 0; i < sx; ++i) {
             const auto at = [&](int a, int b, int c) {
-              return f[static_cast<std::size_t>(std::clamp(a, 0, sx - 1) + sx * (std::clamp(b, 0, sy - 1) + sy * std::clamp(c, 0, sz - 1)))];
+              return static_cast<double>(
+                  f[slot(std::clamp(a, 0, sx - 1), std::clamp(b, 0, sy - 1), std::clamp(c, 0, sz - 1))]);
             };
-            const std::size_t idx = static_cast<std::size_t>(i + sx * (j + sy * k));
-            const double x = (source[idx] + ax * (at(i - 1, j, k) + at(i + 1, j, k)) + ay * (at(i, j - 1, k) + at(i, j + 1, k)) +
+            const std::size_t idx = slot(i, j, k);
+            const double x = (static_cast<double>(source[idx]) + ax * (at(i - 1, j, k) + at(i + 1, j, k)) + ay * (at(i, j - 1, k) + at(i, j + 1, k)) +
                               az * (at(i, j, k - 1) + at(i, j, k + 1))) / denom;
-            change = std::max(change, std::abs(x - f[idx]));
+            change = std::max(change, std::abs(x - static_cast<double>(f[idx])));
             size = std::max(size, std::abs(x));
-            scratch[idx] = x;
+            scratch[idx] = static_cast<float>(x);
           }
       std::swap(f, scratch);
-      if (change <= 1e-10 * size) break;
+      if (change <= 1e-6 * size) break;
     }
   };
   solve(m_vel.u, m_next.u, m_vel.nx + 1, m_vel.ny, m_vel.nz);
@@ -759,11 +732,11 @@ void WindField::applyBoundaries() {
 }
 
 void WindField::imposeInflow(MacVelocity& field, const Vec3& inflowMps) const {
-  std::array<std::vector<double>*, 3> comps{&field.u, &field.v, &field.w};
+  std::array<std::vector<float>*, 3> comps{&field.u, &field.v, &field.w};
   for (std::size_t s = 0; s < 6; ++s) {
     if (m_outflow[s]) continue;
     for (std::size_t axis = 0; axis < 3; ++axis) {
-      double* f = comps[axis]->data();
+      float* f = comps[axis]->data();
       const double value = inflowMps[static_cast<Eigen::Index>(axis)];
       const double* factors = m_inflowFactors[s][axis].data();
       for (const FaceRun& run : m_inflowRuns[s][axis]) setRunFaces(f, run.start, run.count, run.stride, factors + run.from, value);
@@ -771,7 +744,7 @@ void WindField::imposeInflow(MacVelocity& field, const Vec3& inflowMps) const {
   }
   // Terrain faces and the ground/lid carry no normal flow.
   for (std::size_t c = 0; c < 3; ++c) {
-    double* f = comps[c]->data();
+    float* f = comps[c]->data();
     for (const FaceRun& run : m_closedRuns[c]) setRunFaces(f, run.start, run.count, run.stride, nullptr, 0.0);
   }
   // Why: each cell of the inflow plane gets the inner normal face that makes it
@@ -785,11 +758,12 @@ void WindField::imposeInflow(MacVelocity& field, const Vec3& inflowMps) const {
 }
 
 SolverStats WindField::projectAndCopy(double tolerance, int maxIterations, const Vec3& inflowChange) {
-  // Why: the projection's last pass writes the single-precision copies the next
-  // advection reads (one pass less per step); advect() makes them itself when it did not.
-  PaddedCopies& copies = *m_padCopies;
-  copies = PaddedCopies{m_padU.data(), m_padV.data(), m_padW.data(), m_lattice.sy, m_lattice.sz, {}, false};
-  m_pressure->setPaddedCopies(&copies);
+  // Why: the projection's last pass fills the field's ghost slots, which the next
+  // advection reads, and finds the largest speeds (one pass less per step); advect()
+  // makes them itself when it did not.
+  GhostedField& ghosts = *m_ghosts;
+  ghosts = GhostedField{};
+  m_pressure->setGhostedField(&ghosts);
   return m_pressure->project(m_vel, tolerance, maxIterations, inflowChange);
 }
 
@@ -821,21 +795,24 @@ std::shared_ptr<const WindSnapshot> WindField::snapshot() const {
 double WindField::divergenceRms() const { return m_pressure->divergenceRms(m_vel); }
 
 double WindField::advectionCopyMismatchMps() const {
-  const PaddedCopies& copies = *m_padCopies;
-  if (!copies.fresh) return -1.0;
+  // Against a fresh fill of a copy of the field: every slot (faces and ghosts) and each
+  // component's largest |value|.
+  const GhostedField& ghosts = *m_ghosts;
+  if (!ghosts.fresh) return -1.0;
+  MacVelocity fresh = m_vel;
+  fresh.fillGhosts();
   const int nx = m_vel.nx, ny = m_vel.ny, nz = m_vel.nz;
-  std::vector<float> fresh(m_padU.size(), 0.0f);
+  const std::size_t o = m_vel.slot(0, 0, 0);
+  const std::ptrdiff_t dj = m_vel.sy, dk = m_vel.sz;
+  const std::array<double, 3> biggest{largestFace(fresh.u.data() + o, nx + 1, ny, nz, dj, dk),
+                                      largestFace(fresh.v.data() + o, nx, ny + 1, nz, dj, dk),
+                                      largestFace(fresh.w.data() + o, nx, ny, nz + 1, dj, dk)};
   double worst = 0.0;
-  const auto compare = [&](const std::vector<double>& f, int sx, int sy, int sz, const std::vector<float>& copy, double copyMax) {
-    std::fill(fresh.begin(), fresh.end(), 0.0f);
-    const double biggest = padReplicate(f, sx, sy, sz, m_lattice.sy, m_lattice.sz, fresh);
-    worst = std::max(worst, std::abs(biggest - copyMax));
-    for (std::size_t q = 0; q < fresh.size(); ++q)
-      worst = std::max(worst, std::abs(static_cast<double>(fresh[q]) - static_cast<double>(copy[q])));
-  };
-  compare(m_vel.u, nx + 1, ny, nz, m_padU, copies.maxAbsMps[0]);
-  compare(m_vel.v, nx, ny + 1, nz, m_padV, copies.maxAbsMps[1]);
-  compare(m_vel.w, nx, ny, nz + 1, m_padW, copies.maxAbsMps[2]);
+  for (std::size_t c = 0; c < 3; ++c) worst = std::max(worst, std::abs(biggest[c] - ghosts.maxAbsMps[c]));
+  const std::array<const std::vector<float>*, 3> now{&m_vel.u, &m_vel.v, &m_vel.w}, ref{&fresh.u, &fresh.v, &fresh.w};
+  for (std::size_t c = 0; c < 3; ++c)
+    for (std::size_t q = 0; q < now[c]->size(); ++q)
+      worst = std::max(worst, std::abs(static_cast<double>((*now[c])[q]) - static_cast<double>((*ref[c])[q])));
   return worst;
 }
 
@@ -843,9 +820,9 @@ void WindField::hashInto(StateHash& h) const {
   h.add(m_timeS);
   h.add(m_speedMps);
   h.add(m_directionDeg);
-  for (double x : m_vel.u) h.add(x);
-  for (double x : m_vel.v) h.add(x);
-  for (double x : m_vel.w) h.add(x);
+  for (float x : m_vel.u) h.add(x);
+  for (float x : m_vel.v) h.add(x);
+  for (float x : m_vel.w) h.add(x);
   m_gusts.hashInto(h);
   m_pressure->hashInto(h);
 }

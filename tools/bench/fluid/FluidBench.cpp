@@ -27,15 +27,20 @@ void windStep(benchmark::State& state, const std::string& env) {
   // so the warm-started solver is in its running regime.
   const int settle = state.range(0) <= 32 ? 100 : 10;
   for (int i = 0; i < settle; ++i) wind.step(kDtS);
-  double iterations = 0.0, worstRelative = 0.0, steps = 0.0;
+  double iterations = 0.0, worstRelative = 0.0, steps = 0.0, worstFloor = 0.0;
   for (auto _ : state) {
     wind.step(kDtS);
-    iterations += wind.stats().iterations;
-    worstRelative = std::max(worstRelative, wind.stats().relativeResidual());
+    const fluid::SolverStats& s = wind.stats();
+    iterations += s.iterations;
+    worstRelative = std::max(worstRelative, s.relativeResidual());
+    // The single-precision floor against the tolerance's target: below 1 on every step
+    // means the relative tolerance, not the floor, ended every solve.
+    worstFloor = std::max(worstFloor, s.residualFloorRms / (def.solver.tolerance * s.residualBeforeRms));
     steps += 1.0;
   }
   state.counters["cg_iterations"] = iterations / steps;
   state.counters["worst_rel_residual"] = worstRelative;
+  state.counters["worst_floor_over_target"] = worstFloor;
   state.counters["cells"] = static_cast<double>(state.range(0) * state.range(0) * state.range(0));
 }
 

@@ -30,6 +30,10 @@ struct SolverStats {
   double residualBeforeRms = 0.0; ///< RMS divergence (1/s) over fluid cells before projection
   double residualAfterRms = 0.0;  ///< RMS divergence (1/s) after (the solver's own residual)
   double residualWarmStartRms = 0.0; ///< RMS residual (1/s) of the warm start, before the first iteration
+  /// Estimate (an upper one) of the RMS divergence (1/s) that rounding the
+  /// single-precision face values leaves, which no solve can go below: the solve stops at
+  /// tolerance × before, or when a round no longer reduces the divergence (at this floor).
+  double residualFloorRms = 0.0;
   /// after / before (0 when there was nothing to remove).
   double relativeResidual() const { return residualBeforeRms > 0.0 ? residualAfterRms / residualBeforeRms : 0.0; }
 };
@@ -44,7 +48,7 @@ struct WindSnapshot {
 };
 
 class PressureSolver;
-struct PaddedCopies;
+struct GhostedField;
 
 /// The domain's six faces, in the order −X, +X, −Y (ground), +Y (top), −Z, +Z.
 enum class Side { MinX = 0, MaxX = 1, MinY = 2, MaxY = 3, MinZ = 4, MaxZ = 5 };
@@ -93,10 +97,9 @@ class WindField {
   double divergenceRms() const;
   double timeS() const { return m_timeS; }
   void hashInto(StateHash& h) const;
-  /// For tests: the largest difference (m/s) between the single-precision copies the next
-  /// advection will read (ghost layers and the Courant test's maxima included) and the
-  /// current field rounded to single precision; 0 when they agree, −1 when the next
-  /// advection will make them itself.
+  /// For tests: the largest difference (m/s) between what the next advection will read
+  /// (the field's ghost slots and the Courant test's maxima) and a fresh fill of them
+  /// from the faces; 0 when they agree, −1 when the next advection will make them itself.
   double advectionCopyMismatchMps() const;
 
  private:
@@ -150,19 +153,18 @@ class WindField {
     std::vector<double> signH, keep;  // sign·h along the axis, and keep
   };
   std::vector<InnerRun> m_innerRuns;
-  static void innerFacesRun(double* n, const double* a, const double* b, double ha, double hb, const InnerRun& run);
-  // Advection's ghost-padded single-precision copies and its output (scratch), all on
-  // one lattice of (nx + 3)(ny + 3)(nz + 3) slots (see WindField.cpp).
+  static void innerFacesRun(float* n, const float* a, const float* b, double ha, double hb, const InnerRun& run);
+  // The field's lattice (MacVelocity's ghost-padded one, shared by the three components)
+  // as advection's kernels index it.
   struct Lattice {
     int px = 0, py = 0, pz = 0;
     std::ptrdiff_t sy = 0, sz = 0;
     std::ptrdiff_t at(int i, int j, int k) const { return (i + 1) + sy * (j + 1) + sz * (k + 1); }
   };
   Lattice m_lattice;
-  std::vector<float> m_padU, m_padV, m_padW, m_padOut;
-  // The projection writes the padded copies as it finishes (see PressureSolver's
-  // PaddedCopies), so advection need not make them; `fresh` says they are current.
-  std::unique_ptr<PaddedCopies> m_padCopies;
+  // The projection fills the ghost slots as it finishes (see PressureSolver's
+  // GhostedField), so advection need not; `fresh` says they are current.
+  std::unique_ptr<GhostedField> m_ghosts;
   std::array<std::vector<std::uint8_t>, 3> m_skipPlane;  // per component and z-plane: 1 = all overwritten by the boundary
   std::array<int, 2> m_uColumns{};  // the first column of u advection computes, and how many (the rest are prescribed)
   std::array<bool, 6> m_outflow{};
