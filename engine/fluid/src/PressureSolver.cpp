@@ -327,11 +327,18 @@ void PressureSolver::buildCoarse() {
   // pressure that varies across the whole domain, as an inflow change needs) slowly;
   // a coarse space of piecewise-constant aggregates handles exactly those (an
   // additive two-level Schwarz preconditioner; Toselli & Widlund 2005, ch. 2).
-  // Aggregates per axis: as many as keep the dense coarse solve (≈ nc² operations)
-  // near a tenth of a fine iteration (≈ 15 operations per cell): nc ≈ √(1.4·N),
-  // capped at 10³ so the factor stays a few megabytes. 16³ → 4³, 64³ → 8³, 128³ → 10³.
+  // Aggregates per axis: nc ≈ √(1.4·N) (sized when the coarse solve was a dense
+  // inverse, nc² operations, near a tenth of a fine iteration), and (fluid7cg, with the
+  // banded factor, nc·cx·cy operations) at least one per 8 cells, capped at 16 per axis
+  // (a band of 256, 4 MB at 128³). 16³ → 4³, 32³ → 6³, 64³ → 8³, 128³ → 16³. At 128³
+  // flat-field 16³ aggregates need 5.9 CG iterations a step instead of 7.0 with 10³
+  // (tako-bench-fluid, 152 against 159 ms a step); at 64³ 4 × 8 × 8, 8 × 8 × 4,
+  // 4 × 8 × 4 and 8 × 4 × 8 cells cost the same as 8³ within the noise (fewer
+  // iterations, 3.46–3.56 against 3.73 on flat-field, 4.52–4.65 against 4.97 on the
+  // hill, paid by the larger coarse solve).
   const double cells = static_cast<double>(m_nx) * m_ny * m_nz;
-  const int perAxis = std::clamp(static_cast<int>(std::lround(std::cbrt(std::sqrt(1.4 * cells)))), 1, 10);
+  const int largest = std::max({m_nx, m_ny, m_nz});
+  const int perAxis = std::clamp(std::max(static_cast<int>(std::lround(std::cbrt(std::sqrt(1.4 * cells)))), (largest + 7) / 8), 1, 16);
   m_bx = std::max(1, (m_nx + perAxis - 1) / perAxis);
   m_by = std::max(1, (m_ny + perAxis - 1) / perAxis);
   m_bz = std::max(1, (m_nz + perAxis - 1) / perAxis);
@@ -347,10 +354,19 @@ void PressureSolver::buildCoarse() {
         const std::size_t c = padded(i, j, k);
         if (m_fluid[c] != 0.0) m_aggregate[c] = i / m_bx + m_cx * (j / m_by + m_cy * (k / m_bz));
       }
-  // Ac = Pᵀ A P, assembled from the 7-point stencil directly.
-  std::vector<double> ac(static_cast<std::size_t>(nc * nc), 0.0);
+  // Ac = Pᵀ A P, assembled from the 7-point stencil directly. Aggregates are numbered x
+  // fastest, then y, then z, so Ac couples a to a ± 1, a ± cx and a ± cx·cy only: a band
+  // of half-width cx·cy (rounded up to whole 8-lane blocks: W), stored row by row as
+  // band[a·W + m] = Ac(a, a − W + m) for m < W, and its diagonal apart.
+  const int w = std::max(8, (m_cx * m_cy + 7) / 8 * 8);
+  m_coarseW = w;
+  const std::size_t ws = static_cast<std::size_t>(w);
+  const std::size_t ncs = static_cast<std::size_t>(nc);
+  std::vector<double> band(ncs * ws, 0.0), diag(ncs, 0.0);
   const auto addEntry = [&](int a, int b, double value) {
-    if (a < nc && b < nc) ac[static_cast<std::size_t>(a * nc + b)] += value;
+    if (a >= nc || b >= nc) return;
+    if (a == b) diag[static_cast<std::size_t>(a)] += value;
+    else if (b < a) band[static_cast<std::size_t>(a) * ws + static_cast<std::size_t>(b - a + w)] += value;
   };
   for (std::size_t c = 0; c < m_diag.size(); ++c) {
     const int a = m_aggregate[c];
@@ -363,70 +379,40 @@ void PressureSolver::buildCoarse() {
       addEntry(m_aggregate[d], a, -off);
     }
   }
-  for (int a = 0; a < nc; ++a)
-    if (ac[static_cast<std::size_t>(a * nc + a)] == 0.0) ac[static_cast<std::size_t>(a * nc + a)] = 1.0;
-  // Dense Cholesky (the coarse matrix is SPD: every aggregate reaches an outflow).
-  m_coarseL.assign(ac.size(), 0.0);
-  for (int r = 0; r < nc; ++r)
-    for (int q = 0; q <= r; ++q) {
-      double sum = ac[static_cast<std::size_t>(r * nc + q)];
-      const double* lr = m_coarseL.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(nc);
-      const double* lq = m_coarseL.data() + static_cast<std::size_t>(q) * static_cast<std::size_t>(nc);
-      for (int t = 0; t < q; ++t) sum -= lr[t] * lq[t];
-      if (r == q) m_coarseL[static_cast<std::size_t>(r * nc + r)] = std::sqrt(std::max(sum, 1e-300));
-      else m_coarseL[static_cast<std::size_t>(r * nc + q)] = sum / m_coarseL[static_cast<std::size_t>(q * nc + q)];
+  for (std::size_t a = 0; a < ncs; ++a)
+    if (diag[a] == 0.0) diag[a] = 1.0;
+  // Why (fluid7cg): Ac⁻¹ was a dense inverse, nc² floats read every CG iteration (1 MB
+  // at 64³'s 512 aggregates, out of the caches by the time it is read again, and the
+  // reason more aggregates did not pay). A banded Cholesky factor Ac = L Lᵀ (the band
+  // fills in, nothing outside it) is nc·W floats (128 KB at 512 aggregates), built in
+  // O(nc·W²) instead of O(nc³), and solved by one forward and one backward
+  // substitution. Built in double, stored in single precision like the rest of the
+  // preconditioner (the coarse level is then exactly (L̃ L̃ᵀ)⁻¹ of the rounded factor,
+  // symmetric positive definite whatever the rounding). The coarse matrix is SPD:
+  // every aggregate reaches an outflow.
+  std::vector<double> lb(ncs * ws, 0.0), ld(ncs, 0.0);
+  for (int r = 0; r < nc; ++r) {
+    const std::size_t rs = static_cast<std::size_t>(r);
+    for (int t = std::max(0, r - w); t < r; ++t) {
+      const std::size_t ts = static_cast<std::size_t>(t);
+      double sum = band[rs * ws + static_cast<std::size_t>(t - r + w)];
+      for (int u = std::max(0, r - w); u < t; ++u)
+        sum -= lb[rs * ws + static_cast<std::size_t>(u - r + w)] * lb[ts * ws + static_cast<std::size_t>(u - t + w)];
+      lb[rs * ws + static_cast<std::size_t>(t - r + w)] = sum / ld[ts];
     }
-  // Why: the preconditioner applies Ac⁻¹ every iteration; as an explicit (symmetric)
-  // inverse that is one dependency-free matrix–vector product instead of two
-  // triangular solves. Column a = L⁻ᵀ L⁻¹ e_a; stored symmetrised, in single precision
-  // like the rest of the preconditioner.
-  std::vector<double> inv(ac.size(), 0.0);
-  const auto L = [&](int r, int q) { return m_coarseL[static_cast<std::size_t>(r * nc + q)]; };
-  // Why: the backward solve runs down L's columns; a transposed copy makes them rows
-  // (contiguous, the same operations in the same order), which took the inverse at 64³
-  // (nc = 512) from most of a second to a fraction of that.
-  std::vector<double> lt(ac.size(), 0.0);
-  for (int r = 0; r < nc; ++r)
-    for (int q = 0; q <= r; ++q) lt[static_cast<std::size_t>(q * nc + r)] = L(r, q);
-  // Why: each column's solves are chains of dependent multiply-adds; four columns in
-  // lockstep are four independent chains. Column a + l starts l rows later than column
-  // a: its extra leading terms multiply an exact 0 and leave its sums unchanged, so
-  // every column gets the same operations in the same order as alone.
-  constexpr int kLanes = 4;
-  std::vector<double> ys(static_cast<std::size_t>(nc) * kLanes, 0.0);
-  for (int a0 = 0; a0 < nc; a0 += kLanes) {
-    const int lanes = std::min(kLanes, nc - a0);
-    for (int r = 0; r < nc; ++r) {
-      std::array<double, kLanes> sum{};
-      for (int l = 0; l < kLanes; ++l) sum[static_cast<std::size_t>(l)] = r == a0 + l ? 1.0 : 0.0;
-      for (int t = a0; t < r; ++t) {
-        const double lrt = L(r, t);
-        const double* yt = ys.data() + static_cast<std::size_t>(t) * kLanes;
-        for (int l = 0; l < kLanes; ++l) sum[static_cast<std::size_t>(l)] -= lrt * yt[l];
-      }
-      double* yr = ys.data() + static_cast<std::size_t>(r) * kLanes;
-      for (int l = 0; l < kLanes; ++l) yr[l] = r < a0 + l ? 0.0 : sum[static_cast<std::size_t>(l)] / L(r, r);
+    double sum = diag[rs];
+    for (int u = std::max(0, r - w); u < r; ++u) {
+      const double l = lb[rs * ws + static_cast<std::size_t>(u - r + w)];
+      sum -= l * l;
     }
-    for (int r = nc - 1; r >= 0; --r) {
-      double* yr = ys.data() + static_cast<std::size_t>(r) * kLanes;
-      std::array<double, kLanes> sum{yr[0], yr[1], yr[2], yr[3]};
-      const double* ltr = lt.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(nc);
-      for (int t = r + 1; t < nc; ++t) {
-        const double* yt = ys.data() + static_cast<std::size_t>(t) * kLanes;
-        for (int l = 0; l < kLanes; ++l) sum[static_cast<std::size_t>(l)] -= ltr[t] * yt[l];
-      }
-      for (int l = 0; l < kLanes; ++l) yr[l] = sum[static_cast<std::size_t>(l)] / L(r, r);
-    }
-    for (int r = 0; r < nc; ++r)
-      for (int l = 0; l < lanes; ++l)
-        inv[static_cast<std::size_t>(r * nc + a0 + l)] = ys[static_cast<std::size_t>(r) * kLanes + static_cast<std::size_t>(l)];
+    ld[rs] = std::sqrt(std::max(sum, 1e-300));
   }
-  m_coarseInv.assign(inv.size(), 0.0f);
-  for (int r = 0; r < nc; ++r)
-    for (int q = 0; q < nc; ++q)
-      m_coarseInv[static_cast<std::size_t>(r * nc + q)] =
-          static_cast<float>(0.5 * (inv[static_cast<std::size_t>(r * nc + q)] + inv[static_cast<std::size_t>(q * nc + r)]));
-  m_coarseL.clear();
+  m_coarseBand.assign(lb.size(), 0.0f);
+  for (std::size_t q = 0; q < lb.size(); ++q) m_coarseBand[q] = static_cast<float>(lb[q]);
+  m_coarseInvDiag.assign(ncs, 0.0f);
+  for (std::size_t a = 0; a < ncs; ++a) m_coarseInvDiag[a] = static_cast<float>(1.0 / ld[a]);
+  // (W zeros before the coarse unknowns: the band's entries before row 0 are 0 and read them)
+  m_coarseY.assign(ws + ncs, 0.0f);
   m_coarseR.assign(static_cast<std::size_t>(nc), 0.0f);
   m_coarseX.assign(static_cast<std::size_t>(nc), 0.0f);
   m_coarseRows.assign(static_cast<std::size_t>(m_nx) * static_cast<std::size_t>(m_cy * m_cz), 0.0f);
@@ -596,39 +582,8 @@ double PressureSolver::preconditionForward(const float* r) {
       cr[a] = sum;
     }
   }
-  // x = Ac⁻¹ r_c as a sum of the inverse's columns (contiguous: it is symmetric).
-  // Why: 32 (then 8) entries of x are accumulated in registers over all the columns,
-  // instead of x being loaded and stored once per column; each entry still sums the
-  // columns in order 0, 1, …, nc − 1, so the result is the same bit for bit.
   float* cx = m_coarseX.data();
-  const float* inv = m_coarseInv.data();
-  const std::size_t ncs = static_cast<std::size_t>(nc);
-  int a0 = 0;
-  for (; a0 + 32 <= nc; a0 += 32) {
-    Vec8 x0{}, x1{}, x2{}, x3{};
-    for (std::size_t b = 0; b < ncs; ++b) {
-      const float* col = inv + b * ncs + static_cast<std::size_t>(a0);
-      const float rb = cr[b];
-      x0 += Vec8(at8(col)) * rb;
-      x1 += Vec8(at8(col + 8)) * rb;
-      x2 += Vec8(at8(col + 16)) * rb;
-      x3 += Vec8(at8(col + 24)) * rb;
-    }
-    at8(cx + a0) = x0;
-    at8(cx + a0 + 8) = x1;
-    at8(cx + a0 + 16) = x2;
-    at8(cx + a0 + 24) = x3;
-  }
-  for (; a0 + 8 <= nc; a0 += 8) {
-    Vec8 x0{};
-    for (std::size_t b = 0; b < ncs; ++b) x0 += Vec8(at8(inv + b * ncs + static_cast<std::size_t>(a0))) * cr[b];
-    at8(cx + a0) = x0;
-  }
-  for (int a = a0; a < nc; ++a) {
-    float x = 0.0f;
-    for (std::size_t b = 0; b < ncs; ++b) x += inv[b * ncs + static_cast<std::size_t>(a)] * cr[b];
-    cx[a] = x;
-  }
+  coarseSolve(cr, cx);
   float rcx = 0.0f;
   for (int a = 0; a < nc; ++a) rcx += cr[a] * cx[a];
   // Each block row's coarse values expanded along x: runs of m_bx equal values.
@@ -637,6 +592,32 @@ double PressureSolver::preconditionForward(const float* r) {
     for (int i0 = 0, a = m_cx * block; i0 < nx; i0 += m_bx, ++a) std::fill(cRow + i0, cRow + std::min(i0 + m_bx, nx), cx[a]);
   }
   return static_cast<double>(TAKO_SUM_LANES(qq4) + qqTail) + static_cast<double>(rcx);
+}
+
+TAKO_FLUID_SIMD
+void PressureSolver::coarseSolve(const float* g, float* x) {
+  // x = Ac⁻¹ r_c by the banded factor (see buildCoarse): forward L y = r_c, a row's
+  // band times the W values before it (eight lanes, then the lanes: a fixed order);
+  // backward Lᵀ x = y by columns of Lᵀ, which are L's rows (contiguous): x_a is final
+  // once the rows after it have been subtracted, then a's row times x_a is subtracted
+  // from the W values before it. (The zeros before row 0 stay 0: the band is 0 there.)
+  const std::size_t ncs = static_cast<std::size_t>(m_cx * m_cy * m_cz);
+  const std::size_t ws = static_cast<std::size_t>(m_coarseW);
+  const float* const lb = m_coarseBand.data();
+  const float* const invD = m_coarseInvDiag.data();
+  float* const y = m_coarseY.data();
+  for (std::size_t a = 0; a < ncs; ++a) {
+    const float* la = lb + a * ws;
+    Vec8 acc{};
+    for (std::size_t m = 0; m < ws; m += 8) acc += Vec8(at8(la + m)) * Vec8(at8(y + a + m));
+    y[ws + a] = (g[a] - TAKO_SUM_LANES8(acc)) * invD[a];
+  }
+  for (std::size_t a = ncs; a-- > 0;) {
+    const float xa = y[ws + a] * invD[a];
+    x[a] = xa;
+    const float* la = lb + a * ws;
+    for (std::size_t m = 0; m < ws; m += 8) at8(y + a + m) -= Vec8(at8(la + m)) * xa;
+  }
 }
 
 TAKO_FLUID_SIMD

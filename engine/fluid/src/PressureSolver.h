@@ -98,12 +98,16 @@ class PressureSolver {
   std::vector<float> m_prec;  // MIC(0)'s diagonal; its other terms follow from it (preconditionForward)
   std::vector<float> m_rowScratch, m_chainScratch;  // one row with three zeros on either side
   void buildCoarse();
+  void coarseSolve(const float* g, float* x);  // x = Ac⁻¹ g (fluid7cg: by the banded factor)
   // Two-level preconditioner: cells grouped into 4³ to 10³ aggregates; the
   // coarse operator Pᵀ A P (P piecewise constant on fluid cells) is inverted densely.
   int m_bx = 1, m_by = 1, m_bz = 1, m_cx = 1, m_cy = 1, m_cz = 1;
   std::vector<int> m_aggregate;            // per padded cell, −1 for ghosts and solids
-  std::vector<double> m_coarseL;             // dense Cholesky factor (row-major, lower), while building
-  std::vector<float> m_coarseInv;            // Ac⁻¹ (symmetric, nc × nc)
+  // fluid7cg: Ac = L Lᵀ, banded (see buildCoarse): L's row a below the diagonal as
+  // m_coarseW entries (columns a − W … a − 1), and 1 / L(a, a).
+  int m_coarseW = 8;
+  std::vector<float> m_coarseBand, m_coarseInvDiag;
+  std::vector<float> m_coarseY;              // the substitutions' vector, after W zeros
   std::vector<float> m_coarseR, m_coarseX;   // coarse residual and correction
   std::vector<float> m_coarseRows;           // one row of nx per block row (j / m_by, k / m_bz), scratch
   // fluid5b: each axis's coupling 1/h², and the 8-cell blocks of the 7-point run where
