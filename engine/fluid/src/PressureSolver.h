@@ -99,8 +99,8 @@ class PressureSolver {
   std::vector<float> m_rowScratch, m_chainScratch;  // one row with three zeros on either side
   void buildCoarse();
   void coarseSolve(const float* g, float* x);  // x = Ac⁻¹ g (fluid7cg: by the banded factor)
-  // Two-level preconditioner: cells grouped into 4³ to 10³ aggregates; the
-  // coarse operator Pᵀ A P (P piecewise constant on fluid cells) is inverted densely.
+  // Two-level preconditioner: cells grouped into 4³ to 16³ aggregates; the coarse
+  // operator Pᵀ A P (P piecewise constant on fluid cells) by its banded Cholesky factor.
   int m_bx = 1, m_by = 1, m_bz = 1, m_cx = 1, m_cy = 1, m_cz = 1;
   std::vector<int> m_aggregate;            // per padded cell, −1 for ghosts and solids
   // fluid7cg: Ac = L Lᵀ, banded (see buildCoarse): L's row a below the diagonal as
