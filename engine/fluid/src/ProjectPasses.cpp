@@ -1,8 +1,9 @@
 // fluid/ProjectPasses (private): the projection's passes outside the CG iterations,
 // each fused so that the grid is read once where project() used to read it two to
 // four times: the right-hand side with its norm, the warm start with its residual, and
-// the gradient step with the fresh divergence measurement. Same operations in the same
-// order as the separate passes they replace, so the same result bit for bit.
+// the gradient step with the fresh divergence measurement, the single-precision floor
+// estimate and the ghost slots for the next advection. In single precision like the
+// field (round fluid7), but φ, whose differences move the faces, and the norms' sums.
 
 #include "PressureSolver.h"
 
@@ -31,11 +32,20 @@ using Long4 = std::int64_t __attribute__((vector_size(32)));
 using Float4 = float __attribute__((vector_size(16)));
 using Bits4 = std::uint32_t __attribute__((vector_size(16)));
 
-inline Float4 load4fx(const float* p) {
+// Four floats as a value, read and written at any float address; four floats read as four
+// doubles (exact; a macro: a 32-byte vector is never returned by value).
+inline Float4 load4f(const float* p) {
   Float4 v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
+inline void store4f(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
+#define TAKO_WIDEN4(p) __builtin_convertvector(load4f(p), Double4)
+
+// One row of n faces of a component moved by the pressure gradient, in single precision:
+// f −= mask·float(p − p_back)·(1/h) (p at the row's cells, p_back at the cells `back` slots
+// before them; the pressure difference in double, since φ is), folding the new values'
+// |value| bits into `biggest` (for finite floats their order is the integers' order).
 inline __attribute__((always_inline)) void moveFacesF(float* __restrict f, const float* __restrict mask,
                                                       const double* __restrict p, std::ptrdiff_t back, float ih, int n,
                                                       Bits4& biggest) {
@@ -43,7 +53,7 @@ inline __attribute__((always_inline)) void moveFacesF(float* __restrict f, const
   for (; i + 4 <= n; i += 4) {
     const Double4 d = Double4(at4(p + i)) - Double4(at4(p + i - back));
     const Float4 df = __builtin_convertvector(d, Float4);
-    const Float4 nf = load4fx(f + i) - (load4fx(mask + i) * df) * ih;
+    const Float4 nf = load4f(f + i) - (load4f(mask + i) * df) * ih;
     std::memcpy(f + i, &nf, sizeof nf);
     const Bits4 b = __builtin_bit_cast(Bits4, nf) & 0x7fffffffu;
     biggest = biggest > b ? biggest : b;
@@ -53,48 +63,32 @@ inline __attribute__((always_inline)) void moveFacesF(float* __restrict f, const
     biggest[0] = std::max(biggest[0], std::bit_cast<std::uint32_t>(f[i]) & 0x7fffffffu);
   }
 }
+
+// One row of r = −∇·u in single precision (the right-hand side, and the fresh residual
+// after the gradient step): ur (nx + 1 x-faces), vr/vr1 (the y-faces below/above), wr/wr1
+// (behind/in front), f the fluid mask. The differences of close face values are exact;
+// each product and sum rounds to 2⁻²⁴ of itself (the tests bound the difference from a
+// double measurement by 5·2⁻²⁴·Σ|term|).
 inline __attribute__((always_inline)) void negDivergenceRowF(const float* __restrict ur, const float* __restrict vr,
                                                              const float* __restrict vr1, const float* __restrict wr,
                                                              const float* __restrict wr1, const float* __restrict f,
                                                              float ihx, float ihy, float ihz, int nx, float* __restrict out) {
   int i = 0;
   for (; i + 4 <= nx; i += 4) {
-    const Float4 du = load4fx(ur + i + 1) - load4fx(ur + i);
-    const Float4 dv = load4fx(vr1 + i) - load4fx(vr + i);
-    const Float4 dw = load4fx(wr1 + i) - load4fx(wr + i);
-    const Float4 o = -(load4fx(f + i) * ((du * ihx + dv * ihy) + dw * ihz));
+    const Float4 du = load4f(ur + i + 1) - load4f(ur + i);
+    const Float4 dv = load4f(vr1 + i) - load4f(vr + i);
+    const Float4 dw = load4f(wr1 + i) - load4f(wr + i);
+    const Float4 o = -(load4f(f + i) * ((du * ihx + dv * ihy) + dw * ihz));
     std::memcpy(out + i, &o, sizeof o);
   }
   for (; i < nx; ++i) out[i] = -(f[i] * ((ur[i + 1] - ur[i]) * ihx + (vr1[i] - vr[i]) * ihy + (wr1[i] - wr[i]) * ihz));
 }
 
-// Four floats read as four doubles (exact). A macro: a 32-byte vector is never returned by value.
-#define TAKO_WIDEN4(p) __builtin_convertvector(load4f(p), Double4)
-inline Float4 load4f(const float* p) {
-  Float4 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void store4f(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
-
-// Why: the squared norm is summed exactly as PressureSolver::dot sums it: four partial
-// sums, x[c] going to sum c mod 4, each in increasing c (then (s0 + s1) + (s2 + s3)).
-// Here lane l of `s` is sum l. Rows are added one at a time as they are computed, in
-// the aligned groups of four that dot() uses, the group's slots outside the row
-// [c0, c0 + len) masked to zero (a zero term changes no sum; the cells never visited
-// are the ghosts, zero in the vectors these norms are taken of).
-inline __attribute__((always_inline)) void addSquares(const double* x, std::size_t c0, std::size_t len, Double4& s) {
-  const std::int64_t begin = static_cast<std::int64_t>(c0), end = static_cast<std::int64_t>(c0 + len);
-  for (std::int64_t g = begin & ~std::int64_t{3}; g < end; g += 4) {
-    const Long4 lane = Long4{0, 1, 2, 3} + g;
-    const Double4 v = at4(x + g);
-    s += ((lane >= begin) & (lane < end)) ? v * v : Double4{};
-  }
-}
-
-// The same for a single-precision vector, each value widened before it is squared, into
-// two sums (s[0] the even groups of four, s[1] the odd): one chain of additions waited
-// on its own latency (4 cycles a group).
+// Why: |x|² over a row [c0, c0 + len) of a single-precision vector, each value widened
+// before it is squared, in the aligned groups of four of the padded grid, the group's
+// slots outside the row masked to zero (the cells never visited are the ghosts, zero in
+// the vectors these norms are taken of), into two sums (s0 the even groups, s1 the odd):
+// one chain of additions waited on its own latency (4 cycles a group).
 inline __attribute__((always_inline)) void addSquaresF(const float* x, std::size_t c0, std::size_t len, Double4& s0,
                                                        Double4& s1) {
   const std::int64_t begin = static_cast<std::int64_t>(c0), end = static_cast<std::int64_t>(c0 + len);
@@ -111,39 +105,6 @@ inline __attribute__((always_inline)) void addSquaresF(const float* x, std::size
   }
   if (g < end) group(g, s0);
 }
-
-// One row of r = −∇·u (the right-hand side, and the fresh residual after the gradient
-// step): ur (nx + 1 x-faces), vr/vr1 (the y-faces below/above), wr/wr1
-// (behind/in front), f the fluid mask, the same expression as computeDivergence's.
-inline __attribute__((always_inline)) void negDivergenceRow(const float* __restrict ur, const float* __restrict vr,
-                                                            const float* __restrict vr1, const float* __restrict wr,
-                                                            const float* __restrict wr1, const double* __restrict f,
-                                                            double ihx, double ihy, double ihz, int nx, double* __restrict out) {
-  int i = 0;
-  for (; i + 4 <= nx; i += 4) {
-    const Double4 du = TAKO_WIDEN4(ur + i + 1) - TAKO_WIDEN4(ur + i);
-    const Double4 dv = TAKO_WIDEN4(vr1 + i) - TAKO_WIDEN4(vr + i);
-    const Double4 dw = TAKO_WIDEN4(wr1 + i) - TAKO_WIDEN4(wr + i);
-    at4(out + i) = -(Double4(at4(f + i)) * ((du * ihx + dv * ihy) + dw * ihz));
-  }
-  const auto d = [](float x) { return static_cast<double>(x); };
-  for (; i < nx; ++i)
-    out[i] = -(f[i] * ((d(ur[i + 1]) - d(ur[i])) * ihx + (d(vr1[i]) - d(vr[i])) * ihy + (d(wr1[i]) - d(wr[i])) * ihz));
-}
-
-// One row of n faces of a component moved by the pressure gradient: f −= mask·(p − p_back)/h
-// (p at the row's cells, p_back at the cells `back` slots before them), as before:
-// f[i] − ((mask[i]·(p[i] − p[i − back]))·(1/h)).
-inline __attribute__((always_inline)) void moveFaces(float* __restrict f, const double* __restrict mask,
-                                                     const double* __restrict p, std::ptrdiff_t back, double ih, int n) {
-  int i = 0;
-  for (; i + 4 <= n; i += 4) {
-    const Double4 d = Double4(at4(p + i)) - Double4(at4(p + i - back));
-    store4f(f + i, __builtin_convertvector(TAKO_WIDEN4(f + i) - (Double4(at4(mask + i)) * d) * ih, Float4));
-  }
-  for (; i < n; ++i) f[i] = static_cast<float>(static_cast<double>(f[i]) - mask[i] * (p[i] - p[i - back]) * ih);
-}
-
 
 inline double sumLanes(const Double4& s) { return (s[0] + s[1]) + (s[2] + s[3]); }
 
