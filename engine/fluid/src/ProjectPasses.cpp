@@ -106,6 +106,22 @@ inline __attribute__((always_inline)) void addSquaresF(const float* x, std::size
   if (g < end) group(g, s0);
 }
 
+// The warm start's residual: four values stored, and their squares added to `sum` (in double).
+inline __attribute__((always_inline)) void storeAndSquare(float* r, Float4 rc, Double4& sum) {
+  store4f(r, rc);
+  const Double4 rd = __builtin_convertvector(rc, Double4);
+  sum += rd * rd;
+}
+
+// group(c, sum) for c = 0, 4, 8, … < n8, the even groups into s0 and the odd into s1.
+template <typename Group>
+inline __attribute__((always_inline)) void inTwoChains(std::size_t n8, Double4& s0, Double4& s1, Group&& group) {
+  for (std::size_t c = 0; c < n8; c += 8) {
+    group(c, s0);
+    group(c + 4, s1);
+  }
+}
+
 inline double sumLanes(const Double4& s) { return (s[0] + s[1]) + (s[2] + s[3]); }
 
 // The largest of four lanes of |value| bits, as a float.
@@ -177,17 +193,9 @@ double PressureSolver::rhsAndWarmStart(const MacVelocity& g, const Vec3& amount,
   // themselves, and r = b − (b_old − r_old) is a difference of close numbers, exact or
   // nearly; φ stays double, its inflow response added in double.)
   if (!basis) {
-    const auto group = [&](std::size_t c, Double4& sum) __attribute__((always_inline)) {
-      const Float4 tc = load4f(rhsOld + c) - load4f(r + c);
-      const Float4 rc = load4f(rhs + c) - tc;
-      store4f(r + c, rc);
-      const Double4 rd = __builtin_convertvector(rc, Double4);
-      sum += rd * rd;
-    };
-    for (std::size_t c = 0; c < n8; c += 8) {
-      group(c, s0);
-      group(c + 4, s1);
-    }
+    inTwoChains(n8, s0, s1, [&](std::size_t c, Double4& sum) __attribute__((always_inline)) {
+      storeAndSquare(r + c, load4f(rhs + c) - (load4f(rhsOld + c) - load4f(r + c)), sum);
+    });
     for (std::size_t c = n8; c < n; ++c) {
       r[c] = rhs[c] - (rhsOld[c] - r[c]);
       s0[0] += static_cast<double>(r[c]) * static_cast<double>(r[c]);
@@ -202,18 +210,11 @@ double PressureSolver::rhsAndWarmStart(const MacVelocity& g, const Vec3& amount,
     const float* t1 = m_basisA[1].data();
     const float* t2 = m_basisA[2].data();
     double* phi = m_phi.data();
-    const auto group = [&](std::size_t c, Double4& sum) __attribute__((always_inline)) {
+    inTwoChains(n8, s0, s1, [&](std::size_t c, Double4& sum) __attribute__((always_inline)) {
       at4(phi + c) += (a0 * TAKO_WIDEN4(b0 + c) + a1 * TAKO_WIDEN4(b1 + c)) + a2 * TAKO_WIDEN4(b2 + c);
       const Float4 tc = (load4f(rhsOld + c) - load4f(r + c)) + ((f0 * load4f(t0 + c) + f1 * load4f(t1 + c)) + f2 * load4f(t2 + c));
-      const Float4 rc = load4f(rhs + c) - tc;
-      store4f(r + c, rc);
-      const Double4 rd = __builtin_convertvector(rc, Double4);
-      sum += rd * rd;
-    };
-    for (std::size_t c = 0; c < n8; c += 8) {
-      group(c, s0);
-      group(c + 4, s1);
-    }
+      storeAndSquare(r + c, load4f(rhs + c) - tc, sum);
+    });
     const auto d = [](float x) { return static_cast<double>(x); };
     for (std::size_t c = n8; c < n; ++c) {
       phi[c] += (a0 * d(b0[c]) + a1 * d(b1[c])) + a2 * d(b2[c]);
