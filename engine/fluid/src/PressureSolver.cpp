@@ -794,7 +794,7 @@ double PressureSolver::updateCorrection(float alpha) {
   // fixed order (eight lanes, then the lanes), so the result is the same in every build
   // of the loop, and in single precision like the vectors: a few hundred terms per lane
   // give a relative error near 1e-5, which CG's step lengths tolerate; the residual that
-  // decides convergence is measured afresh in double (see solve()).
+  // decides convergence is measured afresh from the velocities (see project()).
   const std::size_t n = m_fr.size(), n8 = n - n % 8;
   float* e = m_fe.data();
   float* r = m_fr.data();
@@ -1054,7 +1054,8 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   // exact response to this step's inflow change; both in one pass, as the difference
   // of the two changes.
   // Why: A φ = m_rhs − m_r from the end of the last solve (the gradient pass's fresh
-  // residual; exact, in double), and the basis responses A φ_c are stored, so the warm
+  // residual; exact but for the single-precision field's rounding), and the basis
+  // responses A φ_c are stored, so the warm
   // start's A φ follows in the same pass as the new right-hand side (rhsAndWarmStart)
   // instead of being recomputed; it is recomputed after any change of the operator.
   double rNorm2 = 0.0;
@@ -1078,8 +1079,9 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   stats.residualWarmStartRms = std::sqrt(rNorm2 / count);
 
   // Why: the rounds of solve(), but each round's residual is the divergence of the
-  // updated velocities, measured afresh (cheaper than A φ in double, and exactly what
-  // divergenceRms() reports); A φ = b + ∇·u then follows for the next warm start.
+  // updated velocities, measured afresh (cheaper than A φ in double, and what
+  // divergenceRms() measures, to the float arithmetic's rounding); A φ = b + ∇·u then
+  // follows for the next warm start.
   // The first round moves u by the whole φ (warm start and correction), later ones by
   // their correction only.
   // (φ += e is done in the gradient pass, row by row.)

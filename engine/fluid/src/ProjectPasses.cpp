@@ -231,8 +231,9 @@ double PressureSolver::rhsAndWarmStart(const MacVelocity& g, const Vec3& amount,
 TAKO_FLUID_SIMD
 double PressureSolver::gradientAndResidual(MacVelocity& vel, double* p, const float* add) {
   // Why: u ← u − ∇p on the faces where the gradient acts (the masks; a ghost's p = 0 is
-  // the outflow's ambient pressure), in double, and the fresh measurement of what divergence is
-  // left (computeDivergence), in one sweep over the cell rows: row (j, k) moves its
+  // the outflow's ambient pressure), in single precision with p's differences taken in
+  // double, and the fresh measurement of what divergence is left (computeDivergence's,
+  // in float), in one sweep over the cell rows: row (j, k) moves its
   // x-faces, its upper y-faces (row j + 1) and its upper z-faces (plane k + 1); the
   // lower ones were moved by the rows before it (or, for j = 0 and k = 0, first), so
   // the row's six faces are final when its divergence is taken, still in the cache.
