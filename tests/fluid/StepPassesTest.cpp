@@ -32,9 +32,9 @@ WindField makeField(const EnvironmentDef& def, std::uint64_t seed = 7) {
 // single-precision measurement, test::roundingOf; formerly 1e-9 relative: round-off of
 // the double divergence, far above 1e-16 per operation).
 void expectProjected(const WindField& wind, double tolerance, const char* what, int step) {
-  // The copies the projection left for the next advection are the field, exactly (each
-  // value rounded once to single precision, each ghost the nearest edge value).
-  EXPECT_EQ(wind.advectionCopyMismatchMps(), 0.0) << what << " step " << step;
+  // What the projection left for the next advection is exact: each ghost slot the
+  // nearest face's value, and the Courant test's maxima the faces' largest speeds.
+  EXPECT_EQ(wind.advectionGhostMismatchMps(), 0.0) << what << " step " << step;
   const SolverStats& s = wind.stats();
   EXPECT_LE(s.relativeResidual(), tolerance) << what << " step " << step;
   EXPECT_NEAR(wind.divergenceRms(), s.residualAfterRms, roundingOf(wind)) << what << " step " << step;
@@ -55,7 +55,7 @@ TEST(StepPasses, MovedFieldStepsExactlyLikeTheOriginal) {
     a.step(kDtS);
     d.step(kDtS);
   }
-  EXPECT_EQ(d.advectionCopyMismatchMps(), 0.0);
+  EXPECT_EQ(d.advectionGhostMismatchMps(), 0.0);
   EXPECT_EQ(a.velocity().u, d.velocity().u);
   EXPECT_EQ(a.velocity().v, d.velocity().v);
   EXPECT_EQ(a.velocity().w, d.velocity().w);

@@ -794,7 +794,7 @@ std::shared_ptr<const WindSnapshot> WindField::snapshot() const {
 
 double WindField::divergenceRms() const { return m_pressure->divergenceRms(m_vel); }
 
-double WindField::advectionCopyMismatchMps() const {
+double WindField::advectionGhostMismatchMps() const {
   // Against a fresh fill of a copy of the field: every slot (faces and ghosts) and each
   // component's largest |value|.
   const GhostedField& ghosts = *m_ghosts;

@@ -100,7 +100,7 @@ class WindField {
   /// For tests: the largest difference (m/s) between what the next advection will read
   /// (the field's ghost slots and the Courant test's maxima) and a fresh fill of them
   /// from the faces; 0 when they agree, −1 when the next advection will make them itself.
-  double advectionCopyMismatchMps() const;
+  double advectionGhostMismatchMps() const;
 
  private:
   struct InflowFace {
