@@ -835,71 +835,106 @@ void PressureSolver::clearHistory() {
     m_histX[static_cast<std::size_t>(i)].assign(m_fr.size(), 0.0f);
     m_histAX[static_cast<std::size_t>(i)].assign(m_fr.size(), 0.0f);
   }
-  m_histNorm.fill(0.0);
+  for (auto& row : m_gram) row.fill(0.0);
+  m_histUsed.fill(false);
   m_histNext = 0;
 }
 
 TAKO_FLUID_SIMD
-void PressureSolver::addToHistory() {
-  // The correction just found (e, with A e from the inner CG's residuals, below), made A-orthogonal to the
-  // stored ones that stay (Gram–Schmidt in the energy inner product; single precision
-  // like the CG that found it: orthogonality to 1e-5 is all the projection needs),
-  // replaces the oldest.
-  constexpr std::size_t H = static_cast<std::size_t>(kHistory);
-  const std::size_t slot = static_cast<std::size_t>(m_histNext);
-  m_histNext = (m_histNext + 1) % kHistory;
-  m_histNorm[slot] = 0.0;
-  const std::size_t n = m_fe.size(), n8 = n - n % 8;
+const float* PressureSolver::addToHistory() {
+  // The correction just found (e, with A e from the inner CG's residuals, below) replaces
+  // the oldest, as it is, and the Gram matrix gets its row: X_newᵀ A X_j for the others and
+  // X_newᵀ A X_new.
+  // Why (round fluid9): rounds 6–8 made each correction A-orthogonal to the ones kept
+  // (Gram–Schmidt in the energy inner product), which cost a pass reading every stored
+  // vector and writing two (fifteen vectors' worth of reads and writes); solving the 3 × 3
+  // system G g = Xᵀ r in the projection instead (projectionCoefficients) costs nothing on
+  // the grid, and the store is one pass of six: e becomes the slot by a swap of buffers
+  // (not copied), A e is written, and the dots are taken on the way. The span is the last
+  // three corrections themselves (the orthogonalised ones carried parts of corrections
+  // already dropped).
   // Why (fluid6a): the inner CG's residual is r = r₀ − A e, r₀ the residual it was
   // given (m_r, still the warm start's), so A e = r₀ − r follows from two vectors it has
   // instead of being accumulated in a vector of its own every iteration (one stream
   // less per iteration and in the projection's start). The difference of the two
   // rounds like the accumulated sum (both are the same sums of α·A s, in float).
-  const float* e = m_fe.data();
+  constexpr std::size_t H = static_cast<std::size_t>(kHistory);
+  const std::size_t slot = static_cast<std::size_t>(m_histNext);
+  m_histNext = (m_histNext + 1) % kHistory;
+  m_histX[slot].swap(m_fe);
+  m_histUsed[slot] = false;
+  const std::size_t n = m_fr.size(), n8 = n - n % 8;
+  const float* e = m_histX[slot].data();
   const float* r0 = m_r.data();
   const float* rf = m_fr.data();
-  std::array<const float*, H> x{}, ax{};
-  for (std::size_t i = 0; i < H; ++i) {
-    x[i] = m_histX[i].data();
-    ax[i] = m_histAX[i].data();
-  }
-  std::array<Vec8, H> acc{};
-  for (std::size_t c = 0; c < n8; c += 8)
-    for (std::size_t i = 0; i < H; ++i) acc[i] += at8(ax[i] + c) * at8(e + c);
-  std::array<float, H> h{};
-  for (std::size_t i = 0; i < H; ++i) {
-    float sum = TAKO_SUM_LANES8(acc[i]);
-    for (std::size_t c = n8; c < n; ++c) sum += ax[i][c] * e[c];
-    h[i] = m_histNorm[i] > 0.0 ? static_cast<float>(static_cast<double>(sum) / m_histNorm[i]) : 0.0f;
-  }
-  // The slot's own old vector has h = 0 (its norm was cleared above), so overwriting
-  // it element by element while reading it does not matter.
-  float* xs = m_histX[slot].data();
   float* as = m_histAX[slot].data();
-  Vec8 norm8{};
+  std::array<const float*, H> ax{};
+  for (std::size_t i = 0; i < H; ++i) ax[i] = m_histAX[i].data();
+  // (The slot's own A X is read just after it is written: its dot is X_newᵀ A X_new.)
+  std::array<Vec8, H> acc{};
   for (std::size_t c = 0; c < n8; c += 8) {
-    Float8 xc = at8(e + c), ac = at8(r0 + c) - at8(rf + c);
-    for (std::size_t i = 0; i < H; ++i) {
-      xc -= h[i] * at8(x[i] + c);
-      ac -= h[i] * at8(ax[i] + c);
-    }
-    at8(xs + c) = xc;
-    at8(as + c) = ac;
-    norm8 += xc * ac;
+    const Vec8 ec = at8(e + c);
+    at8(as + c) = at8(r0 + c) - at8(rf + c);
+    for (std::size_t i = 0; i < H; ++i) acc[i] += at8(ax[i] + c) * ec;
   }
-  float norm = TAKO_SUM_LANES8(norm8);
+  std::array<float, H> dots{};
+  for (std::size_t i = 0; i < H; ++i) dots[i] = TAKO_SUM_LANES8(acc[i]);
   for (std::size_t c = n8; c < n; ++c) {
-    float xc = e[c], ac = r0[c] - rf[c];
-    for (std::size_t i = 0; i < H; ++i) {
-      xc -= h[i] * x[i][c];
-      ac -= h[i] * ax[i][c];
-    }
-    xs[c] = xc;
-    as[c] = ac;
-    norm += xc * ac;
+    as[c] = r0[c] - rf[c];
+    for (std::size_t i = 0; i < H; ++i) dots[i] += ax[i][c] * e[c];
   }
-  // A correction that is (numerically) in the span already adds nothing: the slot stays empty.
-  if (std::isfinite(norm) && norm > 0.0f) m_histNorm[slot] = static_cast<double>(norm);
+  for (std::size_t i = 0; i < H; ++i) {
+    const double g = m_histUsed[i] || i == slot ? static_cast<double>(dots[i]) : 0.0;
+    m_gram[slot][i] = g;
+    m_gram[i][slot] = g;
+  }
+  // A correction with no energy (or none that is finite) adds nothing: the slot stays empty.
+  const double norm = m_gram[slot][slot];
+  m_histUsed[slot] = std::isfinite(norm) && norm > 0.0;
+  return e;
+}
+
+std::array<float, PressureSolver::kHistory> PressureSolver::projectionCoefficients(
+    const std::array<double, kHistory>& xr) const {
+  // The A-orthogonal projection onto span{X_i}: G g = Xᵀ r, G = Xᵀ A X (3 × 3, symmetric
+  // positive semi-definite), by Cholesky in double, the newest correction first. Why: the
+  // stored corrections are alike (successive steps' pressure problems are), so G can be
+  // near singular; a slot whose pivot keeps less than 1e-5 of its diagonal is numerically
+  // in the span of the newer ones (the float dots carry about 1e-6 of relative error) and
+  // is left out of this projection, the oldest first to go.
+  constexpr std::size_t H = static_cast<std::size_t>(kHistory);
+  std::array<std::size_t, H> order{};
+  std::array<std::array<double, H>, H> l{};  // L's rows, in the order's positions
+  std::array<double, H> y{};
+  std::size_t kept = 0;
+  for (std::size_t age = 0; age < H; ++age) {
+    const std::size_t k = (static_cast<std::size_t>(m_histNext) + H - 1 - age) % H;
+    if (!m_histUsed[k]) continue;
+    std::array<double, H> row{};
+    double pivot = m_gram[k][k];
+    for (std::size_t m = 0; m < kept; ++m) {
+      double v = m_gram[k][order[m]];
+      for (std::size_t q = 0; q < m; ++q) v -= row[q] * l[m][q];
+      row[m] = v / l[m][m];
+      pivot -= row[m] * row[m];
+    }
+    if (!(pivot > 1e-5 * m_gram[k][k])) continue;
+    row[kept] = std::sqrt(pivot);
+    l[kept] = row;
+    double v = xr[k];
+    for (std::size_t q = 0; q < kept; ++q) v -= row[q] * y[q];
+    y[kept] = v / row[kept];
+    order[kept++] = k;
+  }
+  std::array<float, H> g{};
+  std::array<double, H> x{};
+  for (std::size_t m = kept; m-- > 0;) {
+    double v = y[m];
+    for (std::size_t q = m + 1; q < kept; ++q) v -= l[q][m] * x[q];
+    x[m] = v / l[m][m];
+    g[order[m]] = static_cast<float>(x[m]);
+  }
+  return g;
 }
 
 SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxIterations) {
@@ -969,7 +1004,7 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
   float* e = m_fe.data();
   constexpr std::size_t H = static_cast<std::size_t>(kHistory);
   bool any = false;
-  for (std::size_t i = 0; i < H; ++i) any = any || (fromHistory && m_histNorm[i] > 0.0);
+  for (std::size_t i = 0; i < H; ++i) any = any || (fromHistory && m_histUsed[i]);
   if (!any) {
     std::copy(m_r.begin(), m_r.end(), r);
     std::fill_n(e, n, 0.0f);
@@ -978,10 +1013,10 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
     // sides that change a little), so the corrections CG found in the last steps span
     // much of this step's: the A-orthogonal projection of the error onto them (Fischer,
     // "Projection techniques for iterative solution of Ax = b with successive
-    // right-hand sides", Comput. Methods Appl. Mech. Engrg. 163, 1998), one coefficient
-    // γ_i = X_iᵀ r / X_iᵀ A X_i per stored correction, is the best start in their span
-    // in the energy norm, and it costs two passes instead of CG iterations. CG then
-    // starts from e = Σ γ_i X_i with r − Σ γ_i A X_i.
+    // right-hand sides", Comput. Methods Appl. Mech. Engrg. 163, 1998), g = G⁻¹ Xᵀ r with
+    // G = Xᵀ A X, is the best start in their span in the energy norm, and it costs two
+    // passes instead of CG iterations. CG then starts from e = Σ g_i X_i with
+    // r − Σ g_i A X_i.
     const std::size_t n8 = n - n % 8;
     std::array<const float*, H> x{}, ax{};
     for (std::size_t i = 0; i < H; ++i) {
@@ -995,12 +1030,13 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
       const Vec8 rc = at8(r0 + c);
       for (std::size_t i = 0; i < H; ++i) acc[i] += at8(x[i] + c) * rc;
     }
-    std::array<float, H> g{};
+    std::array<double, H> xr{};
     for (std::size_t i = 0; i < H; ++i) {
       float sum = TAKO_SUM_LANES8(acc[i]);
       for (std::size_t c = n8; c < n; ++c) sum += x[i][c] * r0[c];
-      g[i] = m_histNorm[i] > 0.0 ? static_cast<float>(static_cast<double>(sum) / m_histNorm[i]) : 0.0f;
+      xr[i] = static_cast<double>(sum);
     }
+    const std::array<float, H> g = projectionCoefficients(xr);
     Vec8 rr8{};
     for (std::size_t c = 0; c < n8; c += 8) {
       Vec8 ec{}, ac{};
@@ -1089,8 +1125,7 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   const float* correction = nullptr;
   if (rNorm2 > target2 && maxIterations > 0) {
     iterations += solveCorrection(std::max(0.98 * 0.98 * target2, 1e-8 * rNorm2), maxIterations, true);
-    correction = m_fe.data();
-    if (iterations > 0) addToHistory();
+    correction = iterations > 0 ? addToHistory() : m_fe.data();
   }
   rNorm2 = gradientAndResidual(vel, m_phi.data(), correction);
   for (int round = 1; round < 100 && rNorm2 > target2 && iterations < maxIterations; ++round) {
@@ -1131,7 +1166,8 @@ double PressureSolver::divergenceRms(const MacVelocity& vel) const {
 void PressureSolver::hashInto(StateHash& h) const {
   for (double p : m_phi) h.add(p);
   for (std::size_t i = 0; i < static_cast<std::size_t>(kHistory); ++i) {
-    h.add(m_histNorm[i]);
+    h.add(m_histUsed[i] ? 1 : 0);
+    for (double gij : m_gram[i]) h.add(gij);
     for (float x : m_histX[i]) h.add(static_cast<double>(x));
     for (float x : m_histAX[i]) h.add(static_cast<double>(x));
   }

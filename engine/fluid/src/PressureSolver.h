@@ -75,7 +75,8 @@ class PressureSolver {
   double updateCorrection(float alpha);  // e += α s, r −= α t; returns |r|²
   int solveCorrection(double target2, int maxIterations, bool fromHistory = false);
   // Projection of each step's residual onto the last steps' corrections (see project()).
-  void addToHistory();
+  // (e goes into a slot by a swap of buffers: returns where it is now)
+  const float* addToHistory();
   void clearHistory();
   // (rhs, r: b and b − A φ in double, for the tight solves of setInflowBasis)
   int solve(const std::vector<double>& rhs, std::vector<double>& r, double target2, int maxIterations, double& rNorm2);
@@ -131,16 +132,22 @@ class PressureSolver {
   std::vector<double> m_phi, m_t;  // (m_t: A φ where it is recomputed, and scratch)
   std::vector<float> m_rhs, m_r;
   std::vector<float> m_rhsNext;  // the new right-hand side while the warm start reads the old (rhsAndWarmStart)
-  // The last kHistory steps' corrections X_i, A-orthogonal to each other, with A X_i and
-  // X_iᵀ A X_i (0 marks an empty slot); m_histNext is the slot the next one replaces.
+  // The last kHistory steps' corrections X_i as CG found them, with A X_i, and their
+  // Gram matrix G_ij = X_iᵀ A X_j (round fluid9: not made A-orthogonal to each other, so
+  // storing one costs one pass; the projection solves the small system instead);
+  // m_histUsed marks the filled slots, m_histNext is the slot the next one replaces.
   // Three: 2, 3, 4, 6 and 8 cost the same per step within the machine's noise at 16³
   // and 32³ (fewer iterations, more passes: 1.8, 1.7, 1.6, 1.5, 1.4 CG iterations per
-  // step at 16³ flat-field); at 64³ 2 and 4 were equal too. Each one costs two float
-  // vectors of the grid.
+  // step at 16³ flat-field); at 64³ 2 and 4 were equal too (measured with the
+  // orthogonalised store of rounds 6–8). Each one costs two float vectors of the grid.
   static constexpr int kHistory = 3;
   std::array<std::vector<float>, kHistory> m_histX, m_histAX;
-  std::array<double, kHistory> m_histNorm{};
+  std::array<std::array<double, kHistory>, kHistory> m_gram{};
+  std::array<bool, kHistory> m_histUsed{};
   int m_histNext = 0;
+  // The projection's coefficients g (G g = Xᵀ r) for the residual in m_r; 0 for a slot
+  // left out (unused, or numerically in the span of newer ones).
+  std::array<float, kHistory> projectionCoefficients(const std::array<double, kHistory>& xr) const;
   std::vector<float> m_fr, m_fz, m_fs, m_ft, m_fe;  // the inner CG's residual, z, direction, A·direction, correction
   std::vector<float> m_zRing;  // fluid6c: z, two planes and a plane of zeros (preconditionedDirection)
   std::size_t m_fluidCount = 0;
