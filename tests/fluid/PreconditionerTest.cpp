@@ -213,5 +213,42 @@ TEST(PressureSolver, RepeatedSolvesAtTheStepToleranceStayWithinIt) {
   }
 }
 
+// The history projection's dots X_iᵀ r, taken by the warm start's pass on large grids and
+// by a pass of their own on small ones: both paths, on one grid and one sequence of solves,
+// must give the same projection (to float rounding), so the same CG.
+TEST(PressureSolver, WarmStartDotsMatchTheirOwnPass) {
+  Problem fused = makeProblem(12, 5);
+  Problem separate = fused;
+  PressureSolver a, b;
+  a.configure(fused.vel, fused.solid, fused.outflow, fused.prescribed);
+  b.configure(separate.vel, separate.solid, separate.outflow, separate.prescribed);
+  a.setFusedDotsFromCells(0);
+  b.setFusedDotsFromCells(static_cast<std::size_t>(-1));
+  Rng rng(4);
+  int iterations = 0;
+  for (int step = 0; step < 10; ++step) {
+    for (int c = 0; c < 3; ++c) {
+      auto& fa = c == 0 ? fused.vel.u : c == 1 ? fused.vel.v : fused.vel.w;
+      auto& fb = c == 0 ? separate.vel.u : c == 1 ? separate.vel.v : separate.vel.w;
+      for (std::size_t q = 0; q < fa.size(); ++q) {
+        const float dx = static_cast<float>(0.05 * rng.uniform(-1.0, 1.0));
+        fa[q] += dx;
+        fb[q] += dx;
+      }
+    }
+    const SolverStats sa = a.project(fused.vel, 1e-3, 1000);
+    const SolverStats sb = b.project(separate.vel, 1e-3, 1000);
+    iterations += sa.iterations;
+    EXPECT_EQ(sa.iterations, sb.iterations) << step;
+    EXPECT_NEAR(sa.residualAfterRms, sb.residualAfterRms, 1e-3 * sb.residualAfterRms) << step;
+    // The dots differ only in their summation order (a relative 1e-6 at most over ~1000
+    // cells in float), and so do the projections' coefficients: the fields then differ
+    // by far less than the 1e-3 solves' own error (≈ 1e-4 m/s after the first step, see
+    // above), which is what a wrong dot would leave (another start, another stop).
+    EXPECT_LT(maxDifference(fused.vel, separate.vel), 1e-5) << step;
+  }
+  EXPECT_GT(iterations, 0);
+}
+
 }  // namespace
 }  // namespace tako::fluid

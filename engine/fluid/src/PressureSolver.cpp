@@ -838,6 +838,7 @@ void PressureSolver::clearHistory() {
   for (auto& row : m_gram) row.fill(0.0);
   m_histUsed.fill(false);
   m_histNext = 0;
+  m_histXrFresh = false;
 }
 
 TAKO_FLUID_SIMD
@@ -1005,6 +1006,8 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
   constexpr std::size_t H = static_cast<std::size_t>(kHistory);
   bool any = false;
   for (std::size_t i = 0; i < H; ++i) any = any || (fromHistory && m_histUsed[i]);
+  const bool xrFresh = m_histXrFresh && fromHistory;
+  m_histXrFresh = false;
   if (!any) {
     std::copy(m_r.begin(), m_r.end(), r);
     std::fill_n(e, n, 0.0f);
@@ -1023,18 +1026,21 @@ int PressureSolver::solveCorrection(double target2, int maxIterations, bool from
       x[i] = m_histX[i].data();
       ax[i] = m_histAX[i].data();
     }
-    // (The first pass reads the residual in place; the second writes the CG's copy.)
+    // (The first pass reads the residual in place, unless the warm start took the dots
+    // already; the second writes the CG's copy.)
     const float* r0 = m_r.data();
-    std::array<Vec8, H> acc{};
-    for (std::size_t c = 0; c < n8; c += 8) {
-      const Vec8 rc = at8(r0 + c);
-      for (std::size_t i = 0; i < H; ++i) acc[i] += at8(x[i] + c) * rc;
-    }
-    std::array<double, H> xr{};
-    for (std::size_t i = 0; i < H; ++i) {
-      float sum = TAKO_SUM_LANES8(acc[i]);
-      for (std::size_t c = n8; c < n; ++c) sum += x[i][c] * r0[c];
-      xr[i] = static_cast<double>(sum);
+    std::array<double, H> xr = m_histXr;
+    if (!xrFresh) {
+      std::array<Vec8, H> acc{};
+      for (std::size_t c = 0; c < n8; c += 8) {
+        const Vec8 rc = at8(r0 + c);
+        for (std::size_t i = 0; i < H; ++i) acc[i] += at8(x[i] + c) * rc;
+      }
+      for (std::size_t i = 0; i < H; ++i) {
+        float sum = TAKO_SUM_LANES8(acc[i]);
+        for (std::size_t c = n8; c < n; ++c) sum += x[i][c] * r0[c];
+        xr[i] = static_cast<double>(sum);
+      }
     }
     const std::array<float, H> g = projectionCoefficients(xr);
     Vec8 rr8{};
@@ -1096,6 +1102,7 @@ SolverStats PressureSolver::project(MacVelocity& vel, double tolerance, int maxI
   // instead of being recomputed; it is recomputed after any change of the operator.
   double rNorm2 = 0.0;
   const bool fused = m_tValid;
+  m_histXrFresh = false;  // (set again by the fused pass, which takes the projection's dots)
   const double bNorm2 = fused ? rhsAndWarmStart(vel, inflowChange - m_pendingInflow, rNorm2) : negDivergenceNorm2(vel, m_rhs);
   const double count = static_cast<double>(std::max<std::size_t>(m_fluidCount, 1));
   stats.residualBeforeRms = std::sqrt(bNorm2 / count);

@@ -136,11 +136,13 @@ class PressureSolver {
   // Gram matrix G_ij = X_iᵀ A X_j (round fluid9: not made A-orthogonal to each other, so
   // storing one costs one pass; the projection solves the small system instead);
   // m_histUsed marks the filled slots, m_histNext is the slot the next one replaces.
-  // Three: 2, 3, 4, 6 and 8 cost the same per step within the machine's noise at 16³
-  // and 32³ (fewer iterations, more passes: 1.8, 1.7, 1.6, 1.5, 1.4 CG iterations per
-  // step at 16³ flat-field); at 64³ 2 and 4 were equal too (measured with the
-  // orthogonalised store of rounds 6–8). Each one costs two float vectors of the grid.
-  static constexpr int kHistory = 3;
+  // Six (round fluid9, same minutes, tako-bench-fluid): with 3, 4, 6 and 8 corrections
+  // kept, 16³ flat-field took 100 / 100 / 99 / 102 µs a step (1.20 / 1.08 / 0.94 / 0.86 CG
+  // iterations), hill 115 / 111 / 106 / 106 µs (1.77 / 1.46 / 1.10 / 0.92); 64³ hill
+  // 11.1 / 11.0 / 9.9 / 10.5 ms (3.78 / 3.30 / 2.77 / 2.14), flat-field within the noise of
+  // 8.1–9.9 ms for all four. Each one costs two float vectors of the grid, and reading them
+  // in the projection's passes; past six that costs more than the iterations it saves.
+  static constexpr int kHistory = 6;
   std::array<std::vector<float>, kHistory> m_histX, m_histAX;
   std::array<std::array<double, kHistory>, kHistory> m_gram{};
   std::array<bool, kHistory> m_histUsed{};
@@ -148,6 +150,20 @@ class PressureSolver {
   // The projection's coefficients g (G g = Xᵀ r) for the residual in m_r; 0 for a slot
   // left out (unused, or numerically in the span of newer ones).
   std::array<float, kHistory> projectionCoefficients(const std::array<double, kHistory>& xr) const;
+  // X_iᵀ m_r, when the pass that wrote m_r took them (rhsAndWarmStart): solveCorrection's
+  // projection then skips its first pass; it clears the flag.
+  std::array<double, kHistory> m_histXr{};
+  bool m_histXrFresh = false;
+  // From how many cells of the padded grid the warm start takes those dots (see
+  // rhsAndWarmStart; the tests move it to run both paths on one grid).
+  std::size_t m_fusedDotsFromCells = std::size_t{1} << 16;
+
+ public:
+  /// The grid size (padded cells) from which the warm start takes the history
+  /// projection's dots itself (default 2¹⁶); for tests of both paths.
+  void setFusedDotsFromCells(std::size_t cells) { m_fusedDotsFromCells = cells; }
+
+ private:
   std::vector<float> m_fr, m_fz, m_fs, m_ft, m_fe;  // the inner CG's residual, z, direction, A·direction, correction
   std::vector<float> m_zRing;  // fluid6c: z, two planes and a plane of zeros (preconditionedDirection)
   std::size_t m_fluidCount = 0;

@@ -189,16 +189,35 @@ double PressureSolver::rhsAndWarmStart(const MacVelocity& g, const Vec3& amount,
   // (Two chains of additions for the norm, the even and the odd groups of four: one chain
   // waited on its own latency.)
   Double4 s0{}, s1{};
+  // Why (round fluid9): on grids whose vectors do not fit the cache (from 2¹⁶ cells, 40³),
+  // the history projection's dots X_iᵀ r (solveCorrection) are taken here, while r is in
+  // registers, instead of in a pass of their own that reads r again: a vector's worth of
+  // memory traffic less (64³ flat-field and hill 1–2 % faster). At 16³ everything is in
+  // the L2 and the loop's instructions decide: there the four-lane dots cost more than
+  // the eight-lane pass (100.8 against 104.9 µs a step), so that pass stays.
+  constexpr std::size_t H = static_cast<std::size_t>(kHistory);
+  const bool takeDots = n >= m_fusedDotsFromCells;
+  std::array<const float*, H> hx{};
+  for (std::size_t i = 0; i < H; ++i) hx[i] = m_histX[i].data();
+  std::array<Float4, H> xr4{};
+  const auto dots = [&](std::size_t c, Float4 rc) __attribute__((always_inline)) {
+    for (std::size_t i = 0; i < H; ++i) xr4[i] += load4f(hx[i] + c) * rc;
+  };
+  std::array<float, H> xrTail{};
   // (In single precision like the vectors: b, b_old and r are each rounded to 6e-8 of
   // themselves, and r = b − (b_old − r_old) is a difference of close numbers, exact or
   // nearly; φ stays double, its inflow response added in double.)
   if (!basis) {
     inTwoChains(n8, s0, s1, [&](std::size_t c, Double4& sum) __attribute__((always_inline)) {
-      storeAndSquare(r + c, load4f(rhs + c) - (load4f(rhsOld + c) - load4f(r + c)), sum);
+      const Float4 rc = load4f(rhs + c) - (load4f(rhsOld + c) - load4f(r + c));
+      storeAndSquare(r + c, rc, sum);
+      if (takeDots) dots(c, rc);
     });
     for (std::size_t c = n8; c < n; ++c) {
       r[c] = rhs[c] - (rhsOld[c] - r[c]);
       s0[0] += static_cast<double>(r[c]) * static_cast<double>(r[c]);
+      if (takeDots)
+        for (std::size_t i = 0; i < H; ++i) xrTail[i] += hx[i][c] * r[c];
     }
   } else {
     const double a0 = amount.x(), a1 = amount.y(), a2 = amount.z();
@@ -213,7 +232,9 @@ double PressureSolver::rhsAndWarmStart(const MacVelocity& g, const Vec3& amount,
     inTwoChains(n8, s0, s1, [&](std::size_t c, Double4& sum) __attribute__((always_inline)) {
       at4(phi + c) += (a0 * TAKO_WIDEN4(b0 + c) + a1 * TAKO_WIDEN4(b1 + c)) + a2 * TAKO_WIDEN4(b2 + c);
       const Float4 tc = (load4f(rhsOld + c) - load4f(r + c)) + ((f0 * load4f(t0 + c) + f1 * load4f(t1 + c)) + f2 * load4f(t2 + c));
-      storeAndSquare(r + c, load4f(rhs + c) - tc, sum);
+      const Float4 rc = load4f(rhs + c) - tc;
+      storeAndSquare(r + c, rc, sum);
+      if (takeDots) dots(c, rc);
     });
     const auto d = [](float x) { return static_cast<double>(x); };
     for (std::size_t c = n8; c < n; ++c) {
@@ -221,8 +242,13 @@ double PressureSolver::rhsAndWarmStart(const MacVelocity& g, const Vec3& amount,
       const float tc = (rhsOld[c] - r[c]) + ((f0 * t0[c] + f1 * t1[c]) + f2 * t2[c]);
       r[c] = rhs[c] - tc;
       s0[0] += d(r[c]) * d(r[c]);
+      if (takeDots)
+        for (std::size_t i = 0; i < H; ++i) xrTail[i] += hx[i][c] * r[c];
     }
   }
+  for (std::size_t i = 0; i < H; ++i)
+    m_histXr[i] = static_cast<double>(((xr4[i][0] + xr4[i][1]) + (xr4[i][2] + xr4[i][3])) + xrTail[i]);
+  m_histXrFresh = takeDots;
   m_rhs.swap(m_rhsNext);
   rNorm2 = sumLanes(s0 + s1);
   return bNorm2;
