@@ -84,26 +84,28 @@ inline __attribute__((always_inline)) void negDivergenceRowF(const float* __rest
   for (; i < nx; ++i) out[i] = -(f[i] * ((ur[i + 1] - ur[i]) * ihx + (vr1[i] - vr[i]) * ihy + (wr1[i] - wr[i]) * ihz));
 }
 
-// Why: |x|² over a row [c0, c0 + len) of a single-precision vector, each value widened
-// before it is squared, in the aligned groups of four of the padded grid, the group's
-// slots outside the row masked to zero (the cells never visited are the ghosts, zero in
-// the vectors these norms are taken of), into two sums (s0 the even groups, s1 the odd):
-// one chain of additions waited on its own latency (4 cycles a group).
-inline __attribute__((always_inline)) void addSquaresF(const float* x, std::size_t c0, std::size_t len, Double4& s0,
-                                                       Double4& s1) {
-  const std::int64_t begin = static_cast<std::int64_t>(c0), end = static_cast<std::int64_t>(c0 + len);
-  // (The lambda adds into its sum: a 32-byte vector never crosses a call by value.)
-  const auto group = [&](std::int64_t g, Double4& sum) __attribute__((always_inline)) {
-    const Long4 lane = Long4{0, 1, 2, 3} + g;
-    const Double4 v = TAKO_WIDEN4(x + g);
-    sum += ((lane >= begin) & (lane < end)) ? v * v : Double4{};
-  };
-  std::int64_t g = begin & ~std::int64_t{7};
-  for (; g + 4 < end; g += 8) {
-    group(g, s0);
-    group(g + 4, s1);
+// Why: |x|² of a single-precision vector summed in its aligned groups of eight, in index
+// order, each value widened before it is squared, lanes 0–3 of each group into s0 and
+// 4–7 into s1 (two chains of additions: one waited on its own latency, 4 cycles a group;
+// rhsAndWarmStart sums the same way). A cursor g (a multiple of 8) follows a row pass:
+// once the rows are written up to `to` and every slot between them is 0 (zeroGap), the
+// groups below `to` are final and are added unmasked, while they are still in the cache.
+// (Until round fluid9 each row re-read its own groups with the slots outside the row
+// masked to zero: the same sums, bit for bit, since the masked lanes and the gaps add +0.)
+inline __attribute__((always_inline)) void addSquaresUpTo(const float* x, std::ptrdiff_t& g, std::ptrdiff_t to,
+                                                          Double4& s0, Double4& s1) {
+  for (; g + 8 <= to; g += 8) {
+    const Double4 a = TAKO_WIDEN4(x + g), b = TAKO_WIDEN4(x + g + 4);
+    s0 += a * a;
+    s1 += b * b;
   }
-  if (g < end) group(g, s0);
+}
+
+// The slots [from, to) of a row pass's output that lie between its rows (the padded grid's
+// ghosts) set to 0, so that addSquaresUpTo may add them: they are 0 in these vectors
+// anyway, and this keeps the norm right whatever another pass left there.
+inline __attribute__((always_inline)) void zeroGap(float* x, std::ptrdiff_t from, std::ptrdiff_t to) {
+  for (std::ptrdiff_t c = from; c < to; ++c) x[c] = 0.0f;
 }
 
 // The warm start's residual: four values stored, and their squares added to `sum` (in double).
@@ -145,13 +147,22 @@ double PressureSolver::negDivergenceNorm2(const MacVelocity& g, std::vector<floa
   const float fhx = static_cast<float>(ihx), fhy = static_cast<float>(ihy), fhz = static_cast<float>(ihz);
   float* const o = out.data();
   Double4 s[2] = {};
+  // (The squares follow the rows in aligned groups of eight, from the group of the first
+  // row's first cell to the group after the last row's last; see addSquaresUpTo.)
+  std::ptrdiff_t sq = (1 + sy + sz) & ~std::ptrdiff_t{7}, end = sq;
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
       const std::ptrdiff_t c0 = 1 + sy * (j + 1) + sz * (k + 1);  // padded(0, j, k)
       const std::ptrdiff_t q = static_cast<std::ptrdiff_t>(g.slot(0, j, k));
+      zeroGap(o, end, c0);
       negDivergenceRowF(u + q, v + q, v + q + fy, w + q, w + q + fz, fluid + c0, fhx, fhy, fhz, nx, o + c0);
-      addSquaresF(o, static_cast<std::size_t>(c0), static_cast<std::size_t>(nx), s[0], s[1]);
+      end = c0 + nx;
+      addSquaresUpTo(o, sq, end, s[0], s[1]);
     }
+  // (A whole plane of ghosts follows the last row, so its group ends inside the vector.)
+  const std::ptrdiff_t last = (end + 7) & ~std::ptrdiff_t{7};
+  zeroGap(o, end, last);
+  addSquaresUpTo(o, sq, last, s[0], s[1]);
   return sumLanes(s[0] + s[1]);
 }
 
@@ -269,6 +280,7 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, double* p, const fl
     for (int j = 0; j < ny; ++j) addRow(1 + sy * (j + 1) + sz);
   Bits4 bigU{}, bigV{}, bigW{};
   Double4 s[2] = {};
+  std::ptrdiff_t sq = (1 + sy + sz) & ~std::ptrdiff_t{7}, end = sq;  // (as in negDivergenceNorm2)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
       const std::ptrdiff_t c0 = 1 + sy * (j + 1) + sz * (k + 1);  // padded(0, j, k)
@@ -281,9 +293,14 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, double* p, const fl
       moveFacesF(u + q, gu + q, p + c0, 1, fhx, nx + 1, bigU);
       moveFacesF(v + q + fy, gv + q + fy, p + c0 + sy, sy, fhy, nx, bigV);
       moveFacesF(w + q + fz, gw + q + fz, p + c0 + sz, sz, fhz, nx, bigW);
+      zeroGap(r, end, c0);
       negDivergenceRowF(u + q, v + q, v + q + fy, w + q, w + q + fz, fluid + c0, fhx, fhy, fhz, nx, r + c0);
-      addSquaresF(r, static_cast<std::size_t>(c0), static_cast<std::size_t>(nx), s[0], s[1]);
+      end = c0 + nx;
+      addSquaresUpTo(r, sq, end, s[0], s[1]);
     }
+  const std::ptrdiff_t last = (end + 7) & ~std::ptrdiff_t{7};
+  zeroGap(r, end, last);
+  addSquaresUpTo(r, sq, last, s[0], s[1]);
   // The ghost slots for the next advection, and the largest speeds for its Courant test.
   // (The faces this pass does not move are the prescribed and closed ones, set by the
   // boundary pass; the masks are 0 there, so they went through moveFacesF unchanged and
