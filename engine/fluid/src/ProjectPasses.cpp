@@ -13,6 +13,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 namespace tako::fluid {
 
@@ -42,6 +43,15 @@ inline Float4 load4f(const float* p) {
 inline void store4f(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
 #define TAKO_WIDEN4(p) __builtin_convertvector(load4f(p), Double4)
 
+// Eight floats at any float address, read and written in place (as at4), for the rows
+// that are whole blocks of eight (16, 24, 32, 64, 128 cells: the benchmark's and the
+// environments' sizes); their |value| bits as eight unsigned lanes.
+using Float8 = float __attribute__((vector_size(32)));
+using Float8u = float __attribute__((vector_size(32), aligned(4), may_alias));
+using Bits8 = std::uint32_t __attribute__((vector_size(32)));
+inline const Float8u& at8(const float* p) { return *reinterpret_cast<const Float8u*>(p); }
+inline Float8u& at8(float* p) { return *reinterpret_cast<Float8u*>(p); }
+
 // One row of n faces of a component moved by the pressure gradient, in single precision:
 // f −= mask·float(p − p_back)·(1/h) (p at the row's cells, p_back at the cells `back` slots
 // before them; the pressure difference in double, since φ is), folding the new values'
@@ -64,6 +74,48 @@ inline __attribute__((always_inline)) void moveFacesF(float* __restrict f, const
   }
 }
 
+// Eight faces f moved by the pressure differences d0 (the first four) and d1 (double, as
+// moveFacesF takes them): the same f −= mask·float(d)·(1/h) lane by lane, the two
+// conversions joined into one vector, the new |value| bits folded into `biggest`.
+inline __attribute__((always_inline)) void moveBlock8(float* f, const float* mask, const Double4& d0, const Double4& d1,
+                                                      float ih, Bits8& biggest) {
+  const Float8 df = __builtin_shufflevector(__builtin_convertvector(d0, Float4), __builtin_convertvector(d1, Float4), 0, 1,
+                                            2, 3, 4, 5, 6, 7);
+  const Float8 nf = Float8(at8(f)) - (Float8(at8(mask)) * df) * ih;
+  at8(f) = nf;
+  const Bits8 b = __builtin_bit_cast(Bits8, nf) & 0x7fffffffu;
+  biggest = biggest > b ? biggest : b;
+}
+
+// moveFacesF for n a multiple of 8.
+inline __attribute__((always_inline)) void moveFaces8(float* f, const float* mask, const double* p, std::ptrdiff_t back,
+                                                      float ih, int n, Bits8& biggest) {
+  for (int i = 0; i < n; i += 8) {
+    const Double4 d0 = Double4(at4(p + i)) - Double4(at4(p + i - back));
+    const Double4 d1 = Double4(at4(p + i + 4)) - Double4(at4(p + i + 4 - back));
+    moveBlock8(f + i, mask + i, d0, d1, ih, biggest);
+  }
+}
+
+// negDivergenceRowF for nx a multiple of 8 (the same expression lane by lane).
+inline __attribute__((always_inline)) void negDivergenceRow8(const float* ur, const float* vr, const float* vr1,
+                                                             const float* wr, const float* wr1, const float* f, float ihx,
+                                                             float ihy, float ihz, int nx, float* out) {
+  for (int i = 0; i < nx; i += 8) {
+    const Float8 du = Float8(at8(ur + i + 1)) - Float8(at8(ur + i));
+    const Float8 dv = Float8(at8(vr1 + i)) - Float8(at8(vr + i));
+    const Float8 dw = Float8(at8(wr1 + i)) - Float8(at8(wr + i));
+    at8(out + i) = -(Float8(at8(f + i)) * ((du * ihx + dv * ihy) + dw * ihz));
+  }
+}
+
+// The largest of eight lanes of |value| bits, folded into four.
+inline void foldInto(Bits4& into, const Bits8& b) {
+  const Bits4 lo = __builtin_shufflevector(b, b, 0, 1, 2, 3), hi = __builtin_shufflevector(b, b, 4, 5, 6, 7);
+  const Bits4 m = lo > hi ? lo : hi;
+  into = into > m ? into : m;
+}
+
 // One row of r = −∇·u in single precision (the right-hand side, and the fresh residual
 // after the gradient step): ur (nx + 1 x-faces), vr/vr1 (the y-faces below/above), wr/wr1
 // (behind/in front), f the fluid mask. The differences of close face values are exact;
@@ -82,6 +134,11 @@ inline __attribute__((always_inline)) void negDivergenceRowF(const float* __rest
     std::memcpy(out + i, &o, sizeof o);
   }
   for (; i < nx; ++i) out[i] = -(f[i] * ((ur[i + 1] - ur[i]) * ihx + (vr1[i] - vr[i]) * ihy + (wr1[i] - wr[i]) * ihz));
+}
+
+// (zeroGap's long gaps, out of line: once per plane.)
+__attribute__((noinline)) void zeroSlots(float* x, std::ptrdiff_t from, std::ptrdiff_t to) {
+  for (std::ptrdiff_t c = from; c < to; ++c) x[c] = 0.0f;
 }
 
 // Why: |x|² of a single-precision vector summed in its aligned groups of eight, in index
@@ -103,9 +160,16 @@ inline __attribute__((always_inline)) void addSquaresUpTo(const float* x, std::p
 
 // The slots [from, to) of a row pass's output that lie between its rows (the padded grid's
 // ghosts) set to 0, so that addSquaresUpTo may add them: they are 0 in these vectors
-// anyway, and this keeps the norm right whatever another pass left there.
+// anyway, and this keeps the norm right whatever another pass left there. (Between two
+// rows of a plane the gap is the two ghost columns: two stores, not a call to memset,
+// around which every vector register would be saved.)
 inline __attribute__((always_inline)) void zeroGap(float* x, std::ptrdiff_t from, std::ptrdiff_t to) {
-  for (std::ptrdiff_t c = from; c < to; ++c) x[c] = 0.0f;
+  if (to - from == 2) {
+    x[from] = 0.0f;
+    x[from + 1] = 0.0f;
+  } else {
+    zeroSlots(x, from, to);
+  }
 }
 
 // The warm start's residual: four values stored, and their squares added to `sum` (in double).
@@ -150,15 +214,29 @@ double PressureSolver::negDivergenceNorm2(const MacVelocity& g, std::vector<floa
   // (The squares follow the rows in aligned groups of eight, from the group of the first
   // row's first cell to the group after the last row's last; see addSquaresUpTo.)
   std::ptrdiff_t sq = (1 + sy + sz) & ~std::ptrdiff_t{7}, end = sq;
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const std::ptrdiff_t c0 = 1 + sy * (j + 1) + sz * (k + 1);  // padded(0, j, k)
-      const std::ptrdiff_t q = static_cast<std::ptrdiff_t>(g.slot(0, j, k));
-      zeroGap(o, end, c0);
-      negDivergenceRowF(u + q, v + q, v + q + fy, w + q, w + q + fz, fluid + c0, fhx, fhy, fhz, nx, o + c0);
-      end = c0 + nx;
-      addSquaresUpTo(o, sq, end, s[0], s[1]);
-    }
+  // (Rows that are whole blocks of eight take them eight at a time, unrolled whole at 16
+  // cells; pointers advanced, not recomputed: the rows are short, and their set-up was
+  // much of the pass. The same values as the four-lane loop.)
+  const auto rows = [&](auto width, auto row) __attribute__((always_inline)) {
+    const int n = width;
+    std::ptrdiff_t c0 = 1 + sy + sz;  // padded(0, j, k)
+    std::ptrdiff_t q = static_cast<std::ptrdiff_t>(g.slot(0, 0, 0));
+    for (int k = 0; k < nz; ++k, c0 += sz - sy * ny, q += fz - fy * ny)
+      for (int j = 0; j < ny; ++j, c0 += sy, q += fy) {
+        zeroGap(o, end, c0);
+        row(u + q, v + q, v + q + fy, w + q, w + q + fz, fluid + c0, fhx, fhy, fhz, n, o + c0);
+        addSquaresUpTo(o, sq, end, s[0], s[1]);  // (up to the row before: its stores are done)
+        end = c0 + n;
+      }
+  };
+  const auto by8 = [](auto... a) __attribute__((always_inline)) { negDivergenceRow8(a...); };
+  const auto by4 = [](auto... a) __attribute__((always_inline)) { negDivergenceRowF(a...); };
+  if (nx == 16)
+    rows(std::integral_constant<int, 16>{}, by8);
+  else if (nx % 8 == 0)
+    rows(nx, by8);
+  else
+    rows(nx, by4);
   // (A whole plane of ghosts follows the last row, so its group ends inside the vector.)
   const std::ptrdiff_t last = (end + 7) & ~std::ptrdiff_t{7};
   zeroGap(o, end, last);
@@ -281,23 +359,65 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, double* p, const fl
   Bits4 bigU{}, bigV{}, bigW{};
   Double4 s[2] = {};
   std::ptrdiff_t sq = (1 + sy + sz) & ~std::ptrdiff_t{7}, end = sq;  // (as in negDivergenceNorm2)
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const std::ptrdiff_t c0 = 1 + sy * (j + 1) + sz * (k + 1);  // padded(0, j, k)
-      const std::ptrdiff_t q = static_cast<std::ptrdiff_t>(vel.slot(0, j, k));
-      if (add != nullptr && k + 1 < nz) addRow(c0 + sz);
-      // The row's lower y-faces (j = 0 only) and lower z-faces (k = 0 only), then its
-      // x-faces, upper y-faces (row j + 1) and upper z-faces (plane k + 1).
-      if (j == 0) moveFacesF(v + q, gv + q, p + c0, sy, fhy, nx, bigV);
-      if (k == 0) moveFacesF(w + q, gw + q, p + c0, sz, fhz, nx, bigW);
-      moveFacesF(u + q, gu + q, p + c0, 1, fhx, nx + 1, bigU);
-      moveFacesF(v + q + fy, gv + q + fy, p + c0 + sy, sy, fhy, nx, bigV);
-      moveFacesF(w + q + fz, gw + q + fz, p + c0 + sz, sz, fhz, nx, bigW);
-      zeroGap(r, end, c0);
-      negDivergenceRowF(u + q, v + q, v + q + fy, w + q, w + q + fz, fluid + c0, fhx, fhy, fhz, nx, r + c0);
-      end = c0 + nx;
-      addSquaresUpTo(r, sq, end, s[0], s[1]);
-    }
+  // Why (fluid9): rows that are whole blocks of eight cells move their faces eight at a
+  // time, the x-, upper y- and upper z-faces of a block together from one load of the
+  // block's pressures, with the row's last x-face (i = nx) on its own; at 16 cells (the
+  // paper's grid) the block loops are unrolled whole. The same operations on every face,
+  // so the same values bit for bit as the four-lane loops below, which other rows take.
+  const auto rows8 = [&](auto width) __attribute__((always_inline)) {
+    const int n = width;
+    Bits8 bu{}, bv{}, bw{};
+    std::ptrdiff_t c0 = 1 + sy + sz;  // padded(0, j, k)
+    std::ptrdiff_t q = static_cast<std::ptrdiff_t>(vel.slot(0, 0, 0));
+    for (int k = 0; k < nz; ++k, c0 += sz - sy * ny, q += fz - fy * ny)
+      for (int j = 0; j < ny; ++j, c0 += sy, q += fy) {
+        double* const pc = p + c0;
+        if (add != nullptr && k + 1 < nz) addRow(c0 + sz);
+        if (j == 0) moveFaces8(v + q, gv + q, pc, sy, fhy, n, bv);
+        if (k == 0) moveFaces8(w + q, gw + q, pc, sz, fhz, n, bw);
+        float* const uq = u + q;
+        float* const vq = v + q + fy;
+        float* const wq = w + q + fz;
+        for (int i = 0; i < n; i += 8) {
+          const Double4 p0 = at4(pc + i), p1 = at4(pc + i + 4);
+          moveBlock8(uq + i, gu + q + i, p0 - Double4(at4(pc + i - 1)), p1 - Double4(at4(pc + i + 3)), fhx, bu);
+          moveBlock8(vq + i, gv + q + fy + i, Double4(at4(pc + sy + i)) - p0, Double4(at4(pc + sy + i + 4)) - p1, fhy, bv);
+          moveBlock8(wq + i, gw + q + fz + i, Double4(at4(pc + sz + i)) - p0, Double4(at4(pc + sz + i + 4)) - p1, fhz, bw);
+        }
+        uq[n] -= gu[q + n] * static_cast<float>(pc[n] - pc[n - 1]) * fhx;
+        bigU[0] = std::max(bigU[0], std::bit_cast<std::uint32_t>(uq[n]) & 0x7fffffffu);
+        zeroGap(r, end, c0);
+        negDivergenceRow8(uq, v + q, vq, w + q, wq, fluid + c0, fhx, fhy, fhz, n, r + c0);
+        addSquaresUpTo(r, sq, end, s[0], s[1]);  // (up to the row before: its stores are done)
+        end = c0 + n;
+      }
+    foldInto(bigU, bu);
+    foldInto(bigV, bv);
+    foldInto(bigW, bw);
+  };
+  if (nx == 16)
+    rows8(std::integral_constant<int, 16>{});
+  else if (nx % 8 == 0)
+    rows8(nx);
+  else {
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j) {
+        const std::ptrdiff_t c0 = 1 + sy * (j + 1) + sz * (k + 1);  // padded(0, j, k)
+        const std::ptrdiff_t q = static_cast<std::ptrdiff_t>(vel.slot(0, j, k));
+        if (add != nullptr && k + 1 < nz) addRow(c0 + sz);
+        // The row's lower y-faces (j = 0 only) and lower z-faces (k = 0 only), then its
+        // x-faces, upper y-faces (row j + 1) and upper z-faces (plane k + 1).
+        if (j == 0) moveFacesF(v + q, gv + q, p + c0, sy, fhy, nx, bigV);
+        if (k == 0) moveFacesF(w + q, gw + q, p + c0, sz, fhz, nx, bigW);
+        moveFacesF(u + q, gu + q, p + c0, 1, fhx, nx + 1, bigU);
+        moveFacesF(v + q + fy, gv + q + fy, p + c0 + sy, sy, fhy, nx, bigV);
+        moveFacesF(w + q + fz, gw + q + fz, p + c0 + sz, sz, fhz, nx, bigW);
+        zeroGap(r, end, c0);
+        negDivergenceRowF(u + q, v + q, v + q + fy, w + q, w + q + fz, fluid + c0, fhx, fhy, fhz, nx, r + c0);
+        addSquaresUpTo(r, sq, end, s[0], s[1]);  // (up to the row before: its stores are done)
+        end = c0 + nx;
+      }
+  }
   const std::ptrdiff_t last = (end + 7) & ~std::ptrdiff_t{7};
   zeroGap(r, end, last);
   addSquaresUpTo(r, sq, last, s[0], s[1]);
