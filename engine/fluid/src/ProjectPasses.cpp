@@ -42,13 +42,18 @@ inline Float4 load4f(const float* p) {
 }
 inline void store4f(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
 #define TAKO_WIDEN4(p) __builtin_convertvector(load4f(p), Double4)
+// The same, written lane by lane: GCC 12 compiles that to one widening load in the AVX2
+// clone (vcvtps2pd from memory), the vector conversion to two half conversions and an insert.
+#define TAKO_WIDEN4L(p)                                                                             \
+  Double4 {                                                                                          \
+    static_cast<double>((p)[0]), static_cast<double>((p)[1]), static_cast<double>((p)[2]), static_cast<double>((p)[3]) \
+  }
 
 // Eight floats at any float address, read and written in place (as at4), for the rows
 // that are whole blocks of eight (16, 24, 32, 64, 128 cells: the benchmark's and the
-// environments' sizes); their |value| bits as eight unsigned lanes.
+// environments' sizes).
 using Float8 = float __attribute__((vector_size(32)));
 using Float8u = float __attribute__((vector_size(32), aligned(4), may_alias));
-using Bits8 = std::uint32_t __attribute__((vector_size(32)));
 inline const Float8u& at8(const float* p) { return *reinterpret_cast<const Float8u*>(p); }
 inline Float8u& at8(float* p) { return *reinterpret_cast<Float8u*>(p); }
 
@@ -74,29 +79,6 @@ inline __attribute__((always_inline)) void moveFacesF(float* __restrict f, const
   }
 }
 
-// Eight faces f moved by the pressure differences d0 (the first four) and d1 (double, as
-// moveFacesF takes them): the same f −= mask·float(d)·(1/h) lane by lane, the two
-// conversions joined into one vector, the new |value| bits folded into `biggest`.
-inline __attribute__((always_inline)) void moveBlock8(float* f, const float* mask, const Double4& d0, const Double4& d1,
-                                                      float ih, Bits8& biggest) {
-  const Float8 df = __builtin_shufflevector(__builtin_convertvector(d0, Float4), __builtin_convertvector(d1, Float4), 0, 1,
-                                            2, 3, 4, 5, 6, 7);
-  const Float8 nf = Float8(at8(f)) - (Float8(at8(mask)) * df) * ih;
-  at8(f) = nf;
-  const Bits8 b = __builtin_bit_cast(Bits8, nf) & 0x7fffffffu;
-  biggest = biggest > b ? biggest : b;
-}
-
-// moveFacesF for n a multiple of 8.
-inline __attribute__((always_inline)) void moveFaces8(float* f, const float* mask, const double* p, std::ptrdiff_t back,
-                                                      float ih, int n, Bits8& biggest) {
-  for (int i = 0; i < n; i += 8) {
-    const Double4 d0 = Double4(at4(p + i)) - Double4(at4(p + i - back));
-    const Double4 d1 = Double4(at4(p + i + 4)) - Double4(at4(p + i + 4 - back));
-    moveBlock8(f + i, mask + i, d0, d1, ih, biggest);
-  }
-}
-
 // negDivergenceRowF for nx a multiple of 8 (the same expression lane by lane).
 inline __attribute__((always_inline)) void negDivergenceRow8(const float* ur, const float* vr, const float* vr1,
                                                              const float* wr, const float* wr1, const float* f, float ihx,
@@ -109,11 +91,26 @@ inline __attribute__((always_inline)) void negDivergenceRow8(const float* ur, co
   }
 }
 
-// The largest of eight lanes of |value| bits, folded into four.
-inline void foldInto(Bits4& into, const Bits8& b) {
-  const Bits4 lo = __builtin_shufflevector(b, b, 0, 1, 2, 3), hi = __builtin_shufflevector(b, b, 4, 5, 6, 7);
-  const Bits4 m = lo > hi ? lo : hi;
-  into = into > m ? into : m;
+// Four faces f moved by the pressure differences d (double): f − mask·float(d)·(1/h), as
+// moveFacesF computes them; and the new values' |value| bits folded into `biggest`.
+inline __attribute__((always_inline)) Float4 moved4(const float* f, const float* mask, const Double4& d, float ih) {
+  return load4f(f) - (load4f(mask) * __builtin_convertvector(d, Float4)) * ih;
+}
+inline __attribute__((always_inline)) void keepLargest(Bits4& biggest, Float4 x) {
+  const Bits4 b = __builtin_bit_cast(Bits4, x) & 0x7fffffffu;
+  biggest = biggest > b ? biggest : b;
+}
+
+// The 16³ grid's sizes and strides as compile-time constants (the padded cell grid's
+// rows of 16 + 2, the field's lattice's of 16 + 3), for the loops specialised to it.
+constexpr std::integral_constant<int, 16> k16{};
+constexpr std::integral_constant<std::ptrdiff_t, 18> kPaddedRow16{};
+constexpr std::integral_constant<std::ptrdiff_t, 18 * 18> kPaddedPlane16{};
+constexpr std::integral_constant<std::ptrdiff_t, 19> kFieldRow16{};
+constexpr std::integral_constant<std::ptrdiff_t, 19 * 19> kFieldPlane16{};
+inline bool isGrid16(int nx, int ny, int nz, std::ptrdiff_t sy, std::ptrdiff_t sz, std::ptrdiff_t fy, std::ptrdiff_t fz) {
+  return nx == 16 && ny == 16 && nz == 16 && sy == kPaddedRow16 && sz == kPaddedPlane16 && fy == kFieldRow16 &&
+         fz == kFieldPlane16;
 }
 
 // One row of r = −∇·u in single precision (the right-hand side, and the fresh residual
@@ -152,7 +149,7 @@ __attribute__((noinline)) void zeroSlots(float* x, std::ptrdiff_t from, std::ptr
 inline __attribute__((always_inline)) void addSquaresUpTo(const float* x, std::ptrdiff_t& g, std::ptrdiff_t to,
                                                           Double4& s0, Double4& s1) {
   for (; g + 8 <= to; g += 8) {
-    const Double4 a = TAKO_WIDEN4(x + g), b = TAKO_WIDEN4(x + g + 4);
+    const Double4 a = TAKO_WIDEN4L(x + g), b = TAKO_WIDEN4L(x + g + 4);
     s0 += a * a;
     s1 += b * b;
   }
@@ -351,7 +348,7 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, double* p, const fl
     double* __restrict pr = p + c0;
     const float* __restrict er = add + c0;
     int i = 0;
-    for (; i + 4 <= nx; i += 4) at4(pr + i) = Double4(at4(pr + i)) + TAKO_WIDEN4(er + i);
+    for (; i + 4 <= nx; i += 4) at4(pr + i) = Double4(at4(pr + i)) + TAKO_WIDEN4L(er + i);
     for (; i < nx; ++i) pr[i] += static_cast<double>(er[i]);
   };
   if (add != nullptr)
@@ -359,46 +356,85 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, double* p, const fl
   Bits4 bigU{}, bigV{}, bigW{};
   Double4 s[2] = {};
   std::ptrdiff_t sq = (1 + sy + sz) & ~std::ptrdiff_t{7}, end = sq;  // (as in negDivergenceNorm2)
-  // Why (fluid9): rows that are whole blocks of eight cells move their faces eight at a
-  // time, the x-, upper y- and upper z-faces of a block together from one load of the
-  // block's pressures, with the row's last x-face (i = nx) on its own; at 16 cells (the
-  // paper's grid) the block loops are unrolled whole. The same operations on every face,
-  // so the same values bit for bit as the four-lane loops below, which other rows take.
-  const auto rows8 = [&](auto width) __attribute__((always_inline)) {
-    const int n = width;
-    Bits8 bu{}, bv{}, bw{};
-    std::ptrdiff_t c0 = 1 + sy + sz;  // padded(0, j, k)
+  // Why (fluid9): rows that are whole blocks of four cells (16, 24, 32, 64, 128: the
+  // benchmark's and the environments' sizes) take a block's x-, upper y- and upper z-faces
+  // together and its divergence at once from the moved values still in registers (the
+  // faces one to the right by a shuffle of this block and the next; the row's last x-face,
+  // i = nx, on its own), each block's pressures loaded once (and p += e added to the
+  // plane-ahead row's as they are read), instead of five row loops and a sixth re-reading
+  // what they stored. The 16³ grid (the paper's) gets its sizes and strides as constants,
+  // so the block loop is unrolled whole and every offset is an immediate: the pointers
+  // then fit the registers. The same operations on every face and cell as the general
+  // loops below, so the same values bit for bit.
+  const auto rows4 = [&](auto width, auto rows, auto planes, auto rowStride, auto planeStride, auto fieldRow,
+                         auto fieldPlane) __attribute__((always_inline)) {
+    const int n = width, my = rows, mz = planes;
+    const std::ptrdiff_t py = rowStride, pz = planeStride, ly = fieldRow, lz = fieldPlane;
+    std::ptrdiff_t c0 = 1 + py + pz;  // padded(0, j, k)
     std::ptrdiff_t q = static_cast<std::ptrdiff_t>(vel.slot(0, 0, 0));
-    for (int k = 0; k < nz; ++k, c0 += sz - sy * ny, q += fz - fy * ny)
-      for (int j = 0; j < ny; ++j, c0 += sy, q += fy) {
+    for (int k = 0; k < mz; ++k, c0 += pz - py * my, q += lz - ly * my)
+      for (int j = 0; j < my; ++j, c0 += py, q += ly) {
         double* const pc = p + c0;
-        if (add != nullptr && k + 1 < nz) addRow(c0 + sz);
-        if (j == 0) moveFaces8(v + q, gv + q, pc, sy, fhy, n, bv);
-        if (k == 0) moveFaces8(w + q, gw + q, pc, sz, fhz, n, bw);
+        // (p += e for the plane-ahead row is done in the loop below, as its quads are read.)
+        const float* const ez = add != nullptr && k + 1 < mz ? add + c0 + pz : nullptr;
+        if (j == 0) moveFacesF(v + q, gv + q, pc, py, fhy, n, bigV);
+        if (k == 0) moveFacesF(w + q, gw + q, pc, pz, fhz, n, bigW);
         float* const uq = u + q;
-        float* const vq = v + q + fy;
-        float* const wq = w + q + fz;
-        for (int i = 0; i < n; i += 8) {
-          const Double4 p0 = at4(pc + i), p1 = at4(pc + i + 4);
-          moveBlock8(uq + i, gu + q + i, p0 - Double4(at4(pc + i - 1)), p1 - Double4(at4(pc + i + 3)), fhx, bu);
-          moveBlock8(vq + i, gv + q + fy + i, Double4(at4(pc + sy + i)) - p0, Double4(at4(pc + sy + i + 4)) - p1, fhy, bv);
-          moveBlock8(wq + i, gw + q + fz + i, Double4(at4(pc + sz + i)) - p0, Double4(at4(pc + sz + i + 4)) - p1, fhz, bw);
-        }
-        uq[n] -= gu[q + n] * static_cast<float>(pc[n] - pc[n - 1]) * fhx;
-        bigU[0] = std::max(bigU[0], std::bit_cast<std::uint32_t>(uq[n]) & 0x7fffffffu);
+        const float* const guq = gu + q;
+        float* const vq = v + q + ly;
+        const float* const gvq = gv + q + ly;
+        float* const wq = w + q + lz;
+        const float* const gwq = gw + q + lz;
+        const float* const vl = v + q;
+        const float* const wl = w + q;
+        const float* const fl = fluid + c0;
+        float* const rr = r + c0;
         zeroGap(r, end, c0);
-        negDivergenceRow8(uq, v + q, vq, w + q, wq, fluid + c0, fhx, fhy, fhz, n, r + c0);
+        Double4 pcur = at4(pc);
+        Float4 uc = moved4(uq, guq, pcur - Double4(at4(pc - 1)), fhx);
+        store4f(uq, uc);
+        keepLargest(bigU, uc);
+#pragma GCC unroll 4
+        for (int i = 0; i < n; i += 4) {
+          Float4 un;  // the faces i + 4 … i + 7, or the row's last face (i = n) in lane 0
+          Double4 pnext{};
+          if (i + 4 < n) {
+            pnext = at4(pc + i + 4);
+            un = moved4(uq + i + 4, guq + i + 4, pnext - Double4(at4(pc + i + 3)), fhx);
+            store4f(uq + i + 4, un);
+            keepLargest(bigU, un);
+          } else {
+            const float last = uq[n] - (guq[n] * static_cast<float>(pc[n] - pc[n - 1])) * fhx;
+            uq[n] = last;
+            bigU[0] = std::max(bigU[0], std::bit_cast<std::uint32_t>(last) & 0x7fffffffu);
+            un = Float4{last, 0.0f, 0.0f, 0.0f};
+          }
+          Double4 pzq = at4(pc + pz + i);
+          if (ez != nullptr) {
+            pzq += TAKO_WIDEN4L(ez + i);
+            at4(pc + pz + i) = pzq;
+          }
+          const Float4 vn = moved4(vq + i, gvq + i, Double4(at4(pc + py + i)) - pcur, fhy);
+          store4f(vq + i, vn);
+          keepLargest(bigV, vn);
+          const Float4 wn = moved4(wq + i, gwq + i, pzq - pcur, fhz);
+          store4f(wq + i, wn);
+          keepLargest(bigW, wn);
+          const Float4 du = __builtin_shufflevector(uc, un, 1, 2, 3, 4) - uc;
+          const Float4 dv = vn - load4f(vl + i);
+          const Float4 dw = wn - load4f(wl + i);
+          store4f(rr + i, -(load4f(fl + i) * ((du * fhx + dv * fhy) + dw * fhz)));
+          uc = un;
+          pcur = pnext;
+        }
         addSquaresUpTo(r, sq, end, s[0], s[1]);  // (up to the row before: its stores are done)
         end = c0 + n;
       }
-    foldInto(bigU, bu);
-    foldInto(bigV, bv);
-    foldInto(bigW, bw);
   };
-  if (nx == 16)
-    rows8(std::integral_constant<int, 16>{});
-  else if (nx % 8 == 0)
-    rows8(nx);
+  if (isGrid16(nx, ny, nz, sy, sz, fy, fz))
+    rows4(k16, k16, k16, kPaddedRow16, kPaddedPlane16, kFieldRow16, kFieldPlane16);
+  else if (nx % 4 == 0)
+    rows4(nx, ny, nz, sy, sz, fy, fz);
   else {
     for (int k = 0; k < nz; ++k)
       for (int j = 0; j < ny; ++j) {
