@@ -214,26 +214,28 @@ double PressureSolver::negDivergenceNorm2(const MacVelocity& g, std::vector<floa
   // (Rows that are whole blocks of eight take them eight at a time, unrolled whole at 16
   // cells; pointers advanced, not recomputed: the rows are short, and their set-up was
   // much of the pass. The same values as the four-lane loop.)
-  const auto rows = [&](auto width, auto row) __attribute__((always_inline)) {
-    const int n = width;
-    std::ptrdiff_t c0 = 1 + sy + sz;  // padded(0, j, k)
+  const auto allRows = [&](auto row, auto width, auto rows, auto planes, auto rowStride, auto planeStride, auto fieldRow,
+                        auto fieldPlane) __attribute__((always_inline)) {
+    const int n = width, my = rows, mz = planes;
+    const std::ptrdiff_t py = rowStride, pz = planeStride, ly = fieldRow, lz = fieldPlane;
+    std::ptrdiff_t c0 = 1 + py + pz;  // padded(0, j, k)
     std::ptrdiff_t q = static_cast<std::ptrdiff_t>(g.slot(0, 0, 0));
-    for (int k = 0; k < nz; ++k, c0 += sz - sy * ny, q += fz - fy * ny)
-      for (int j = 0; j < ny; ++j, c0 += sy, q += fy) {
+    for (int k = 0; k < mz; ++k, c0 += pz - py * my, q += lz - ly * my)
+      for (int j = 0; j < my; ++j, c0 += py, q += ly) {
         zeroGap(o, end, c0);
-        row(u + q, v + q, v + q + fy, w + q, w + q + fz, fluid + c0, fhx, fhy, fhz, n, o + c0);
+        row(u + q, v + q, v + q + ly, w + q, w + q + lz, fluid + c0, fhx, fhy, fhz, n, o + c0);
         addSquaresUpTo(o, sq, end, s[0], s[1]);  // (up to the row before: its stores are done)
         end = c0 + n;
       }
   };
   const auto by8 = [](auto... a) __attribute__((always_inline)) { negDivergenceRow8(a...); };
   const auto by4 = [](auto... a) __attribute__((always_inline)) { negDivergenceRowF(a...); };
-  if (nx == 16)
-    rows(std::integral_constant<int, 16>{}, by8);
+  if (isGrid16(nx, ny, nz, sy, sz, fy, fz))
+    allRows(by8, k16, k16, k16, kPaddedRow16, kPaddedPlane16, kFieldRow16, kFieldPlane16);
   else if (nx % 8 == 0)
-    rows(nx, by8);
+    allRows(by8, nx, ny, nz, sy, sz, fy, fz);
   else
-    rows(nx, by4);
+    allRows(by4, nx, ny, nz, sy, sz, fy, fz);
   // (A whole plane of ghosts follows the last row, so its group ends inside the vector.)
   const std::ptrdiff_t last = (end + 7) & ~std::ptrdiff_t{7};
   zeroGap(o, end, last);
