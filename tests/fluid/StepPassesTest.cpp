@@ -80,6 +80,23 @@ TEST(StepPasses, GridsWhoseRowsAreNotWholeVectorsProjectAndReport) {
     }
 }
 
+// Rows that are whole blocks of four or eight cells take the row passes' block loops
+// (fluid9): 4, 12 and 20 cells the four-lane divergence, 8, 24 and 32 the eight-lane one,
+// 16 the loops specialised to the 16³ grid. Each must leave what the projection reports
+// (the norm summed behind the rows) and the exact ghosts and maxima.
+TEST(StepPasses, GridsWhoseRowsAreWholeBlocksProjectAndReport) {
+  for (const char* name : {"flat-field", "hill"})
+    for (int cells : {4, 8, 12, 16, 20, 24, 32}) {
+      auto def = shippedDef(name);
+      def.solver.cells = cells;
+      WindField wind = makeField(def);
+      for (int i = 0; i < 30; ++i) {
+        wind.step(kDtS);
+        expectProjected(wind, def.solver.tolerance, name, i);
+      }
+    }
+}
+
 // 6 m/s over 3.9 m cells for 1 s is a Courant number of 1.5: advection takes the general
 // path (the double field, floor and clamp), then the short steps take the fast one again,
 // from copies the projection remade.
