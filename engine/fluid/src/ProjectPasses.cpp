@@ -13,6 +13,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 namespace tako::fluid {
 
@@ -41,6 +42,20 @@ inline Float4 load4f(const float* p) {
 }
 inline void store4f(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
 #define TAKO_WIDEN4(p) __builtin_convertvector(load4f(p), Double4)
+// The same, written lane by lane: GCC 12 compiles that to one widening load in the AVX2
+// clone (vcvtps2pd from memory), the vector conversion to two half conversions and an insert.
+#define TAKO_WIDEN4L(p)                                                                             \
+  Double4 {                                                                                          \
+    static_cast<double>((p)[0]), static_cast<double>((p)[1]), static_cast<double>((p)[2]), static_cast<double>((p)[3]) \
+  }
+
+// Eight floats at any float address, read and written in place (as at4), for the rows
+// that are whole blocks of eight (16, 24, 32, 64, 128 cells: the benchmark's and the
+// environments' sizes).
+using Float8 = float __attribute__((vector_size(32)));
+using Float8u = float __attribute__((vector_size(32), aligned(4), may_alias));
+inline const Float8u& at8(const float* p) { return *reinterpret_cast<const Float8u*>(p); }
+inline Float8u& at8(float* p) { return *reinterpret_cast<Float8u*>(p); }
 
 // One row of n faces of a component moved by the pressure gradient, in single precision:
 // f −= mask·float(p − p_back)·(1/h) (p at the row's cells, p_back at the cells `back` slots
@@ -64,6 +79,40 @@ inline __attribute__((always_inline)) void moveFacesF(float* __restrict f, const
   }
 }
 
+// negDivergenceRowF for nx a multiple of 8 (the same expression lane by lane).
+inline __attribute__((always_inline)) void negDivergenceRow8(const float* ur, const float* vr, const float* vr1,
+                                                             const float* wr, const float* wr1, const float* f, float ihx,
+                                                             float ihy, float ihz, int nx, float* out) {
+  for (int i = 0; i < nx; i += 8) {
+    const Float8 du = Float8(at8(ur + i + 1)) - Float8(at8(ur + i));
+    const Float8 dv = Float8(at8(vr1 + i)) - Float8(at8(vr + i));
+    const Float8 dw = Float8(at8(wr1 + i)) - Float8(at8(wr + i));
+    at8(out + i) = -(Float8(at8(f + i)) * ((du * ihx + dv * ihy) + dw * ihz));
+  }
+}
+
+// Four faces f moved by the pressure differences d (double): f − mask·float(d)·(1/h), as
+// moveFacesF computes them; and the new values' |value| bits folded into `biggest`.
+inline __attribute__((always_inline)) Float4 moved4(const float* f, const float* mask, const Double4& d, float ih) {
+  return load4f(f) - (load4f(mask) * __builtin_convertvector(d, Float4)) * ih;
+}
+inline __attribute__((always_inline)) void keepLargest(Bits4& biggest, Float4 x) {
+  const Bits4 b = __builtin_bit_cast(Bits4, x) & 0x7fffffffu;
+  biggest = biggest > b ? biggest : b;
+}
+
+// The 16³ grid's sizes and strides as compile-time constants (the padded cell grid's
+// rows of 16 + 2, the field's lattice's of 16 + 3), for the loops specialised to it.
+constexpr std::integral_constant<int, 16> k16{};
+constexpr std::integral_constant<std::ptrdiff_t, 18> kPaddedRow16{};
+constexpr std::integral_constant<std::ptrdiff_t, 18 * 18> kPaddedPlane16{};
+constexpr std::integral_constant<std::ptrdiff_t, 19> kFieldRow16{};
+constexpr std::integral_constant<std::ptrdiff_t, 19 * 19> kFieldPlane16{};
+inline bool isGrid16(int nx, int ny, int nz, std::ptrdiff_t sy, std::ptrdiff_t sz, std::ptrdiff_t fy, std::ptrdiff_t fz) {
+  return nx == 16 && ny == 16 && nz == 16 && sy == kPaddedRow16 && sz == kPaddedPlane16 && fy == kFieldRow16 &&
+         fz == kFieldPlane16;
+}
+
 // One row of r = −∇·u in single precision (the right-hand side, and the fresh residual
 // after the gradient step): ur (nx + 1 x-faces), vr/vr1 (the y-faces below/above), wr/wr1
 // (behind/in front), f the fluid mask. The differences of close face values are exact;
@@ -84,26 +133,40 @@ inline __attribute__((always_inline)) void negDivergenceRowF(const float* __rest
   for (; i < nx; ++i) out[i] = -(f[i] * ((ur[i + 1] - ur[i]) * ihx + (vr1[i] - vr[i]) * ihy + (wr1[i] - wr[i]) * ihz));
 }
 
-// Why: |x|² over a row [c0, c0 + len) of a single-precision vector, each value widened
-// before it is squared, in the aligned groups of four of the padded grid, the group's
-// slots outside the row masked to zero (the cells never visited are the ghosts, zero in
-// the vectors these norms are taken of), into two sums (s0 the even groups, s1 the odd):
-// one chain of additions waited on its own latency (4 cycles a group).
-inline __attribute__((always_inline)) void addSquaresF(const float* x, std::size_t c0, std::size_t len, Double4& s0,
-                                                       Double4& s1) {
-  const std::int64_t begin = static_cast<std::int64_t>(c0), end = static_cast<std::int64_t>(c0 + len);
-  // (The lambda adds into its sum: a 32-byte vector never crosses a call by value.)
-  const auto group = [&](std::int64_t g, Double4& sum) __attribute__((always_inline)) {
-    const Long4 lane = Long4{0, 1, 2, 3} + g;
-    const Double4 v = TAKO_WIDEN4(x + g);
-    sum += ((lane >= begin) & (lane < end)) ? v * v : Double4{};
-  };
-  std::int64_t g = begin & ~std::int64_t{7};
-  for (; g + 4 < end; g += 8) {
-    group(g, s0);
-    group(g + 4, s1);
+// (zeroGap's long gaps, out of line: once per plane.)
+__attribute__((noinline)) void zeroSlots(float* x, std::ptrdiff_t from, std::ptrdiff_t to) {
+  for (std::ptrdiff_t c = from; c < to; ++c) x[c] = 0.0f;
+}
+
+// Why: |x|² of a single-precision vector summed in its aligned groups of eight, in index
+// order, each value widened before it is squared, lanes 0–3 of each group into s0 and
+// 4–7 into s1 (two chains of additions: one waited on its own latency, 4 cycles a group;
+// rhsAndWarmStart sums the same way). A cursor g (a multiple of 8) follows a row pass:
+// once the rows are written up to `to` and every slot between them is 0 (zeroGap), the
+// groups below `to` are final and are added unmasked, while they are still in the cache.
+// (Until round fluid9 each row re-read its own groups with the slots outside the row
+// masked to zero: the same sums, bit for bit, since the masked lanes and the gaps add +0.)
+inline __attribute__((always_inline)) void addSquaresUpTo(const float* x, std::ptrdiff_t& g, std::ptrdiff_t to,
+                                                          Double4& s0, Double4& s1) {
+  for (; g + 8 <= to; g += 8) {
+    const Double4 a = TAKO_WIDEN4L(x + g), b = TAKO_WIDEN4L(x + g + 4);
+    s0 += a * a;
+    s1 += b * b;
   }
-  if (g < end) group(g, s0);
+}
+
+// The slots [from, to) of a row pass's output that lie between its rows (the padded grid's
+// ghosts) set to 0, so that addSquaresUpTo may add them: they are 0 in these vectors
+// anyway, and this keeps the norm right whatever another pass left there. (Between two
+// rows of a plane the gap is the two ghost columns: two stores, not a call to memset,
+// around which every vector register would be saved.)
+inline __attribute__((always_inline)) void zeroGap(float* x, std::ptrdiff_t from, std::ptrdiff_t to) {
+  if (to - from == 2) {
+    x[from] = 0.0f;
+    x[from + 1] = 0.0f;
+  } else {
+    zeroSlots(x, from, to);
+  }
 }
 
 // The warm start's residual: four values stored, and their squares added to `sum` (in double).
@@ -145,13 +208,38 @@ double PressureSolver::negDivergenceNorm2(const MacVelocity& g, std::vector<floa
   const float fhx = static_cast<float>(ihx), fhy = static_cast<float>(ihy), fhz = static_cast<float>(ihz);
   float* const o = out.data();
   Double4 s[2] = {};
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const std::ptrdiff_t c0 = 1 + sy * (j + 1) + sz * (k + 1);  // padded(0, j, k)
-      const std::ptrdiff_t q = static_cast<std::ptrdiff_t>(g.slot(0, j, k));
-      negDivergenceRowF(u + q, v + q, v + q + fy, w + q, w + q + fz, fluid + c0, fhx, fhy, fhz, nx, o + c0);
-      addSquaresF(o, static_cast<std::size_t>(c0), static_cast<std::size_t>(nx), s[0], s[1]);
-    }
+  // (The squares follow the rows in aligned groups of eight, from the group of the first
+  // row's first cell to the group after the last row's last; see addSquaresUpTo.)
+  std::ptrdiff_t sq = (1 + sy + sz) & ~std::ptrdiff_t{7}, end = sq;
+  // (Rows that are whole blocks of eight take them eight at a time, unrolled whole at 16
+  // cells; pointers advanced, not recomputed: the rows are short, and their set-up was
+  // much of the pass. The same values as the four-lane loop.)
+  const auto allRows = [&](auto row, auto width, auto rows, auto planes, auto rowStride, auto planeStride, auto fieldRow,
+                        auto fieldPlane) __attribute__((always_inline)) {
+    const int n = width, my = rows, mz = planes;
+    const std::ptrdiff_t py = rowStride, pz = planeStride, ly = fieldRow, lz = fieldPlane;
+    std::ptrdiff_t c0 = 1 + py + pz;  // padded(0, j, k)
+    std::ptrdiff_t q = static_cast<std::ptrdiff_t>(g.slot(0, 0, 0));
+    for (int k = 0; k < mz; ++k, c0 += pz - py * my, q += lz - ly * my)
+      for (int j = 0; j < my; ++j, c0 += py, q += ly) {
+        zeroGap(o, end, c0);
+        row(u + q, v + q, v + q + ly, w + q, w + q + lz, fluid + c0, fhx, fhy, fhz, n, o + c0);
+        addSquaresUpTo(o, sq, end, s[0], s[1]);  // (up to the row before: its stores are done)
+        end = c0 + n;
+      }
+  };
+  const auto by8 = [](auto... a) __attribute__((always_inline)) { negDivergenceRow8(a...); };
+  const auto by4 = [](auto... a) __attribute__((always_inline)) { negDivergenceRowF(a...); };
+  if (isGrid16(nx, ny, nz, sy, sz, fy, fz))
+    allRows(by8, k16, k16, k16, kPaddedRow16, kPaddedPlane16, kFieldRow16, kFieldPlane16);
+  else if (nx % 8 == 0)
+    allRows(by8, nx, ny, nz, sy, sz, fy, fz);
+  else
+    allRows(by4, nx, ny, nz, sy, sz, fy, fz);
+  // (A whole plane of ghosts follows the last row, so its group ends inside the vector.)
+  const std::ptrdiff_t last = (end + 7) & ~std::ptrdiff_t{7};
+  zeroGap(o, end, last);
+  addSquaresUpTo(o, sq, last, s[0], s[1]);
   return sumLanes(s[0] + s[1]);
 }
 
@@ -288,28 +376,115 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, double* p, const fl
     double* __restrict pr = p + c0;
     const float* __restrict er = add + c0;
     int i = 0;
-    for (; i + 4 <= nx; i += 4) at4(pr + i) = Double4(at4(pr + i)) + TAKO_WIDEN4(er + i);
+    for (; i + 4 <= nx; i += 4) at4(pr + i) = Double4(at4(pr + i)) + TAKO_WIDEN4L(er + i);
     for (; i < nx; ++i) pr[i] += static_cast<double>(er[i]);
   };
   if (add != nullptr)
     for (int j = 0; j < ny; ++j) addRow(1 + sy * (j + 1) + sz);
   Bits4 bigU{}, bigV{}, bigW{};
   Double4 s[2] = {};
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const std::ptrdiff_t c0 = 1 + sy * (j + 1) + sz * (k + 1);  // padded(0, j, k)
-      const std::ptrdiff_t q = static_cast<std::ptrdiff_t>(vel.slot(0, j, k));
-      if (add != nullptr && k + 1 < nz) addRow(c0 + sz);
-      // The row's lower y-faces (j = 0 only) and lower z-faces (k = 0 only), then its
-      // x-faces, upper y-faces (row j + 1) and upper z-faces (plane k + 1).
-      if (j == 0) moveFacesF(v + q, gv + q, p + c0, sy, fhy, nx, bigV);
-      if (k == 0) moveFacesF(w + q, gw + q, p + c0, sz, fhz, nx, bigW);
-      moveFacesF(u + q, gu + q, p + c0, 1, fhx, nx + 1, bigU);
-      moveFacesF(v + q + fy, gv + q + fy, p + c0 + sy, sy, fhy, nx, bigV);
-      moveFacesF(w + q + fz, gw + q + fz, p + c0 + sz, sz, fhz, nx, bigW);
-      negDivergenceRowF(u + q, v + q, v + q + fy, w + q, w + q + fz, fluid + c0, fhx, fhy, fhz, nx, r + c0);
-      addSquaresF(r, static_cast<std::size_t>(c0), static_cast<std::size_t>(nx), s[0], s[1]);
-    }
+  std::ptrdiff_t sq = (1 + sy + sz) & ~std::ptrdiff_t{7}, end = sq;  // (as in negDivergenceNorm2)
+  // Why (fluid9): rows that are whole blocks of four cells (16, 24, 32, 64, 128: the
+  // benchmark's and the environments' sizes) take a block's x-, upper y- and upper z-faces
+  // together and its divergence at once from the moved values still in registers (the
+  // faces one to the right by a shuffle of this block and the next; the row's last x-face,
+  // i = nx, on its own), each block's pressures loaded once (and p += e added to the
+  // plane-ahead row's as they are read), instead of five row loops and a sixth re-reading
+  // what they stored. The 16³ grid (the paper's) gets its sizes and strides as constants,
+  // so the block loop is unrolled whole and every offset is an immediate: the pointers
+  // then fit the registers. The same operations on every face and cell as the general
+  // loops below, so the same values bit for bit.
+  const auto rows4 = [&](auto width, auto rows, auto planes, auto rowStride, auto planeStride, auto fieldRow,
+                         auto fieldPlane) __attribute__((always_inline)) {
+    const int n = width, my = rows, mz = planes;
+    const std::ptrdiff_t py = rowStride, pz = planeStride, ly = fieldRow, lz = fieldPlane;
+    std::ptrdiff_t c0 = 1 + py + pz;  // padded(0, j, k)
+    std::ptrdiff_t q = static_cast<std::ptrdiff_t>(vel.slot(0, 0, 0));
+    for (int k = 0; k < mz; ++k, c0 += pz - py * my, q += lz - ly * my)
+      for (int j = 0; j < my; ++j, c0 += py, q += ly) {
+        double* const pc = p + c0;
+        // (p += e for the plane-ahead row is done in the loop below, as its quads are read.)
+        const float* const ez = add != nullptr && k + 1 < mz ? add + c0 + pz : nullptr;
+        if (j == 0) moveFacesF(v + q, gv + q, pc, py, fhy, n, bigV);
+        if (k == 0) moveFacesF(w + q, gw + q, pc, pz, fhz, n, bigW);
+        float* const uq = u + q;
+        const float* const guq = gu + q;
+        float* const vq = v + q + ly;
+        const float* const gvq = gv + q + ly;
+        float* const wq = w + q + lz;
+        const float* const gwq = gw + q + lz;
+        const float* const vl = v + q;
+        const float* const wl = w + q;
+        const float* const fl = fluid + c0;
+        float* const rr = r + c0;
+        zeroGap(r, end, c0);
+        Double4 pcur = at4(pc);
+        Float4 uc = moved4(uq, guq, pcur - Double4(at4(pc - 1)), fhx);
+        store4f(uq, uc);
+        keepLargest(bigU, uc);
+#pragma GCC unroll 4
+        for (int i = 0; i < n; i += 4) {
+          Float4 un;  // the faces i + 4 … i + 7, or the row's last face (i = n) in lane 0
+          Double4 pnext{};
+          if (i + 4 < n) {
+            pnext = at4(pc + i + 4);
+            un = moved4(uq + i + 4, guq + i + 4, pnext - Double4(at4(pc + i + 3)), fhx);
+            store4f(uq + i + 4, un);
+            keepLargest(bigU, un);
+          } else {
+            const float last = uq[n] - (guq[n] * static_cast<float>(pc[n] - pc[n - 1])) * fhx;
+            uq[n] = last;
+            bigU[0] = std::max(bigU[0], std::bit_cast<std::uint32_t>(last) & 0x7fffffffu);
+            un = Float4{last, 0.0f, 0.0f, 0.0f};
+          }
+          Double4 pzq = at4(pc + pz + i);
+          if (ez != nullptr) {
+            pzq += TAKO_WIDEN4L(ez + i);
+            at4(pc + pz + i) = pzq;
+          }
+          const Float4 vn = moved4(vq + i, gvq + i, Double4(at4(pc + py + i)) - pcur, fhy);
+          store4f(vq + i, vn);
+          keepLargest(bigV, vn);
+          const Float4 wn = moved4(wq + i, gwq + i, pzq - pcur, fhz);
+          store4f(wq + i, wn);
+          keepLargest(bigW, wn);
+          const Float4 du = __builtin_shufflevector(uc, un, 1, 2, 3, 4) - uc;
+          const Float4 dv = vn - load4f(vl + i);
+          const Float4 dw = wn - load4f(wl + i);
+          store4f(rr + i, -(load4f(fl + i) * ((du * fhx + dv * fhy) + dw * fhz)));
+          uc = un;
+          pcur = pnext;
+        }
+        addSquaresUpTo(r, sq, end, s[0], s[1]);  // (up to the row before: its stores are done)
+        end = c0 + n;
+      }
+  };
+  if (isGrid16(nx, ny, nz, sy, sz, fy, fz))
+    rows4(k16, k16, k16, kPaddedRow16, kPaddedPlane16, kFieldRow16, kFieldPlane16);
+  else if (nx % 4 == 0)
+    rows4(nx, ny, nz, sy, sz, fy, fz);
+  else {
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j) {
+        const std::ptrdiff_t c0 = 1 + sy * (j + 1) + sz * (k + 1);  // padded(0, j, k)
+        const std::ptrdiff_t q = static_cast<std::ptrdiff_t>(vel.slot(0, j, k));
+        if (add != nullptr && k + 1 < nz) addRow(c0 + sz);
+        // The row's lower y-faces (j = 0 only) and lower z-faces (k = 0 only), then its
+        // x-faces, upper y-faces (row j + 1) and upper z-faces (plane k + 1).
+        if (j == 0) moveFacesF(v + q, gv + q, p + c0, sy, fhy, nx, bigV);
+        if (k == 0) moveFacesF(w + q, gw + q, p + c0, sz, fhz, nx, bigW);
+        moveFacesF(u + q, gu + q, p + c0, 1, fhx, nx + 1, bigU);
+        moveFacesF(v + q + fy, gv + q + fy, p + c0 + sy, sy, fhy, nx, bigV);
+        moveFacesF(w + q + fz, gw + q + fz, p + c0 + sz, sz, fhz, nx, bigW);
+        zeroGap(r, end, c0);
+        negDivergenceRowF(u + q, v + q, v + q + fy, w + q, w + q + fz, fluid + c0, fhx, fhy, fhz, nx, r + c0);
+        addSquaresUpTo(r, sq, end, s[0], s[1]);  // (up to the row before: its stores are done)
+        end = c0 + nx;
+      }
+  }
+  const std::ptrdiff_t last = (end + 7) & ~std::ptrdiff_t{7};
+  zeroGap(r, end, last);
+  addSquaresUpTo(r, sq, last, s[0], s[1]);
   // The ghost slots for the next advection, and the largest speeds for its Courant test.
   // (The faces this pass does not move are the prescribed and closed ones, set by the
   // boundary pass; the masks are 0 there, so they went through moveFacesF unchanged and
