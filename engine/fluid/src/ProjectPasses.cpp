@@ -41,9 +41,8 @@ inline Float4 load4f(const float* p) {
   return v;
 }
 inline void store4f(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
-#define TAKO_WIDEN4(p) __builtin_convertvector(load4f(p), Double4)
-// The same, written lane by lane: GCC 12 compiles that to one widening load in the AVX2
-// clone (vcvtps2pd from memory), the vector conversion to two half conversions and an insert.
+// (Written lane by lane: GCC 12 compiles that to one widening load in the AVX2 clone,
+// vcvtps2pd from memory; __builtin_convertvector to two half conversions and an insert.)
 #define TAKO_WIDEN4L(p)                                                                             \
   Double4 {                                                                                          \
     static_cast<double>((p)[0]), static_cast<double>((p)[1]), static_cast<double>((p)[2]), static_cast<double>((p)[3]) \
@@ -172,7 +171,8 @@ inline __attribute__((always_inline)) void zeroGap(float* x, std::ptrdiff_t from
 // The warm start's residual: four values stored, and their squares added to `sum` (in double).
 inline __attribute__((always_inline)) void storeAndSquare(float* r, Float4 rc, Double4& sum) {
   store4f(r, rc);
-  const Double4 rd = __builtin_convertvector(rc, Double4);
+  const Double4 rd{static_cast<double>(rc[0]), static_cast<double>(rc[1]), static_cast<double>(rc[2]),
+                   static_cast<double>(rc[3])};  // (lane by lane: see TAKO_WIDEN4L)
   sum += rd * rd;
 }
 
@@ -318,7 +318,7 @@ double PressureSolver::rhsAndWarmStart(const MacVelocity& g, const Vec3& amount,
     const float* t2 = m_basisA[2].data();
     double* phi = m_phi.data();
     inTwoChains(n8, s0, s1, [&](std::size_t c, Double4& sum) __attribute__((always_inline)) {
-      at4(phi + c) += (a0 * TAKO_WIDEN4(b0 + c) + a1 * TAKO_WIDEN4(b1 + c)) + a2 * TAKO_WIDEN4(b2 + c);
+      at4(phi + c) += (a0 * TAKO_WIDEN4L(b0 + c) + a1 * TAKO_WIDEN4L(b1 + c)) + a2 * TAKO_WIDEN4L(b2 + c);
       const Float4 tc = (load4f(rhsOld + c) - load4f(r + c)) + ((f0 * load4f(t0 + c) + f1 * load4f(t1 + c)) + f2 * load4f(t2 + c));
       const Float4 rc = load4f(rhs + c) - tc;
       storeAndSquare(r + c, rc, sum);
