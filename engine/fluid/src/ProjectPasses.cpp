@@ -280,7 +280,8 @@ double PressureSolver::rhsAndWarmStart(const MacVelocity& g, const Vec3& amount,
   // Why (round fluid9): on grids whose vectors do not fit the cache (from 2¹⁶ cells, 40³),
   // the history projection's dots X_iᵀ r (solveCorrection) are taken here, while r is in
   // registers, instead of in a pass of their own that reads r again: a vector's worth of
-  // memory traffic less (64³ flat-field and hill 1–2 % faster). At 16³ everything is in
+  // memory traffic less (64³ flat-field and hill 1–2 % faster in the best of three
+  // alternating runs, within the busy machine's noise). At 16³ everything is in
   // the L2 and the loop's instructions decide: there the four-lane dots cost more than
   // the eight-lane pass (100.8 against 104.9 µs a step), so that pass stays.
   constexpr std::size_t H = static_cast<std::size_t>(kHistory);
