@@ -1,10 +1,11 @@
-// The step's passes outside the CG iterations (fluid5a): the projection's last pass
-// writes the single-precision copies the next advection reads (checked against a fresh
-// copy of the field after every step here), and the fused passes run
-// on four-lane vectors with scalar tails. These tests drive the paths that arrangement
-// adds: a field moved between steps (the copies must move with it), grid sizes whose
-// rows are not whole vectors (the tails), and a step too long for the Courant ≤ 1 path
-// (advection then reads the double field, and the copies are remade).
+// The step's passes outside the CG iterations (fluid5a, fluid7, fluid9): the projection's
+// last pass fills the ghost slots and the largest speeds the next advection reads
+// (checked exactly after every step here), and the fused row passes run in whole blocks
+// of four or eight cells or, on other rows, four-lane vectors with scalar tails. These
+// tests drive the paths that arrangement adds: a field moved between steps (what the
+// pass left must move with it), grid sizes whose rows are whole blocks and sizes whose
+// rows are not (the tails), and a step too long for the Courant ≤ 1 path (advection then
+// takes the general lookup, and makes the ghosts itself).
 
 #include "tako/core/StateHash.h"
 #include "tako/fluid/WindField.h"
@@ -13,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <initializer_list>
 #include <utility>
 
 namespace tako::fluid {
@@ -47,7 +49,7 @@ TEST(StepPasses, MovedFieldStepsExactlyLikeTheOriginal) {
     a.step(kDtS);
     b.step(kDtS);
   }
-  // The copies the last projection wrote for the next advection belong to b's storage.
+  // The ghosts the last projection filled for the next advection belong to b's storage.
   WindField c = std::move(b);
   WindField d = makeField(shippedDef("flat-field"));
   d = std::move(c);
@@ -65,11 +67,10 @@ TEST(StepPasses, MovedFieldStepsExactlyLikeTheOriginal) {
   EXPECT_EQ(ha.value(), hd.value());
 }
 
-// Rows of 5, 6, 7, 13 and 23 cells (u rows one more): every four-lane row pass has a
-// scalar tail, and the norms' aligned groups straddle the rows' ends.
-TEST(StepPasses, GridsWhoseRowsAreNotWholeVectorsProjectAndReport) {
+// 30 steps on flat-field and on the hill at each grid size, each step checked by expectProjected.
+void expectGridsProject(std::initializer_list<int> sizes) {
   for (const char* name : {"flat-field", "hill"})
-    for (int cells : {5, 6, 7, 13, 23}) {
+    for (int cells : sizes) {
       auto def = shippedDef(name);
       def.solver.cells = cells;
       WindField wind = makeField(def);
@@ -79,27 +80,20 @@ TEST(StepPasses, GridsWhoseRowsAreNotWholeVectorsProjectAndReport) {
       }
     }
 }
+
+// Rows of 5, 6, 7, 13 and 23 cells (u rows one more): every four-lane row pass has a
+// scalar tail, and the norms' aligned groups straddle the rows' ends.
+TEST(StepPasses, GridsWhoseRowsAreNotWholeVectorsProjectAndReport) { expectGridsProject({5, 6, 7, 13, 23}); }
 
 // Rows that are whole blocks of four or eight cells take the row passes' block loops
 // (fluid9): 4, 12 and 20 cells the four-lane divergence, 8, 24 and 32 the eight-lane one,
 // 16 the loops specialised to the 16³ grid. Each must leave what the projection reports
 // (the norm summed behind the rows) and the exact ghosts and maxima.
-TEST(StepPasses, GridsWhoseRowsAreWholeBlocksProjectAndReport) {
-  for (const char* name : {"flat-field", "hill"})
-    for (int cells : {4, 8, 12, 16, 20, 24, 32}) {
-      auto def = shippedDef(name);
-      def.solver.cells = cells;
-      WindField wind = makeField(def);
-      for (int i = 0; i < 30; ++i) {
-        wind.step(kDtS);
-        expectProjected(wind, def.solver.tolerance, name, i);
-      }
-    }
-}
+TEST(StepPasses, GridsWhoseRowsAreWholeBlocksProjectAndReport) { expectGridsProject({4, 8, 12, 16, 20, 24, 32}); }
 
 // 6 m/s over 3.9 m cells for 1 s is a Courant number of 1.5: advection takes the general
-// path (the double field, floor and clamp), then the short steps take the fast one again,
-// from copies the projection remade.
+// lookup (floor and clamp, its own ghost fill), then the short steps take the fast one
+// again, from the ghosts the projection filled.
 TEST(StepPasses, LongStepTakesTheGeneralAdvectionThenTheFastOneAgain) {
   const auto def = shippedDef("flat-field");
   WindField wind = makeField(def);

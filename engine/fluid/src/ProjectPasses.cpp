@@ -168,6 +168,18 @@ inline __attribute__((always_inline)) void zeroGap(float* x, std::ptrdiff_t from
   }
 }
 
+// body(j, k, c0, q) for the cell rows of a grid of my × mz rows in order, c0 the row's first
+// padded cell (padded(0, j, k)) and q its first field slot (slot(0, j, k), from q0), both
+// advanced rather than recomputed: the rows are short at 16³ and their set-up was much of
+// a pass. (For the 16³ grid the sizes and strides come in as constants.)
+template <typename Body>
+inline __attribute__((always_inline)) void forEachRow(int my, int mz, std::ptrdiff_t py, std::ptrdiff_t pz,
+                                                      std::ptrdiff_t ly, std::ptrdiff_t lz, std::ptrdiff_t q0, Body&& body) {
+  std::ptrdiff_t c0 = 1 + py + pz, q = q0;
+  for (int k = 0; k < mz; ++k, c0 += pz - py * my, q += lz - ly * my)
+    for (int j = 0; j < my; ++j, c0 += py, q += ly) body(j, k, c0, q);
+}
+
 // The warm start's residual: four values stored, and their squares added to `sum` (in double).
 inline __attribute__((always_inline)) void storeAndSquare(float* r, Float4 rc, Double4& sum) {
   store4f(r, rc);
@@ -216,17 +228,15 @@ double PressureSolver::negDivergenceNorm2(const MacVelocity& g, std::vector<floa
   // much of the pass. The same values as the four-lane loop.)
   const auto allRows = [&](auto row, auto width, auto rows, auto planes, auto rowStride, auto planeStride, auto fieldRow,
                         auto fieldPlane) __attribute__((always_inline)) {
-    const int n = width, my = rows, mz = planes;
-    const std::ptrdiff_t py = rowStride, pz = planeStride, ly = fieldRow, lz = fieldPlane;
-    std::ptrdiff_t c0 = 1 + py + pz;  // padded(0, j, k)
-    std::ptrdiff_t q = static_cast<std::ptrdiff_t>(g.slot(0, 0, 0));
-    for (int k = 0; k < mz; ++k, c0 += pz - py * my, q += lz - ly * my)
-      for (int j = 0; j < my; ++j, c0 += py, q += ly) {
-        zeroGap(o, end, c0);
-        row(u + q, v + q, v + q + ly, w + q, w + q + lz, fluid + c0, fhx, fhy, fhz, n, o + c0);
-        addSquaresUpTo(o, sq, end, s[0], s[1]);  // (up to the row before: its stores are done)
-        end = c0 + n;
-      }
+    const int n = width;
+    const std::ptrdiff_t ly = fieldRow, lz = fieldPlane;
+    forEachRow(rows, planes, rowStride, planeStride, ly, lz, static_cast<std::ptrdiff_t>(g.slot(0, 0, 0)),
+               [&](int, int, std::ptrdiff_t c0, std::ptrdiff_t q) __attribute__((always_inline)) {
+                 zeroGap(o, end, c0);
+                 row(u + q, v + q, v + q + ly, w + q, w + q + lz, fluid + c0, fhx, fhy, fhz, n, o + c0);
+                 addSquaresUpTo(o, sq, end, s[0], s[1]);  // (up to the row before: its stores are done)
+                 end = c0 + n;
+               });
   };
   const auto by8 = [](auto... a) __attribute__((always_inline)) { negDivergenceRow8(a...); };
   const auto by4 = [](auto... a) __attribute__((always_inline)) { negDivergenceRowF(a...); };
@@ -397,12 +407,10 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, double* p, const fl
   // loops below, so the same values bit for bit.
   const auto rows4 = [&](auto width, auto rows, auto planes, auto rowStride, auto planeStride, auto fieldRow,
                          auto fieldPlane) __attribute__((always_inline)) {
-    const int n = width, my = rows, mz = planes;
+    const int n = width, mz = planes;
     const std::ptrdiff_t py = rowStride, pz = planeStride, ly = fieldRow, lz = fieldPlane;
-    std::ptrdiff_t c0 = 1 + py + pz;  // padded(0, j, k)
-    std::ptrdiff_t q = static_cast<std::ptrdiff_t>(vel.slot(0, 0, 0));
-    for (int k = 0; k < mz; ++k, c0 += pz - py * my, q += lz - ly * my)
-      for (int j = 0; j < my; ++j, c0 += py, q += ly) {
+    forEachRow(rows, planes, py, pz, ly, lz, static_cast<std::ptrdiff_t>(vel.slot(0, 0, 0)),
+               [&](int j, int k, std::ptrdiff_t c0, std::ptrdiff_t q) __attribute__((always_inline)) {
         double* const pc = p + c0;
         // (p += e for the plane-ahead row is done in the loop below, as its quads are read.)
         const float* const ez = add != nullptr && k + 1 < mz ? add + c0 + pz : nullptr;
@@ -458,7 +466,7 @@ double PressureSolver::gradientAndResidual(MacVelocity& vel, double* p, const fl
         }
         addSquaresUpTo(r, sq, end, s[0], s[1]);  // (up to the row before: its stores are done)
         end = c0 + n;
-      }
+      });
   };
   if (isGrid16(nx, ny, nz, sy, sz, fy, fz))
     rows4(k16, k16, k16, kPaddedRow16, kPaddedPlane16, kFieldRow16, kFieldPlane16);
