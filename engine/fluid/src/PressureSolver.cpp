@@ -846,14 +846,15 @@ const float* PressureSolver::addToHistory() {
   // The correction just found (e, with A e from the inner CG's residuals, below) replaces
   // the oldest, as it is, and the Gram matrix gets its row: X_newᵀ A X_j for the others and
   // X_newᵀ A X_new.
-  // Why (round fluid9): rounds 6–8 made each correction A-orthogonal to the ones kept
+  // Why (round fluid9): rounds 4–8 made each correction A-orthogonal to the ones kept
   // (Gram–Schmidt in the energy inner product), which cost a pass reading every stored
-  // vector and writing two (fifteen vectors' worth of reads and writes); solving the 3 × 3
-  // system G g = Xᵀ r in the projection instead (projectionCoefficients) costs nothing on
-  // the grid, and the store is one pass of six: e becomes the slot by a swap of buffers
-  // (not copied), A e is written, and the dots are taken on the way. The span is the last
-  // three corrections themselves (the orthogonalised ones carried parts of corrections
-  // already dropped).
+  // vector and writing two (fifteen vectors' worth of reads and writes at three kept);
+  // solving the small system G g = Xᵀ r in the projection instead (projectionCoefficients,
+  // kHistory × kHistory) costs nothing on the grid, and the store is one pass: e becomes
+  // the slot by a swap of buffers (not copied), A e is written, and the dots with the
+  // stored A X_j are taken on the way (six streams at three kept, ten at six). The span
+  // is the last corrections themselves (the orthogonalised ones carried parts of
+  // corrections already dropped).
   // Why (fluid6a): the inner CG's residual is r = r₀ − A e, r₀ the residual it was
   // given (m_r, still the warm start's), so A e = r₀ − r follows from two vectors it has
   // instead of being accumulated in a vector of its own every iteration (one stream
@@ -897,7 +898,7 @@ const float* PressureSolver::addToHistory() {
 
 std::array<float, PressureSolver::kHistory> PressureSolver::projectionCoefficients(
     const std::array<double, kHistory>& xr) const {
-  // The A-orthogonal projection onto span{X_i}: G g = Xᵀ r, G = Xᵀ A X (3 × 3, symmetric
+  // The A-orthogonal projection onto span{X_i}: G g = Xᵀ r, G = Xᵀ A X (kHistory², symmetric
   // positive semi-definite), by Cholesky in double, the newest correction first. Why: the
   // stored corrections are alike (successive steps' pressure problems are), so G can be
   // near singular; a slot whose pivot keeps less than 1e-5 of its diagonal is numerically
